@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# Installs everything hnuss needs to build, test and run on Debian 12 (bookworm).
+# Usage: sudo bash .ci/install-deps.sh   (as root, sudo is not needed)
+#
+# Every package below was checked with `apt-cache policy` on Debian 12 (after apt-get update):
+# all of them exist there, none had to be dropped.
+set -euo pipefail
+
+# Installed with --no-install-recommends: what they need at build and run time are dependencies.
+PACKAGES=(
+    # toolchain
+    cmake g++ make ninja-build python3
+    # far: linear algebra
+    libeigen3-dev
+    # tests, benchmarks, reference implementation (OpenSubdiv)
+    libgtest-dev libbenchmark-dev libosd-dev
+    # OpenCL backend (PoCL on the CPU)
+    pocl-opencl-icd ocl-icd-opencl-dev opencl-headers opencl-clhpp-headers clinfo
+    # Vulkan backend (lavapipe on the CPU) and shader tools
+    mesa-vulkan-drivers libvulkan-dev vulkan-validationlayers glslang-tools glslc spirv-tools
+)
+
+# Installed with their recommends: GLFW opens several X11 extension libraries at run time
+# (Xrandr, Xinerama, Xcursor, Xi) that libglfw3-dev only recommends.
+DISPLAY_PACKAGES=(
+    libglfw3-dev libgl-dev libegl-dev xvfb xauth
+)
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then
+    SUDO="sudo"
+fi
+
+export DEBIAN_FRONTEND=noninteractive
+# A few tries: a mirror hiccup should not fail a CI run.
+for attempt in 1 2 3; do
+    if $SUDO apt-get update -q; then
+        break
+    fi
+    if [ "$attempt" -eq 3 ]; then
+        echo "install-deps: apt-get update failed" >&2
+        exit 1
+    fi
+    sleep 10
+done
+$SUDO apt-get install -y -q --no-install-recommends "${PACKAGES[@]}"
+$SUDO apt-get install -y -q "${DISPLAY_PACKAGES[@]}"

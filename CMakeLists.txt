@@ -1,0 +1,129 @@
+cmake_minimum_required(VERSION 3.25)
+
+# Release flags are -O2 (not CMake's default -O3). Set before project() so that a value given on
+# the command line (-DCMAKE_CXX_FLAGS_RELEASE=...) still wins.
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG" CACHE STRING "Flags used by the CXX compiler during Release builds.")
+
+project(hnuss
+    VERSION 0.1.0
+    DESCRIPTION "Hybrid Non-Uniform Subdivision Surfaces"
+    LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+    set_property(CACHE CMAKE_BUILD_TYPE PROPERTY STRINGS Debug Release RelWithDebInfo MinSizeRel)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+include(HnussHelpers)
+
+option(HNUSS_OPENCL "Build the OpenCL evaluator (when OpenCL is found)" ON)
+option(HNUSS_VULKAN "Build the Vulkan evaluator (when Vulkan and glslc are found)" ON)
+option(HNUSS_EXAMPLES "Build the examples (the hnuss command-line tool)" ON)
+option(HNUSS_TESTS "Build the GoogleTest suites (when GTest is found)" ON)
+option(HNUSS_BENCHMARKS "Build the benchmarks (when google-benchmark and OpenSubdiv are found)" ON)
+
+# ---------------------------------------------------------------------------------------------
+# Dependencies
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+
+# GPU backends: detected and reported only, for now (no sources yet).
+set(HNUSS_HAVE_OPENCL OFF)
+if(HNUSS_OPENCL)
+    find_package(OpenCL QUIET)
+    if(OpenCL_FOUND)
+        set(HNUSS_HAVE_OPENCL ON)
+    endif()
+endif()
+
+set(HNUSS_HAVE_VULKAN OFF)
+if(HNUSS_VULKAN)
+    find_package(Vulkan QUIET COMPONENTS glslc)
+    if(Vulkan_FOUND AND Vulkan_glslc_FOUND)
+        set(HNUSS_HAVE_VULKAN ON)
+    endif()
+endif()
+
+# OpenSubdiv (reference for tests, baseline for benchmarks). Debian's own CMake config is broken,
+# so use our find module (cmake/FindOpenSubdivDebian.cmake) -> OpenSubdiv::osdCPU.
+find_package(OpenSubdivDebian MODULE QUIET)
+
+# ---------------------------------------------------------------------------------------------
+# Build-tree include layout: <hnuss/far/...> and <hnuss/osd_kernels/...> work inside the build
+# too (the installed spelling), besides "far/..." from the repository root.
+set(HNUSS_BUILD_INCLUDE_DIR "${PROJECT_BINARY_DIR}/include")
+file(MAKE_DIRECTORY "${HNUSS_BUILD_INCLUDE_DIR}/hnuss")
+foreach(_dir far osd_kernels)
+    set(_link "${HNUSS_BUILD_INCLUDE_DIR}/hnuss/${_dir}")
+    if(IS_SYMLINK "${_link}")
+        file(REMOVE "${_link}")
+    endif()
+    if(NOT EXISTS "${_link}")
+        file(CREATE_LINK "${PROJECT_SOURCE_DIR}/${_dir}" "${_link}" SYMBOLIC COPY_ON_ERROR)
+    endif()
+endforeach()
+
+add_subdirectory(far)
+add_subdirectory(osd_kernels)
+
+set(HNUSS_BUILD_BENCHMARKS OFF)
+if(HNUSS_EXAMPLES OR HNUSS_BENCHMARKS)
+    add_subdirectory(examples)
+endif()
+
+set(HNUSS_BUILD_TESTS OFF)
+if(HNUSS_TESTS)
+    find_package(GTest QUIET)
+    if(GTest_FOUND)
+        set(HNUSS_BUILD_TESTS ON)
+        enable_testing()
+        add_subdirectory(tests)
+    else()
+        message(WARNING "hnuss: GTest not found (apt-get install libgtest-dev): tests are not built")
+    endif()
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# Install and package config: find_package(hnuss) -> hnuss::far, hnuss::osd
+install(TARGETS hnuss_far hnuss_osd
+    EXPORT hnussTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+set(HNUSS_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/hnuss")
+install(EXPORT hnussTargets
+    NAMESPACE hnuss::
+    FILE hnussTargets.cmake
+    DESTINATION ${HNUSS_INSTALL_CMAKEDIR})
+
+configure_package_config_file(
+    "${PROJECT_SOURCE_DIR}/cmake/hnussConfig.cmake.in"
+    "${PROJECT_BINARY_DIR}/hnussConfig.cmake"
+    INSTALL_DESTINATION ${HNUSS_INSTALL_CMAKEDIR})
+write_basic_package_version_file(
+    "${PROJECT_BINARY_DIR}/hnussConfigVersion.cmake"
+    VERSION ${PROJECT_VERSION}
+    COMPATIBILITY SameMajorVersion)
+install(FILES
+    "${PROJECT_BINARY_DIR}/hnussConfig.cmake"
+    "${PROJECT_BINARY_DIR}/hnussConfigVersion.cmake"
+    DESTINATION ${HNUSS_INSTALL_CMAKEDIR})
+
+# ---------------------------------------------------------------------------------------------
+# Summary
+message(STATUS "hnuss ${PROJECT_VERSION} (${CMAKE_BUILD_TYPE})")
+message(STATUS "  OpenCL      : ${HNUSS_HAVE_OPENCL} (option HNUSS_OPENCL=${HNUSS_OPENCL}; detected only, no sources yet)")
+message(STATUS "  Vulkan      : ${HNUSS_HAVE_VULKAN} (option HNUSS_VULKAN=${HNUSS_VULKAN}; detected only, no sources yet)")
+message(STATUS "  OpenSubdiv  : ${OpenSubdivDebian_FOUND} ${OpenSubdivDebian_VERSION}")
+message(STATUS "  examples    : ${HNUSS_EXAMPLES}")
+message(STATUS "  tests       : ${HNUSS_BUILD_TESTS}")
+message(STATUS "  benchmarks  : ${HNUSS_BUILD_BENCHMARKS}")

@@ -1,0 +1,42 @@
+# GoogleTest suites: every tests/test_*.cpp is its own executable, its tests registered with
+# ctest one by one (gtest_discover_tests). Run: ctest --test-dir build --output-on-failure
+#
+# Each test gets:
+#   HNUSS_SOURCE_DIR="<repo root>"  to find tests/data and examples/data
+#   HNUSS_BINARY_DIR="<build dir>"
+#   HNUSS_CLI="<path of the hnuss tool>"  when the tool is built (and it is built first)
+#   HNUSS_HAVE_OPENSUBDIV=1  and OpenSubdiv::osdCPU linked, when OpenSubdiv is found
+# and runs with the repository root as its working directory.
+include(GoogleTest)
+
+file(GLOB _test_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp")
+if(NOT _test_sources)
+    message(STATUS "hnuss: no tests/test_*.cpp yet")
+endif()
+
+# PoCL needs a writable cache dir, else it reports no device (design.md).
+set(_test_env "POCL_CACHE_DIR=${PROJECT_BINARY_DIR}/pocl-cache")
+file(MAKE_DIRECTORY "${PROJECT_BINARY_DIR}/pocl-cache")
+
+foreach(_src IN LISTS _test_sources)
+    get_filename_component(_name "${_src}" NAME_WE)
+    add_executable(${_name} "${_src}")
+    target_link_libraries(${_name} PRIVATE hnuss::osd hnuss::far GTest::gtest_main)
+    target_compile_definitions(${_name} PRIVATE
+        HNUSS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+        HNUSS_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    if(TARGET OpenSubdiv::osdCPU)
+        target_link_libraries(${_name} PRIVATE OpenSubdiv::osdCPU)
+        target_compile_definitions(${_name} PRIVATE HNUSS_HAVE_OPENSUBDIV=1)
+    endif()
+    if(TARGET hnuss)
+        target_compile_definitions(${_name} PRIVATE HNUSS_CLI="$<TARGET_FILE:hnuss>")
+        add_dependencies(${_name} hnuss)
+    endif()
+    hnuss_target_warnings(${_name})
+    set_target_properties(${_name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/tests")
+    gtest_discover_tests(${_name}
+        WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
+        DISCOVERY_TIMEOUT 60
+        PROPERTIES ENVIRONMENT "${_test_env}")
+endforeach()
