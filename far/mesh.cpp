@@ -1,0 +1,272 @@
+#include "mesh.h"
+
+#include <cmath>
+#include <cstdint>
+#include <numeric>
+#include <sstream>
+#include <string>
+#include <unordered_map>
+
+#include "error.h"
+
+namespace hnuss::far {
+
+namespace {
+
+uint64_t directedKey(int a, int b) {
+    return (static_cast<uint64_t>(static_cast<uint32_t>(a)) << 32) | static_cast<uint32_t>(b);
+}
+
+std::string facePlace(int f, const std::vector<int>* faceLines, const std::string& sourceName) {
+    std::ostringstream s;
+    if (faceLines && f < static_cast<int>(faceLines->size()) && (*faceLines)[f] > 0)
+        s << (sourceName.empty() ? std::string("input") : sourceName) << ":" << (*faceLines)[f]
+          << ": ";
+    s << "face " << f;
+    return s.str();
+}
+
+struct UnionFind {
+    std::vector<int> parent;
+    explicit UnionFind(int n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+    int find(int x) {
+        while (parent[x] != x) x = parent[x] = parent[parent[x]];
+        return x;
+    }
+    void unite(int a, int b) { parent[find(a)] = find(b); }
+};
+
+void checkInterval(double d, const std::string& where) {
+    if (!std::isfinite(d)) throw Error(where + ": knot interval is not finite");
+    if (d < 0) throw Error(where + ": negative knot interval " + std::to_string(d));
+}
+
+}  // namespace
+
+int Mesh::heNext(int h) const {
+    const int f = heFace_[h];
+    const int off = faceOffsets_[f];
+    const int n = faceOffsets_[f + 1] - off;
+    return off + (h - off + 1) % n;
+}
+
+int Mesh::hePrev(int h) const {
+    const int f = heFace_[h];
+    const int off = faceOffsets_[f];
+    const int n = faceOffsets_[f + 1] - off;
+    return off + (h - off + n - 1) % n;
+}
+
+std::array<int, 2> Mesh::edgeVertices(int e) const {
+    const int h = edgeHalfEdge_[e];
+    return {heVertex_[h], heTip(h)};
+}
+
+int Mesh::otherVertex(int e, int v) const {
+    const auto ends = edgeVertices(e);
+    return ends[0] == v ? ends[1] : ends[0];
+}
+
+int Mesh::vertexEdgeSlot(int v, int e) const {
+    for (int k = 0; k < valence(v); ++k)
+        if (vertexEdge(v, k) == e) return k;
+    return -1;
+}
+
+int Mesh::continuationEdge(int v, int e) const {
+    const int slot = vertexEdgeSlot(v, e);
+    if (slot < 0) return -1;
+    if (!isBoundaryVertex(v)) return valence(v) == 4 ? vertexEdge(v, (slot + 2) % 4) : -1;
+    // Boundary valence 3: slots 0 and 2 are the boundary edges; the line along the boundary
+    // passes through, the interior edge (slot 1) ends here.
+    if (valence(v) != 3 || slot == 1) return -1;
+    return vertexEdge(v, 2 - slot);
+}
+
+void Mesh::build(int numVertices, const std::vector<int>& counts, const std::vector<int>& indices,
+                 const std::vector<int>* faceLines, const std::string& sourceName) {
+    if (numVertices < 0) throw Error("negative vertex count");
+    numVertices_ = numVertices;
+    const int64_t total = std::accumulate(counts.begin(), counts.end(), int64_t{0});
+    if (total != static_cast<int64_t>(indices.size()))
+        throw Error("face-vertex index count " + std::to_string(indices.size()) +
+                    " does not match the sum of face sizes " + std::to_string(total));
+    if (total >= INT32_MAX) throw Error("too many face corners for 32-bit indices");
+    if (counts.empty()) throw Error((sourceName.empty() ? std::string("input") : sourceName) +
+                                    ": the mesh has no faces");
+
+    faceOffsets_.assign(1, 0);
+    faceOffsets_.reserve(counts.size() + 1);
+    heFace_.resize(indices.size());
+    for (int f = 0; f < static_cast<int>(counts.size()); ++f) {
+        const int n = counts[f];
+        if (n < 3)
+            throw Error(facePlace(f, faceLines, sourceName) + " has " + std::to_string(n) +
+                        " vertices (at least 3 needed)");
+        const int off = faceOffsets_.back();
+        for (int k = 0; k < n; ++k) {
+            const int v = indices[off + k];
+            if (v < 0 || v >= numVertices)
+                throw Error(facePlace(f, faceLines, sourceName) + " uses vertex " + std::to_string(v) +
+                            " out of range (" + std::to_string(numVertices) + " vertices)");
+            for (int j = 0; j < k; ++j)
+                if (indices[off + j] == v)
+                    throw Error(facePlace(f, faceLines, sourceName) + " is degenerate: vertex " +
+                                std::to_string(v) + " appears twice");
+            heFace_[off + k] = f;
+        }
+        faceOffsets_.push_back(off + n);
+    }
+    heVertex_ = indices;
+
+    // Twins by directed-edge lookup; a repeated directed edge means inconsistent orientation or a
+    // non-manifold edge (three or more faces).
+    const int numHe = static_cast<int>(indices.size());
+    std::unordered_map<uint64_t, int> directed;
+    directed.reserve(static_cast<size_t>(numHe) * 2);
+    for (int h = 0; h < numHe; ++h) {
+        const int a = heVertex_[h], b = heTip(h);
+        auto [it, inserted] = directed.emplace(directedKey(a, b), h);
+        if (!inserted)
+            throw Error("edge " + std::to_string(a) + "-" + std::to_string(b) + " is used in the same " +
+                        "direction by " + facePlace(heFace_[it->second], faceLines, sourceName) +
+                        " and " + facePlace(heFace_[h], faceLines, sourceName) +
+                        ": inconsistent orientation or non-manifold edge");
+    }
+    heTwin_.assign(numHe, -1);
+    heEdge_.assign(numHe, -1);
+    edgeHalfEdge_.clear();
+    for (int h = 0; h < numHe; ++h) {
+        auto it = directed.find(directedKey(heTip(h), heVertex_[h]));
+        if (it != directed.end()) heTwin_[h] = it->second;
+    }
+    for (int h = 0; h < numHe; ++h) {
+        if (heEdge_[h] >= 0) continue;
+        const int e = static_cast<int>(edgeHalfEdge_.size());
+        edgeHalfEdge_.push_back(h);
+        heEdge_[h] = e;
+        if (heTwin_[h] >= 0) heEdge_[heTwin_[h]] = e;
+    }
+
+    // Vertex fans in rotation order: h -> twin(prev(h)).
+    std::vector<int> outgoingCount(numVertices, 0), boundaryStart(numVertices, -1);
+    for (int h = 0; h < numHe; ++h) {
+        ++outgoingCount[heVertex_[h]];
+        if (heTwin_[h] < 0) {
+            if (boundaryStart[heVertex_[h]] >= 0)
+                throw Error("non-manifold vertex " + std::to_string(heVertex_[h]) +
+                            ": it lies on more than one boundary loop");
+            boundaryStart[heVertex_[h]] = h;
+        }
+    }
+    std::vector<int> anyOutgoing(numVertices, -1);
+    for (int h = numHe - 1; h >= 0; --h) anyOutgoing[heVertex_[h]] = h;
+
+    vertexOffsets_.assign(1, 0);
+    vertexCorner_.clear();
+    vertexNeighbor_.clear();
+    vertexEdge_.clear();
+    vertexIsBoundary_.assign(numVertices, 0);
+    for (int v = 0; v < numVertices; ++v) {
+        if (anyOutgoing[v] < 0) throw Error("vertex " + std::to_string(v) + " is used by no face");
+        const bool boundary = boundaryStart[v] >= 0;
+        vertexIsBoundary_[v] = boundary;
+        int h = boundary ? boundaryStart[v] : anyOutgoing[v];
+        const int first = h;
+        int visited = 0;
+        while (true) {
+            vertexCorner_.push_back(h);
+            vertexEdge_.push_back(heEdge_[h]);
+            vertexNeighbor_.push_back(heTip(h));
+            ++visited;
+            const int in = hePrev(h);
+            const int next = heTwin_[in];
+            if (next < 0) {  // reached the other boundary edge
+                vertexCorner_.push_back(-1);
+                vertexEdge_.push_back(heEdge_[in]);
+                vertexNeighbor_.push_back(heVertex_[in]);
+                break;
+            }
+            if (next == first) break;
+            h = next;
+            if (visited > outgoingCount[v]) break;
+        }
+        if (visited != outgoingCount[v])
+            throw Error("non-manifold vertex " + std::to_string(v) +
+                        ": its faces form more than one fan");
+        vertexOffsets_.push_back(static_cast<int>(vertexEdge_.size()));
+    }
+}
+
+Mesh Mesh::fromDescriptor(const TopologyDescriptor& desc, double defaultInterval) {
+    Mesh mesh;
+    mesh.build(desc.numVertices, desc.faceVertexCounts, desc.faceVertexIndices, &desc.faceSourceLines,
+               desc.sourceName);
+    const std::string src = desc.sourceName.empty() ? "input" : desc.sourceName;
+
+    // Quad strips: opposite edges of every quad are one class (the paper assumes equal intervals
+    // on opposite edges, Section 3); a tag sets its whole strip.
+    const int numEdges = mesh.numEdges();
+    UnionFind strips(numEdges);
+    for (int f = 0; f < mesh.numFaces(); ++f)
+        if (mesh.faceSize(f) == 4) {
+            strips.unite(mesh.faceEdge(f, 0), mesh.faceEdge(f, 2));
+            strips.unite(mesh.faceEdge(f, 1), mesh.faceEdge(f, 3));
+        }
+    std::unordered_map<uint64_t, int> edgeOf;
+    edgeOf.reserve(static_cast<size_t>(numEdges) * 2);
+    for (int e = 0; e < numEdges; ++e) {
+        auto ends = mesh.edgeVertices(e);
+        edgeOf[directedKey(ends[0], ends[1])] = e;
+        edgeOf[directedKey(ends[1], ends[0])] = e;
+    }
+    std::vector<double> stripValue(numEdges, -1.0);
+    std::vector<int> stripTag(numEdges, -1);
+    auto tagPlace = [&](const IntervalTag& t) {
+        std::string s = t.sourceLine > 0 ? src + ":" + std::to_string(t.sourceLine) + ": " : src + ": ";
+        return s + "interval on edge " + std::to_string(t.vertex0) + "-" + std::to_string(t.vertex1);
+    };
+    for (int i = 0; i < static_cast<int>(desc.intervals.size()); ++i) {
+        const IntervalTag& t = desc.intervals[i];
+        checkInterval(t.value, tagPlace(t));
+        auto it = edgeOf.find(directedKey(t.vertex0, t.vertex1));
+        if (it == edgeOf.end()) throw Error(tagPlace(t) + ": these vertices share no edge");
+        const int root = strips.find(it->second);
+        if (stripTag[root] >= 0 && stripValue[root] != t.value) {
+            const IntervalTag& o = desc.intervals[stripTag[root]];
+            throw Error(tagPlace(t) + " = " + std::to_string(t.value) + " conflicts with " +
+                        tagPlace(o) + " = " + std::to_string(o.value) +
+                        " on the same strip (opposite edges of quads must be equal)");
+        }
+        stripValue[root] = t.value;
+        stripTag[root] = i;
+    }
+    checkInterval(defaultInterval, "default interval");
+    mesh.edgeInterval_.assign(numEdges, defaultInterval);
+    for (int e = 0; e < numEdges; ++e) {
+        const int root = strips.find(e);
+        if (stripTag[root] >= 0) mesh.edgeInterval_[e] = stripValue[root];
+    }
+    return mesh;
+}
+
+Mesh Mesh::fromFacesAndIntervals(int numVertices, const std::vector<int>& faceVertexCounts,
+                                 const std::vector<int>& faceVertexIndices,
+                                 const std::vector<double>& cornerIntervals) {
+    Mesh mesh;
+    mesh.build(numVertices, faceVertexCounts, faceVertexIndices, nullptr, "");
+    if (cornerIntervals.size() != faceVertexIndices.size())
+        throw Error("corner interval count does not match face-vertex count");
+    mesh.edgeInterval_.assign(mesh.numEdges(), -1.0);
+    for (int h = 0; h < mesh.numHalfEdges(); ++h) {
+        const double d = cornerIntervals[h];
+        const int e = mesh.heEdge_[h];
+        checkInterval(d, "edge " + std::to_string(e));
+        if (mesh.edgeInterval_[e] >= 0 && mesh.edgeInterval_[e] != d)
+            throw Error("edge " + std::to_string(e) + " has two different intervals");
+        mesh.edgeInterval_[e] = d;
+    }
+    return mesh;
+}
+
+}  // namespace hnuss::far

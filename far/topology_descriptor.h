@@ -1,0 +1,28 @@
+#pragma once
+// Plain description of a control mesh, in the spirit of OpenSubdiv's TopologyDescriptor: face
+// sizes, 0-based face-vertex indices, knot intervals given on some edges, optional rational
+// weights. Mesh::fromDescriptor validates it and propagates intervals along quad strips.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace hnuss::far {
+
+// A knot interval given for the edge between two vertices (0-based, either order).
+struct IntervalTag {
+    int vertex0 = 0;
+    int vertex1 = 0;
+    double value = 1.0;
+    int sourceLine = 0;  // line of the OBJ file it came from, 0 if none (for messages)
+};
+
+struct TopologyDescriptor {
+    int numVertices = 0;
+    std::vector<int> faceVertexCounts;   // one entry per face
+    std::vector<int> faceVertexIndices;  // concatenated, 0-based, counter-clockwise
+    std::vector<IntervalTag> intervals;  // edges reached by no tag (directly or along a strip) get 1
+    std::vector<int> faceSourceLines;    // optional, one per face: OBJ line, for messages
+    std::string sourceName;              // optional: file name used in messages
+};
+
+}  // namespace hnuss::far
