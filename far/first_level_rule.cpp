@@ -1,0 +1,37 @@
+#include "first_level_rule.h"
+
+#include <cstddef>
+
+#include "knot_insertion.h"
+
+namespace hnuss::far {
+
+EpCornerWeights section3EpCornerWeights(const std::vector<double>& d, const std::vector<double>& a) {
+    const int n = static_cast<int>(d.size());
+    const int cols = 2 * n + 1;
+    EpCornerWeights w(static_cast<size_t>(n) * cols, 0.0);
+    auto at = [n](int i) { return ((i % n) + n) % n; };
+    for (int i = 0; i < n; ++i) {
+        // p: towards E_{i+1} (the line of spoke i+1, d_{i-1} standing in for the opposite spoke);
+        // q: towards E_i (spoke i, d_{i+2} opposite).
+        const double p = zeroInsertionWeight(d[at(i - 1)], d[at(i + 1)], a[at(i + 1)]);
+        const double q = zeroInsertionWeight(d[at(i + 2)], d[i], a[i]);
+        double* row = &w[static_cast<size_t>(i) * cols];
+        row[0] += (1 - p) * (1 - q);
+        row[1 + i] += (1 - p) * q;
+        row[1 + at(i + 1)] += p * (1 - q);
+        row[1 + n + i] += p * q;
+    }
+    return w;
+}
+
+EpCornerWeights epCornerWeights(FirstLevelRule rule, const std::vector<double>& d,
+                                const std::vector<double>& a) {
+    switch (rule) {
+        case FirstLevelRule::Section3:
+            break;
+    }
+    return section3EpCornerWeights(d, a);
+}
+
+}  // namespace hnuss::far

@@ -1,0 +1,25 @@
+#pragma once
+// The paper's first level (Section 3, Fig. 3): parametric lines are traced from every EP through
+// regular vertices to an EP or the boundary ("virtual" edges). Around each vertex, its faces are
+// grouped into wedges separated by virtual edges; each wedge becomes one new vertex. An EP's n
+// wedges form a zero-interval n-gon, a crossing of two lines a zero quad, and every virtual edge a
+// strip of zero width; all other edges keep their intervals.
+#include <vector>
+
+#include "mesh.h"
+#include "refine_options.h"
+#include "stencil_table.h"
+
+namespace hnuss::far {
+
+struct HybridResult {
+    Mesh mesh;
+    StencilTable<double> table;  // hybrid vertices from control vertices
+    std::vector<int> parents;    // control vertex of each hybrid vertex
+};
+
+// Checks what the rules need (all faces quads, no EP on the boundary, positive spoke intervals at
+// EPs, no rule dividing by zero). Throws Error naming the vertex / face.
+HybridResult hybridStep(const Mesh& control, const RefineOptions& options);
+
+}  // namespace hnuss::far

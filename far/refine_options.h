@@ -1,0 +1,18 @@
+#pragma once
+// Scheme options shared by the API and every CLI command.
+
+namespace hnuss::far {
+
+// Rule for the EP points P^{0,0} of the first level.
+enum class FirstLevelRule { Section3 };
+
+// alpha_j of the zero-face rule (Section 3, after Eq 4). Corrected: d_j d_{j+1} in the numerator,
+// which reproduces bicubic NURBS at n = 4 (math.md §3); Printed: d_{j-1} d_{j+2} as printed.
+enum class AlphaVariant { Corrected, Printed };
+
+struct RefineOptions {
+    FirstLevelRule firstLevelRule = FirstLevelRule::Section3;
+    AlphaVariant alpha = AlphaVariant::Corrected;
+};
+
+}  // namespace hnuss::far

@@ -1,0 +1,65 @@
+#pragma once
+// HNUSS refinement driver. Level 0 is the control mesh. Level 1 is the paper's first (hybrid) level
+// -- every EP becomes a zero-interval n-gon, every virtual edge a zero-width strip -- followed by
+// the first split; level k >= 2 is one more split of level k-1 (Section 3, Fig. 4). A mesh without
+// EPs is unchanged by the hybrid step, so its level k is k rounds of midpoint knot insertion.
+//
+// Every rule produces weights only; refined points are those weights applied to the previous
+// level, so the per-level stencil tables are the refinement (one place for every rule).
+#include <memory>
+#include <vector>
+
+#include "mesh.h"
+#include "refine_options.h"
+#include "split_step.h"
+#include "stencil_table.h"
+
+namespace hnuss::far {
+
+class Refiner {
+public:
+    // Each level has about 4x the vertices of the previous one; 12 levels of even one quad is
+    // 16 million faces, so deeper requests are almost surely mistakes.
+    static constexpr int kMaxLevel = 12;
+
+    explicit Refiner(Mesh control, RefineOptions options = {});
+
+    // Refines until `level` exists (throws Error on a configuration the rules cannot handle).
+    void refineTo(int level);
+    int maxLevel() const { return static_cast<int>(levels_.size()) - 1; }
+
+    const Mesh& mesh(int level) const;
+    // Stencils of level `level` (>= 1) from level-1.
+    const StencilTable<double>& levelTable(int level) const;
+    // Vertices of level `level` from the control vertices (product of the per-level tables).
+    StencilTable<double> factorizedTable(int level) const;
+    // Origins of level `level`'s vertices in level-1's mesh; for level 1 the parent is the hybrid
+    // mesh (hybridMesh()), whose own vertices come from the control mesh by hybridOrigins().
+    const std::vector<ChildOrigin>& origins(int level) const;
+
+    // The paper's first level alone (the hybrid dual mesh) and its stencils from the control mesh.
+    const Mesh& hybridMesh() const;
+    const StencilTable<double>& hybridTable() const;
+    // For each hybrid-mesh vertex: the control vertex it is a wedge of.
+    const std::vector<int>& hybridParents() const;
+
+    const RefineOptions& options() const { return options_; }
+
+private:
+    struct Level {
+        Mesh mesh;
+        StencilTable<double> fromPrevious;
+        std::vector<ChildOrigin> origins;
+    };
+    RefineOptions options_;
+    std::vector<Level> levels_;
+    std::unique_ptr<Level> hybrid_;
+    std::vector<int> hybridParents_;
+};
+
+// Convenience: refined positions (stride doubles per vertex) at `level`. Rational control points
+// (Remark 2): pass homogeneous (w x, w y, w z, w) with stride 4 and project afterwards.
+std::vector<double> refinePoints(const Refiner& refiner, int level, const std::vector<double>& points,
+                                 int stride);
+
+}  // namespace hnuss::far

@@ -1,0 +1,248 @@
+#include "split_step.h"
+
+#include <string>
+#include <utility>
+
+#include "error.h"
+#include "knot_insertion.h"
+#include "stencil_builder.h"
+#include "zero_face_rule.h"
+
+namespace hnuss::far {
+
+namespace {
+
+// As in hybrid_step.cpp: where a line ends (boundary), the mirrored phantom interval.
+double intervalBeyond(const Mesh& m, int w, int e) {
+    const int next = m.continuationEdge(w, e);
+    return next >= 0 ? m.edgeInterval(next) : m.edgeInterval(e);
+}
+
+enum class FaceSplit : unsigned char { Keep, TwoEven, TwoOdd, Four };
+
+[[noreturn]] void multiplicity4(const std::string& where) {
+    throw Error(where + ": the intervals around it make a knot of multiplicity 4 (0/0 in the "
+                        "knot-insertion rule)");
+}
+
+}  // namespace
+
+SplitResult splitStep(const Mesh& m, const RefineOptions& options) {
+    const int nv = m.numVertices();
+
+    // Faces: how each splits; extraordinary zero n-gons keep their corners' special rule.
+    std::vector<FaceSplit> split(m.numFaces(), FaceSplit::Keep);
+    for (int f = 0; f < m.numFaces(); ++f) {
+        const int n = m.faceSize(f);
+        if (n != 4) {
+            for (int k = 0; k < n; ++k)
+                if (m.edgeInterval(m.faceEdge(f, k)) != 0.0)
+                    throw Error("face " + std::to_string(f) + " has " + std::to_string(n) +
+                                " sides and a nonzero interval: only zero faces may be non-quads");
+            continue;
+        }
+        double d[4];
+        for (int k = 0; k < 4; ++k) d[k] = m.edgeInterval(m.faceEdge(f, k));
+        if (d[0] != d[2] || d[1] != d[3])
+            throw Error("face " + std::to_string(f) + ": opposite edges have different intervals");
+        if (d[0] > 0 && d[1] > 0) split[f] = FaceSplit::Four;
+        else if (d[0] > 0) split[f] = FaceSplit::TwoEven;
+        else if (d[1] > 0) split[f] = FaceSplit::TwoOdd;
+    }
+
+    // New vertex numbering: vertex points, edge points (nonzero edges), face points (4-splits).
+    std::vector<ChildOrigin> origins;
+    origins.reserve(static_cast<size_t>(nv) + m.numEdges() + m.numFaces());
+    for (int v = 0; v < nv; ++v) origins.push_back({ChildKind::Vertex, v});
+    std::vector<int> edgePoint(m.numEdges(), -1), facePoint(m.numFaces(), -1);
+    for (int e = 0; e < m.numEdges(); ++e)
+        if (m.edgeInterval(e) > 0) {
+            edgePoint[e] = static_cast<int>(origins.size());
+            origins.push_back({ChildKind::Edge, e});
+        }
+    for (int f = 0; f < m.numFaces(); ++f)
+        if (split[f] == FaceSplit::Four) {
+            facePoint[f] = static_cast<int>(origins.size());
+            origins.push_back({ChildKind::Face, f});
+        }
+
+    // Corners of extraordinary n-gons: zero-face rule, weights over the n-gon's corners.
+    std::vector<int> ngonOf(nv, -1), cornerIndex(nv, -1);
+    std::vector<std::vector<double>> ngonWeights(m.numFaces());
+    for (int f = 0; f < m.numFaces(); ++f) {
+        const int n = m.faceSize(f);
+        if (n == 4) continue;
+        std::vector<double> d(n);
+        for (int k = 0; k < n; ++k) {
+            const int t = m.heTwin(m.faceOffset(f) + k);
+            if (t < 0) throw Error("zero face " + std::to_string(f) + " lies on the boundary");
+            // Strip across n-gon edge k (corners k, k+1) carries spoke interval d_{k+1}.
+            d[(k + 1) % n] = m.heInterval(m.heNext(t));
+        }
+        for (int k = 0; k < n; ++k) {
+            if (!(d[k] > 0))
+                throw Error("zero face " + std::to_string(f) + ": spoke interval 0 next to it");
+            const int c = m.faceVertex(f, k);
+            if (ngonOf[c] >= 0)
+                throw Error("vertex " + std::to_string(c) + " touches two extraordinary zero faces");
+            ngonOf[c] = f;
+            cornerIndex[c] = k;
+        }
+        ngonWeights[f] = zeroFaceCornerWeights(d, options.alpha);
+    }
+
+    StencilBuilder rows(nv, static_cast<int>(origins.size()));
+
+    // Vertex points.
+    for (int v = 0; v < nv; ++v) {
+        const int val = m.valence(v);
+        auto d = [&](int k) { return m.edgeInterval(m.vertexEdge(v, k % val)); };
+        auto beyond = [&](int k) {
+            k %= val;
+            return intervalBeyond(m, m.vertexNeighbor(v, k), m.vertexEdge(v, k));
+        };
+        if (ngonOf[v] >= 0) {
+            const int f = ngonOf[v], n = m.faceSize(f), j = cornerIndex[v];
+            for (int i = 0; i < n; ++i)
+                rows.add(m.faceVertex(f, i), ngonWeights[f][static_cast<size_t>(j) * n + i]);
+        } else if (m.isBoundaryVertex(v)) {
+            if (val == 2) {
+                rows.add(v, 1.0);  // corner: fixed in both directions (mirrored phantoms)
+            } else if (val == 3) {
+                // Along the boundary curve; transversally a mirrored phantom keeps it in place.
+                if (!vertexPointDefined(beyond(2), d(2), d(0), beyond(0)))
+                    multiplicity4("vertex " + std::to_string(v));
+                const auto w = vertexPointWeights(beyond(2), d(2), d(0), beyond(0));
+                rows.add(m.vertexNeighbor(v, 2), w[0]);
+                rows.add(v, w[1]);
+                rows.add(m.vertexNeighbor(v, 0), w[2]);
+            } else {
+                throw Error("boundary vertex " + std::to_string(v) + " has valence " +
+                            std::to_string(val) + " after the first level");
+            }
+        } else {
+            if (val != 4)
+                throw Error("vertex " + std::to_string(v) + " has valence " + std::to_string(val) +
+                            " after the first level (expected 4)");
+            if (!vertexPointDefined(beyond(2), d(2), d(0), beyond(0)) ||
+                !vertexPointDefined(beyond(3), d(3), d(1), beyond(1)))
+                multiplicity4("vertex " + std::to_string(v));
+            const auto wu = vertexPointWeights(beyond(2), d(2), d(0), beyond(0));  // n2, v, n0
+            const auto wv = vertexPointWeights(beyond(3), d(3), d(1), beyond(1));  // n3, v, n1
+            // Grid around v: neighbour k at slot k, diagonal c_k in face k = (v, n_k, c_k, n_{k+1}).
+            const int n0 = m.vertexNeighbor(v, 0), n1 = m.vertexNeighbor(v, 1);
+            const int n2 = m.vertexNeighbor(v, 2), n3 = m.vertexNeighbor(v, 3);
+            int c[4];
+            for (int k = 0; k < 4; ++k) c[k] = m.heTip(m.heNext(m.vertexCorner(v, k)));
+            rows.add(v, wu[1] * wv[1]);
+            rows.add(n0, wu[2] * wv[1]);
+            rows.add(n2, wu[0] * wv[1]);
+            rows.add(n1, wu[1] * wv[2]);
+            rows.add(n3, wu[1] * wv[0]);
+            rows.add(c[0], wu[2] * wv[2]);
+            rows.add(c[1], wu[0] * wv[2]);
+            rows.add(c[2], wu[0] * wv[0]);
+            rows.add(c[3], wu[2] * wv[0]);
+        }
+        rows.finishRow();
+    }
+
+    // Edge points: 1D edge rule along the edge times the vertex rule across it (Eq 2).
+    for (int e = 0; e < m.numEdges(); ++e) {
+        if (edgePoint[e] < 0) continue;
+        const int h = m.edgeHalfEdge(e);
+        const int a = m.heVertex(h), b = m.heTip(h);
+        const double dA = intervalBeyond(m, a, e), dB = intervalBeyond(m, b, e);
+        if (!edgePointDefined(dA, m.edgeInterval(e), dB)) multiplicity4("edge " + std::to_string(e));
+        const auto we = edgePointWeights(dA, m.edgeInterval(e), dB);  // a, b
+        const int t = m.heTwin(h);
+        if (t < 0) {
+            rows.add(a, we[0]);
+            rows.add(b, we[1]);
+        } else {
+            // Face 1: a->b->x->y; face 2: b->a->p->q. Rows parallel to the edge: (y,x), (a,b), (p,q).
+            const int hx = m.heNext(h), hy = m.heNext(hx);
+            const int x = m.heVertex(hy), y = m.heTip(hy);
+            const int tp = m.heNext(t), tq = m.heNext(tp);
+            const int p = m.heTip(tp), q = m.heTip(tq);
+            const int eY = m.heEdge(m.heNext(hy)), eP = m.heEdge(tp);
+            const double dY = m.edgeInterval(eY), dP = m.edgeInterval(eP);
+            const double bY = intervalBeyond(m, y, eY), bP = intervalBeyond(m, p, eP);
+            if (!vertexPointDefined(bY, dY, dP, bP)) multiplicity4("edge " + std::to_string(e));
+            const auto wt = vertexPointWeights(bY, dY, dP, bP);  // y-row, a-row, p-row
+            rows.add(y, wt[0] * we[0]);
+            rows.add(x, wt[0] * we[1]);
+            rows.add(a, wt[1] * we[0]);
+            rows.add(b, wt[1] * we[1]);
+            rows.add(p, wt[2] * we[0]);
+            rows.add(q, wt[2] * we[1]);
+        }
+        rows.finishRow();
+    }
+
+    // Face points: tensor product of two edge rules (Eq 1).
+    for (int f = 0; f < m.numFaces(); ++f) {
+        if (facePoint[f] < 0) continue;
+        int c[4];
+        for (int k = 0; k < 4; ++k) c[k] = m.faceVertex(f, k);
+        const int e0 = m.faceEdge(f, 0), e3 = m.faceEdge(f, 3);
+        const double u0 = intervalBeyond(m, c[0], e0), u1 = intervalBeyond(m, c[1], e0);
+        const double v0 = intervalBeyond(m, c[0], e3), v3 = intervalBeyond(m, c[3], e3);
+        const auto wu = edgePointWeights(u0, m.edgeInterval(e0), u1);  // c0, c1
+        const auto wv = edgePointWeights(v0, m.edgeInterval(e3), v3);  // c0, c3
+        rows.add(c[0], wu[0] * wv[0]);
+        rows.add(c[1], wu[1] * wv[0]);
+        rows.add(c[2], wu[1] * wv[1]);
+        rows.add(c[3], wu[0] * wv[1]);
+        rows.finishRow();
+    }
+
+    // Topology of the refined mesh, children of each face in face order.
+    std::vector<int> counts, indices;
+    std::vector<double> intervals;
+    counts.reserve(static_cast<size_t>(m.numFaces()) * 4);
+    auto addFace = [&](std::initializer_list<int> vs, std::initializer_list<double> ds) {
+        counts.push_back(static_cast<int>(vs.size()));
+        indices.insert(indices.end(), vs);
+        intervals.insert(intervals.end(), ds);
+    };
+    for (int f = 0; f < m.numFaces(); ++f) {
+        const int n = m.faceSize(f);
+        if (split[f] == FaceSplit::Keep) {
+            counts.push_back(n);
+            for (int k = 0; k < n; ++k) {
+                indices.push_back(m.faceVertex(f, k));
+                intervals.push_back(m.edgeInterval(m.faceEdge(f, k)));
+            }
+            continue;
+        }
+        int c[4], mid[4];
+        double d[4];
+        for (int k = 0; k < 4; ++k) {
+            c[k] = m.faceVertex(f, k);
+            mid[k] = edgePoint[m.faceEdge(f, k)];
+            d[k] = m.edgeInterval(m.faceEdge(f, k));
+        }
+        if (split[f] == FaceSplit::Four) {
+            const int F = facePoint[f];
+            for (int k = 0; k < 4; ++k) {
+                const int km = (k + 3) % 4, kp = (k + 1) % 4;
+                addFace({c[k], mid[k], F, mid[km]}, {d[k] / 2, d[kp] / 2, d[k] / 2, d[km] / 2});
+            }
+        } else {
+            const int r = split[f] == FaceSplit::TwoEven ? 0 : 1;  // nonzero edges r and r+2
+            const int a = c[r], b = c[(r + 1) % 4], cc = c[(r + 2) % 4], dd = c[(r + 3) % 4];
+            const int ma = mid[r], mc = mid[(r + 2) % 4];
+            const double h = d[r] / 2;
+            addFace({a, ma, mc, dd}, {h, 0.0, h, 0.0});
+            addFace({ma, b, cc, mc}, {h, 0.0, h, 0.0});
+        }
+    }
+
+    SplitResult result{Mesh::fromFacesAndIntervals(static_cast<int>(origins.size()), counts,
+                                                   indices, intervals),
+                       rows.take(), std::move(origins)};
+    return result;
+}
+
+}  // namespace hnuss::far

@@ -1,0 +1,22 @@
+#pragma once
+// Rule for the corners P^{0,0}_j of an extraordinary zero n-gon at every level after the first
+// (Section 3, the P̄^{0,0} equation with Eq 4; the Appendix's Q_n, Eq 17):
+//   P̄_j = (C + P_j)/2 + α_j (-n P_j + Σ_i (1 + 2 cos(2π(j-i)/n)) P_i),  C = Σ_i β_i P_i (Eq 4).
+// d_j is the interval of spoke j; P_j lies between spokes j and j+1 (math.md §2).
+#include <vector>
+
+#include "refine_options.h"
+
+namespace hnuss::far {
+
+// β_i of Eq (4): C = Σ_i (d_{i-1}+d_{i+3})(d_i P_{i+1} + d_{i+2} P_i) / Σ_j (d_j+d_{j+2})(d_{j-1}+d_{j+3}).
+std::vector<double> zeroFaceBeta(const std::vector<double>& d);
+
+// α_j. Corrected (default): d_j d_{j+1} / (n (d_{j-1}+d_{j+1})(d_j+d_{j+2})), which reproduces
+// bicubic NURBS at n = 4; Printed: d_{j-1} d_{j+2} in the numerator as in the paper (math.md §3).
+std::vector<double> zeroFaceAlpha(const std::vector<double>& d, AlphaVariant variant);
+
+// Row-major n x n weights of P̄^{0,0}_j over P^{0,0}_0..n-1 (Q_n of Eq 17). Requires d_j > 0.
+std::vector<double> zeroFaceCornerWeights(const std::vector<double>& d, AlphaVariant variant);
+
+}  // namespace hnuss::far
