@@ -1,0 +1,506 @@
+// OBJ reading and writing (design.md, "Input: OBJ with OpenSubdiv-style tags").
+//
+// Decisions worth knowing:
+// - Vertices must be defined before the faces that use them (OBJ semantics; it is also what makes
+//   negative indices meaningful). Negative face indices are accepted as in the OBJ spec: -1 is the
+//   last vertex defined before the face line.
+// - A face index past the vertices defined so far is reported once the file has been read, so
+//   the message can say whether the vertex comes later or does not exist (unless an error on a
+//   later line comes first: errors are always reported in line order).
+// - Interval tags use 0-based indices and may appear anywhere; they are range-checked once the
+//   whole file has been read.
+// - A line ending in '\' continues on the next one (OBJ spec); errors name the line on which the
+//   statement starts.
+// - '#' starts a comment anywhere on a line.
+#include "obj_io.h"
+
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <istream>
+#include <limits>
+#include <ostream>
+#include <string_view>
+#include <system_error>
+
+#include "error.h"
+#include "mesh.h"
+
+namespace hnuss::far {
+
+namespace {
+
+constexpr int64_t kMaxFaceCorners = 1000000;
+constexpr int64_t kMaxCount = std::numeric_limits<int>::max();
+// A statement longer than this is not a mesh a person meant to write; refuse before allocating.
+constexpr size_t kMaxStatementBytes = size_t(64) << 20;
+
+bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
+
+// A token as shown in a message: bounded length, printable characters only (one-line messages).
+std::string printable(std::string_view token) {
+    constexpr size_t kMax = 40;
+    std::string s;
+    for (size_t i = 0; i < token.size() && i < kMax; ++i) {
+        unsigned char c = static_cast<unsigned char>(token[i]);
+        s += (c >= 0x20 && c < 0x7f) ? static_cast<char>(c) : '?';
+    }
+    if (token.size() > kMax) s += "...";
+    return s;
+}
+std::string quote(std::string_view token) { return "'" + printable(token) + "'"; }
+std::string vertexCount(int64_t n) {
+    return std::to_string(n) + (n == 1 ? " vertex" : " vertices");
+}
+
+// Reads physical lines in large chunks (fast on big files, and a line can never allocate past
+// kMaxStatementBytes).
+class LineReader {
+public:
+    explicit LineReader(std::istream& in) : in_(in), buf_(size_t(1) << 20) {}
+
+    // Appends the next physical line (without '\n') to `line`. Returns false at end of input.
+    // Sets `tooLong` if the line would exceed the limit.
+    bool next(std::string& line, bool& tooLong) {
+        tooLong = false;
+        bool any = false;
+        for (;;) {
+            if (pos_ == end_) {
+                if (eof_) return any;
+                in_.read(buf_.data(), static_cast<std::streamsize>(buf_.size()));
+                end_ = static_cast<size_t>(in_.gcount());
+                pos_ = 0;
+                if (end_ < buf_.size()) {
+                    eof_ = true;
+                    if (in_.bad()) failed_ = true;
+                }
+                if (end_ == 0) return any;
+            }
+            any = true;
+            const char* start = buf_.data() + pos_;
+            const void* nl = std::memchr(start, '\n', end_ - pos_);
+            size_t n = nl ? static_cast<size_t>(static_cast<const char*>(nl) - start) : end_ - pos_;
+            if (line.size() + n > kMaxStatementBytes) {
+                tooLong = true;
+                return true;
+            }
+            line.append(start, n);
+            pos_ += n;
+            if (nl) {
+                ++pos_;
+                return true;
+            }
+        }
+    }
+    bool failed() const { return failed_; }
+
+private:
+    std::istream& in_;
+    std::vector<char> buf_;
+    size_t pos_ = 0, end_ = 0;
+    bool eof_ = false, failed_ = false;
+};
+
+class Parser {
+public:
+    Parser(std::istream& in, std::string sourceName)
+        : reader_(in), source_(std::move(sourceName)), name_(source_.empty() ? "input" : source_) {}
+
+    ObjData run() {
+        data_.topology.sourceName = source_;
+        std::string stmt;
+        int physical = 0;
+        for (;;) {
+            stmt.clear();
+            bool tooLong = false;
+            if (!reader_.next(stmt, tooLong)) break;
+            if (physical == std::numeric_limits<int>::max()) fail("more than 2^31-1 lines");
+            ++physical;
+            line_ = physical;
+            if (tooLong)
+                fail("line longer than " + std::to_string(kMaxStatementBytes >> 20) + " MiB");
+            if (physical == 1 && stmt.compare(0, 3, "\xEF\xBB\xBF") == 0) stmt.erase(0, 3);  // BOM
+            stripComment(stmt, 0);
+            // Continuation lines: a trailing backslash joins the next physical line.
+            while (endsWithBackslash(stmt)) {
+                size_t keep = stmt.find_last_of('\\');
+                stmt.resize(keep);
+                stmt += ' ';
+                size_t from = stmt.size();
+                if (!reader_.next(stmt, tooLong))
+                    fail("file ends inside a continued line (trailing '\\')");
+                if (physical == std::numeric_limits<int>::max()) fail("more than 2^31-1 lines");
+                ++physical;
+                if (tooLong)
+                    fail("statement longer than " + std::to_string(kMaxStatementBytes >> 20) +
+                         " MiB");
+                stripComment(stmt, from);
+            }
+            statement(stmt);
+        }
+        if (reader_.failed()) {
+            line_ = physical;
+            fail("read error");
+        }
+        finish();
+        return std::move(data_);
+    }
+
+private:
+    LineReader reader_;
+    std::string source_;
+    std::string name_;  // for messages
+    int line_ = 0;
+    ObjData data_;
+    int64_t numVertices_ = 0;
+    bool haveWeights_ = false;
+    // First face index that named a vertex not yet defined (reported at the end, when we know
+    // whether the vertex exists later in the file or not at all).
+    int pendingLine_ = 0;
+    int64_t pendingIndex_ = 0;
+    int64_t pendingDefined_ = 0;
+    std::vector<std::string_view> tokens_;
+
+    // Errors are reported in line order: a face index still pending from an earlier line wins.
+    [[noreturn]] void fail(const std::string& what) const {
+        if (pendingLine_ != 0 && pendingLine_ < line_) failPending(false);
+        failAt(line_, what);
+    }
+    [[noreturn]] void failPending(bool atEnd) const {
+        const std::string index = "face index " + std::to_string(pendingIndex_);
+        if (!atEnd)
+            failAt(pendingLine_, index + " out of range (" + vertexCount(pendingDefined_) +
+                                     " defined before this line; vertices must precede the faces "
+                                     "that use them)");
+        if (pendingIndex_ <= numVertices_)
+            failAt(pendingLine_, index + " refers to a vertex defined after this line (" +
+                                     vertexCount(pendingDefined_) +
+                                     " before it); vertices must precede the faces that use them");
+        failAt(pendingLine_, index + " out of range (" + vertexCount(numVertices_) + ")");
+    }
+    [[noreturn]] void failAt(int line, const std::string& what) const {
+        throw Error(name_ + ":" + std::to_string(line) + ": " + what);
+    }
+
+    static void stripComment(std::string& s, size_t from) {
+        size_t h = s.find('#', from);
+        if (h != std::string::npos) s.resize(h);
+    }
+    static bool endsWithBackslash(const std::string& s) {
+        size_t i = s.size();
+        while (i > 0 && isSpace(s[i - 1])) --i;
+        return i > 0 && s[i - 1] == '\\';
+    }
+
+    // Splits on whitespace. Stops after kMaxTokens fields (returns false) so that a huge line
+    // cannot allocate a huge token list.
+    static constexpr size_t kMaxTokens = kMaxFaceCorners + 1;
+    bool tokenize(std::string_view s) {
+        tokens_.clear();
+        size_t i = 0, n = s.size();
+        while (i < n) {
+            while (i < n && isSpace(s[i])) ++i;
+            size_t b = i;
+            while (i < n && !isSpace(s[i])) ++i;
+            if (i > b) {
+                if (tokens_.size() == kMaxTokens) return false;
+                tokens_.push_back(s.substr(b, i - b));
+            }
+        }
+        return true;
+    }
+
+    double parseReal(std::string_view t, const char* where) const {
+        std::string_view u = t;
+        // from_chars rejects a leading '+', which OBJ writers occasionally emit.
+        if (u.size() > 1 && u[0] == '+' && u[1] != '-' && u[1] != '+') u.remove_prefix(1);
+        double v = 0;
+        auto r = std::from_chars(u.data(), u.data() + u.size(), v);
+        if (r.ec == std::errc::result_out_of_range)
+            fail("number " + quote(t) + " out of range in " + where);
+        if (r.ec != std::errc() || r.ptr != u.data() + u.size())
+            fail("malformed number " + quote(t) + " in " + where);
+        if (!std::isfinite(v)) fail("non-finite number " + quote(t) + " in " + where);
+        return v;
+    }
+
+    // Integer with overflow detection; int64 so that callers can name absurd values exactly.
+    int64_t parseInt(std::string_view t, const char* where) const {
+        std::string_view u = t;
+        if (u.size() > 1 && u[0] == '+' && u[1] != '-' && u[1] != '+') u.remove_prefix(1);
+        int64_t v = 0;
+        auto r = std::from_chars(u.data(), u.data() + u.size(), v);
+        if (r.ec == std::errc::result_out_of_range ||
+            (r.ec == std::errc() && r.ptr == u.data() + u.size() &&
+             (v > kMaxCount || v < -kMaxCount)))
+            fail("integer " + quote(t) + " out of range in " + where);
+        if (r.ec != std::errc() || r.ptr != u.data() + u.size())
+            fail("malformed integer " + quote(t) + " in " + where);
+        return v;
+    }
+
+    static bool ignored(std::string_view kw) {
+        return kw == "vt" || kw == "vn" || kw == "g" || kw == "o" || kw == "s" || kw == "usemtl" ||
+               kw == "mtllib";
+    }
+
+    void statement(std::string_view s) {
+        const bool complete = tokenize(s);
+        if (tokens_.empty()) return;
+        std::string_view kw = tokens_[0];
+        if (!complete) {
+            if (ignored(kw)) return;
+            if (kw == "f")
+                fail("face has more than " + std::to_string(kMaxFaceCorners) + " vertices");
+            fail("statement " + quote(kw) + " has more than " + std::to_string(kMaxTokens) +
+                 " fields");
+        }
+        if (kw == "v")
+            vertex();
+        else if (kw == "f")
+            face();
+        else if (kw == "t")
+            tag();
+        else if (ignored(kw))
+            return;
+        else
+            fail("unknown statement " + quote(kw));
+    }
+
+    void vertex() {
+        size_t n = tokens_.size() - 1;
+        if (n != 3 && n != 4)
+            fail("vertex has " + std::to_string(n) + " values (expected x y z [w])");
+        if (numVertices_ >= kMaxCount) fail("more than " + std::to_string(kMaxCount) + " vertices");
+        for (size_t i = 1; i <= 3; ++i) data_.positions.push_back(parseReal(tokens_[i], "vertex"));
+        double w = 1.0;
+        if (n == 4) {
+            w = parseReal(tokens_[4], "vertex weight");
+            if (!(w > 0)) fail("vertex weight " + quote(tokens_[4]) + " must be > 0");
+            if (!haveWeights_) {
+                // Earlier vertices without w get the default weight.
+                haveWeights_ = true;
+                data_.weights.assign(static_cast<size_t>(numVertices_), 1.0);
+            }
+        }
+        if (haveWeights_) data_.weights.push_back(w);
+        ++numVertices_;
+    }
+
+    // Vertex part of "a", "a/b", "a//c" or "a/b/c"; the others are checked for form and ignored.
+    int64_t faceCorner(std::string_view t) const {
+        size_t s1 = t.find('/');
+        std::string_view a = t.substr(0, s1);
+        if (a.empty()) fail("malformed face corner " + quote(t) + " (no vertex index)");
+        if (s1 != std::string_view::npos) {
+            std::string_view rest = t.substr(s1 + 1);
+            size_t s2 = rest.find('/');
+            std::string_view b = rest.substr(0, s2);
+            std::string_view c =
+                s2 == std::string_view::npos ? std::string_view() : rest.substr(s2 + 1);
+            bool ok = s2 == std::string_view::npos
+                          ? !b.empty()                                            // a/b
+                          : !c.empty() && c.find('/') == std::string_view::npos;  // a//c, a/b/c
+            if (!ok)
+                fail("malformed face corner " + quote(t) + " (expected a, a/b, a//c or a/b/c)");
+            if (!b.empty()) parseInt(b, "face texture index");
+            if (!c.empty()) parseInt(c, "face normal index");
+        }
+        return parseInt(a, "face");
+    }
+
+    void face() {
+        auto& topo = data_.topology;
+        int64_t n = static_cast<int64_t>(tokens_.size()) - 1;
+        if (n < 3) fail("face has " + std::to_string(n) + " vertices (need at least 3)");
+        if (n > kMaxFaceCorners)
+            fail("face has more than " + std::to_string(kMaxFaceCorners) + " vertices");
+        if (static_cast<int64_t>(topo.faceVertexIndices.size()) + n > kMaxCount)
+            fail("more than " + std::to_string(kMaxCount) + " face-vertex indices in the file");
+        if (static_cast<int64_t>(topo.faceVertexCounts.size()) >= kMaxCount)
+            fail("more than " + std::to_string(kMaxCount) + " faces");
+        for (int64_t k = 1; k <= n; ++k) {
+            int64_t i = faceCorner(tokens_[static_cast<size_t>(k)]);
+            int64_t v;
+            if (i > 0) {
+                v = i - 1;
+                if (v >= numVertices_ && pendingLine_ == 0) {
+                    pendingLine_ = line_;
+                    pendingIndex_ = i;
+                    pendingDefined_ = numVertices_;
+                }
+            } else if (i < 0) {
+                v = numVertices_ + i;  // -1 is the last vertex defined so far
+                if (v < 0)
+                    fail("relative face index " + std::to_string(i) + " out of range (" +
+                         vertexCount(numVertices_) + " defined before this line)");
+            } else {
+                fail("face index 0 is invalid (OBJ indices start at 1)");
+            }
+            topo.faceVertexIndices.push_back(static_cast<int>(v));
+        }
+        topo.faceVertexCounts.push_back(static_cast<int>(n));
+        topo.faceSourceLines.push_back(line_);
+    }
+
+    void tag() {
+        if (tokens_.size() < 2) fail("tag without a name");
+        std::string_view name = tokens_[1];
+        if (name != "interval") fail("unsupported tag " + quote(name));
+        if (tokens_.size() < 3) fail("interval tag without counts (expected 2/1/0 i j d)");
+        // "numInts/numFloats/numStrings": exactly three non-negative integers.
+        std::string_view c = tokens_[2];
+        int64_t counts[3] = {-1, -1, -1};
+        {
+            size_t pos = 0;
+            int k = 0;
+            for (; k < 3; ++k) {
+                size_t slash = c.find('/', pos);
+                std::string_view part =
+                    c.substr(pos, slash == std::string_view::npos ? c.npos : slash - pos);
+                auto r = std::from_chars(part.data(), part.data() + part.size(), counts[k]);
+                if (part.empty() || r.ec != std::errc() || r.ptr != part.data() + part.size() ||
+                    counts[k] < 0)
+                    break;
+                if (slash == std::string_view::npos) {
+                    if (k != 2) break;
+                    k = 3;
+                    break;
+                }
+                pos = slash + 1;
+            }
+            if (k != 3)
+                fail("malformed tag counts " + quote(c) + " (expected ints/floats/strings)");
+        }
+        if (counts[0] != 2 || counts[1] != 1 || counts[2] != 0)
+            fail("interval tag counts " + quote(c) + " must be 2/1/0 (two vertices, one interval)");
+        if (tokens_.size() != 6)
+            fail("interval tag has " + std::to_string(tokens_.size() - 3) +
+                 " values after 2/1/0 (expected 3: i j d)");
+        int64_t i = parseInt(tokens_[3], "interval tag");
+        int64_t j = parseInt(tokens_[4], "interval tag");
+        if (i < 0 || j < 0)
+            fail("negative vertex index " + std::to_string(i < 0 ? i : j) +
+                 " in interval tag (tag indices are 0-based)");
+        std::string edge = std::to_string(i) + "-" + std::to_string(j);
+        if (i == j) fail("interval tag names edge " + edge + " (same vertex twice)");
+        std::string_view dt = tokens_[5];
+        double d = 0;
+        {
+            std::string_view u = dt;
+            if (u.size() > 1 && u[0] == '+' && u[1] != '-' && u[1] != '+') u.remove_prefix(1);
+            auto r = std::from_chars(u.data(), u.data() + u.size(), d);
+            if (r.ec == std::errc::result_out_of_range)
+                fail("knot interval " + quote(dt) + " out of range on edge " + edge);
+            if (r.ec != std::errc() || r.ptr != u.data() + u.size())
+                fail("malformed knot interval " + quote(dt) + " on edge " + edge);
+        }
+        if (!std::isfinite(d)) fail("non-finite knot interval " + quote(dt) + " on edge " + edge);
+        if (d < 0) fail("negative knot interval " + printable(dt) + " on edge " + edge);
+        if (static_cast<int64_t>(data_.topology.intervals.size()) >= kMaxCount)
+            fail("more than " + std::to_string(kMaxCount) + " interval tags");
+        IntervalTag t;
+        t.vertex0 = static_cast<int>(i);
+        t.vertex1 = static_cast<int>(j);
+        t.value = d == 0 ? 0.0 : d;  // no negative zero
+        t.sourceLine = line_;
+        data_.topology.intervals.push_back(t);
+    }
+
+    void finish() {
+        auto& topo = data_.topology;
+        topo.numVertices = static_cast<int>(numVertices_);
+        for (const IntervalTag& t : topo.intervals) {
+            int bad = t.vertex0 >= numVertices_   ? t.vertex0
+                      : t.vertex1 >= numVertices_ ? t.vertex1
+                                                  : -1;
+            if (bad < 0) continue;
+            if (pendingLine_ != 0 && pendingLine_ < t.sourceLine) failPending(true);
+            failAt(t.sourceLine, "interval tag names vertex " + std::to_string(bad) +
+                                     " but there " + (numVertices_ == 1 ? "is " : "are ") +
+                                     vertexCount(numVertices_) + " (tag indices are 0-based)");
+        }
+        if (pendingLine_ != 0) failPending(true);
+    }
+};
+
+}  // namespace
+
+ObjData parseObj(std::istream& in, const std::string& sourceName) {
+    return Parser(in, sourceName).run();
+}
+
+ObjData readObj(const std::string& path) {
+    std::string name = std::filesystem::path(path).filename().string();
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec))
+        throw Error(path + ": cannot open file (is a directory)");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw Error(path + ": cannot open file (" + std::strerror(errno) + ")");
+    return parseObj(in, name.empty() ? path : name);
+}
+
+void writeObj(std::ostream& out, const Mesh& mesh, const std::vector<double>& positions,
+              const std::vector<double>* weights) {
+    const int nv = mesh.numVertices();
+    if (positions.size() != static_cast<size_t>(nv) * 3)
+        throw Error("writeObj: " + std::to_string(positions.size()) + " position values for " +
+                    std::to_string(nv) + " vertices (expected " + std::to_string(int64_t(nv) * 3) +
+                    ")");
+    if (weights && weights->size() != static_cast<size_t>(nv))
+        throw Error("writeObj: " + std::to_string(weights->size()) + " weights for " +
+                    std::to_string(nv) + " vertices");
+    // Refuse what would not reload (parseObj requires finite coordinates and weights > 0).
+    for (size_t i = 0; i < positions.size(); ++i)
+        if (!std::isfinite(positions[i]))
+            throw Error("writeObj: vertex " + std::to_string(i / 3) +
+                        " has a non-finite coordinate");
+    if (weights)
+        for (size_t i = 0; i < weights->size(); ++i)
+            if (!((*weights)[i] > 0) || !std::isfinite((*weights)[i]))
+                throw Error("writeObj: vertex " + std::to_string(i) + " has weight " +
+                            std::to_string((*weights)[i]) + " (must be finite and > 0)");
+    // Format into a local buffer and write in blocks: ostream formatting per number is slow.
+    std::string buf;
+    buf.reserve(size_t(1) << 16);
+    char tmp[160];
+    auto flush = [&](bool force) {
+        if (force || buf.size() > (size_t(1) << 16) - 200) {
+            out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
+            buf.clear();
+        }
+    };
+    for (int v = 0; v < nv; ++v) {
+        const double* p = &positions[static_cast<size_t>(v) * 3];
+        int len = weights
+                      ? std::snprintf(tmp, sizeof tmp, "v %.17g %.17g %.17g %.17g\n", p[0], p[1],
+                                      p[2], (*weights)[v])
+                      : std::snprintf(tmp, sizeof tmp, "v %.17g %.17g %.17g\n", p[0], p[1], p[2]);
+        buf.append(tmp, static_cast<size_t>(len));
+        flush(false);
+    }
+    for (int f = 0; f < mesh.numFaces(); ++f) {
+        buf += 'f';
+        for (int k = 0; k < mesh.faceSize(f); ++k) {
+            int len = std::snprintf(tmp, sizeof tmp, " %d", mesh.faceVertex(f, k) + 1);
+            buf.append(tmp, static_cast<size_t>(len));
+            flush(false);
+        }
+        buf += '\n';
+    }
+    for (int e = 0; e < mesh.numEdges(); ++e) {
+        auto ev = mesh.edgeVertices(e);
+        int len = std::snprintf(tmp, sizeof tmp, "t interval 2/1/0 %d %d %.17g\n", ev[0], ev[1],
+                                mesh.edgeInterval(e));
+        buf.append(tmp, static_cast<size_t>(len));
+        flush(false);
+    }
+    flush(true);
+    if (!out) throw Error("writeObj: write failed");
+}
+
+}  // namespace hnuss::far

@@ -1,0 +1,166 @@
+#include "cpu_evaluator.h"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "../far/error.h"
+
+namespace hnuss::osd {
+
+namespace {
+
+using far::Error;
+
+std::string describe(const BufferDescriptor& d) {
+    return "offset " + std::to_string(d.offset) + ", length " + std::to_string(d.length) +
+           ", stride " + std::to_string(d.stride);
+}
+
+// The buffer must hold `vertices` vertices past its offset:
+// offset + (vertices - 1) * stride + length <= count. Written so that nothing overflows.
+void checkBuffer(const char* which, const void* ptr, int64_t count, const BufferDescriptor& d,
+                 int64_t vertices) {
+    if (!d.isValid())
+        throw Error(std::string("CpuEvaluator: invalid ") + which + " buffer descriptor (" +
+                    describe(d) + "; need offset >= 0, length > 0, stride >= length)");
+    if (count < 0)
+        throw Error(std::string("CpuEvaluator: negative ") + which + " buffer size " +
+                    std::to_string(count));
+    if (vertices <= 0) return;
+    const int64_t span = (vertices - 1) * static_cast<int64_t>(d.stride) + d.length;
+    if (d.offset > count || span > count - d.offset)
+        throw Error(std::string("CpuEvaluator: ") + which + " buffer too small: " +
+                    std::to_string(vertices) + " vertices (" + describe(d) + ") need " +
+                    (d.offset <= INT64_MAX - span ? std::to_string(d.offset + span)
+                                                  : std::string("more than 2^63")) +
+                    " elements but it has " + std::to_string(count));
+    if (!ptr) throw Error(std::string("CpuEvaluator: null ") + which + " buffer");
+}
+
+[[noreturn]] void badIndex(int r, int idx, int numSources) {
+    throw Error("CpuEvaluator: stencil " + std::to_string(r) + " reads source " +
+                std::to_string(idx) + " but the table has " + std::to_string(numSources) +
+                " sources");
+}
+
+// Length known at compile time: the accumulator lives in registers and the loop over elements
+// unrolls. Stride and offsets stay runtime values (design.md: specialise on length only).
+template <class Real, int L>
+void kernelFixed(const Real* src, int srcStride, Real* dst, int dstStride,
+                 const far::StencilTable<Real>& t, int start, int end) {
+    const int* sizes = t.sizes.data();
+    const int64_t* offsets = t.offsets.data();
+    const int* indices = t.indices.data();
+    const Real* weights = t.weights.data();
+    const unsigned ns = static_cast<unsigned>(t.numSources);
+    for (int r = start; r < end; ++r) {
+        Real acc[L] = {};
+        const int64_t b = offsets[r], e = b + sizes[r];
+        for (int64_t k = b; k < e; ++k) {
+            const int idx = indices[k];
+            if (static_cast<unsigned>(idx) >= ns) badIndex(r, idx, t.numSources);
+            const Real w = weights[k];
+            const Real* s = src + static_cast<int64_t>(idx) * srcStride;
+            for (int i = 0; i < L; ++i) acc[i] += w * s[i];
+        }
+        Real* d = dst + static_cast<int64_t>(r) * dstStride;
+        for (int i = 0; i < L; ++i) d[i] = acc[i];
+    }
+}
+
+template <class Real>
+void kernelGeneric(const Real* src, int srcStride, Real* dst, int dstStride, int length,
+                   const far::StencilTable<Real>& t, int start, int end) {
+    const int* sizes = t.sizes.data();
+    const int64_t* offsets = t.offsets.data();
+    const int* indices = t.indices.data();
+    const Real* weights = t.weights.data();
+    const unsigned ns = static_cast<unsigned>(t.numSources);
+    std::vector<Real> accv(static_cast<size_t>(length));
+    Real* acc = accv.data();
+    for (int r = start; r < end; ++r) {
+        for (int i = 0; i < length; ++i) acc[i] = Real(0);
+        const int64_t b = offsets[r], e = b + sizes[r];
+        for (int64_t k = b; k < e; ++k) {
+            const int idx = indices[k];
+            if (static_cast<unsigned>(idx) >= ns) badIndex(r, idx, t.numSources);
+            const Real w = weights[k];
+            const Real* s = src + static_cast<int64_t>(idx) * srcStride;
+            for (int i = 0; i < length; ++i) acc[i] += w * s[i];
+        }
+        Real* d = dst + static_cast<int64_t>(r) * dstStride;
+        for (int i = 0; i < length; ++i) d[i] = acc[i];
+    }
+}
+
+}  // namespace
+
+template <class Real>
+void CpuEvaluator::evalStencils(const Real* src, int64_t srcCount, const BufferDescriptor& srcDesc,
+                                Real* dst, int64_t dstCount, const BufferDescriptor& dstDesc,
+                                const far::StencilTable<Real>& table, int start, int end) {
+    const int n = table.numStencils();
+    if (end == -1) end = n;
+    if (start < 0 || start > end || end > n)
+        throw Error("CpuEvaluator: stencil range [" + std::to_string(start) + ", " +
+                    std::to_string(end) + ") is not within [0, " + std::to_string(n) + "]");
+    if (table.offsets.size() != table.sizes.size() ||
+        table.indices.size() != table.weights.size() || table.numSources < 0)
+        throw Error("CpuEvaluator: malformed stencil table (" + std::to_string(table.sizes.size()) +
+                    " sizes, " + std::to_string(table.offsets.size()) + " offsets, " +
+                    std::to_string(table.indices.size()) + " indices, " +
+                    std::to_string(table.weights.size()) + " weights)");
+    checkBuffer("source", src, srcCount, srcDesc, table.numSources);
+    checkBuffer("destination", dst, dstCount, dstDesc, n);
+    if (srcDesc.length != dstDesc.length)
+        throw Error("CpuEvaluator: source length " + std::to_string(srcDesc.length) +
+                    " differs from destination length " + std::to_string(dstDesc.length));
+    // Row extents of the evaluated range. Source indices are checked in the kernels as they are
+    // read (one predictable compare per weight); a bad one throws after earlier rows were written.
+    const int64_t nw = table.numWeights();
+    for (int r = start; r < end; ++r) {
+        if (table.sizes[r] < 0 || table.offsets[r] < 0 || table.offsets[r] > nw - table.sizes[r])
+            throw Error("CpuEvaluator: stencil " + std::to_string(r) + " (offset " +
+                        std::to_string(table.offsets[r]) + ", size " +
+                        std::to_string(table.sizes[r]) + ") lies outside the table's " +
+                        std::to_string(nw) + " weights");
+    }
+    if (start == end) return;
+
+    const Real* s = src + srcDesc.offset;
+    Real* d = dst + dstDesc.offset;
+    const int ss = srcDesc.stride, ds = dstDesc.stride;
+    switch (srcDesc.length) {
+        case 1:
+            kernelFixed<Real, 1>(s, ss, d, ds, table, start, end);
+            break;
+        case 2:
+            kernelFixed<Real, 2>(s, ss, d, ds, table, start, end);
+            break;
+        case 3:
+            kernelFixed<Real, 3>(s, ss, d, ds, table, start, end);
+            break;
+        case 4:
+            kernelFixed<Real, 4>(s, ss, d, ds, table, start, end);
+            break;
+        case 6:
+            kernelFixed<Real, 6>(s, ss, d, ds, table, start, end);
+            break;
+        case 8:
+            kernelFixed<Real, 8>(s, ss, d, ds, table, start, end);
+            break;
+        default:
+            kernelGeneric<Real>(s, ss, d, ds, srcDesc.length, table, start, end);
+            break;
+    }
+}
+
+template void CpuEvaluator::evalStencils<float>(const float*, int64_t, const BufferDescriptor&,
+                                                float*, int64_t, const BufferDescriptor&,
+                                                const far::StencilTable<float>&, int, int);
+template void CpuEvaluator::evalStencils<double>(const double*, int64_t, const BufferDescriptor&,
+                                                 double*, int64_t, const BufferDescriptor&,
+                                                 const far::StencilTable<double>&, int, int);
+
+}  // namespace hnuss::osd

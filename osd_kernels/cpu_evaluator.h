@@ -1,0 +1,23 @@
+#pragma once
+// Serial CPU evaluator: the reference every other backend is compared with.
+//
+// start/end: stencils [start, end) are evaluated and stencil r writes destination vertex r (not
+// r - start), on every backend. end = -1 means numStencils(). The source buffer must hold
+// numSources vertices and the destination numStencils() vertices past their offsets; sizes are
+// checked and a mismatch throws hnuss::far::Error naming the buffer.
+#include <cstdint>
+
+#include "../far/stencil_table.h"
+#include "buffer_descriptor.h"
+
+namespace hnuss::osd {
+
+struct CpuEvaluator {
+    // srcCount / dstCount: number of Real elements available in each buffer (for size checks).
+    template <class Real>
+    static void evalStencils(const Real* src, int64_t srcCount, const BufferDescriptor& srcDesc,
+                             Real* dst, int64_t dstCount, const BufferDescriptor& dstDesc,
+                             const far::StencilTable<Real>& table, int start = 0, int end = -1);
+};
+
+}  // namespace hnuss::osd
