@@ -1,0 +1,202 @@
+// hnuss info MESH.obj [--json]: counts, valences, EPs, face sizes, knot intervals, weights.
+#include <algorithm>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <set>
+#include <string>
+
+#include "commands.h"
+#include "far/error.h"
+#include "json.h"
+
+namespace hnuss::cli {
+
+namespace {
+
+// Distinct interval values listed in full up to this many (min/max and the count always).
+constexpr size_t kMaxListedIntervals = 32;
+
+struct MeshInfo {
+    std::string name;
+    int vertices = 0, faces = 0, edges = 0;
+    int boundaryEdges = 0, boundaryVertices = 0;
+    std::map<int, int> valences;          // valence -> vertices
+    std::map<int, int> epValences;        // interior vertices of valence != 4
+    std::map<int, int> boundaryEpValences;  // boundary vertices of valence > 3
+    std::map<int, int> faceSizes;         // sides -> faces
+    std::set<double> intervals;
+    int zeroIntervalEdges = 0;
+    bool rational = false;
+    double minWeight = 0, maxWeight = 0;
+};
+
+int total(const std::map<int, int>& h) {
+    int n = 0;
+    for (const auto& kv : h) n += kv.second;
+    return n;
+}
+
+MeshInfo gather(const std::string& path, const LoadedMesh& m) {
+    MeshInfo info;
+    info.name = path;
+    const far::Mesh& mesh = m.mesh;
+    info.vertices = mesh.numVertices();
+    info.faces = mesh.numFaces();
+    info.edges = mesh.numEdges();
+    for (int e = 0; e < mesh.numEdges(); ++e) {
+        if (mesh.isBoundaryEdge(e)) ++info.boundaryEdges;
+        info.intervals.insert(mesh.edgeInterval(e));
+        if (mesh.edgeInterval(e) == 0.0) ++info.zeroIntervalEdges;
+    }
+    for (int v = 0; v < mesh.numVertices(); ++v) {
+        const int n = mesh.valence(v);
+        ++info.valences[n];
+        if (mesh.isBoundaryVertex(v)) {
+            ++info.boundaryVertices;
+            if (n > 3) ++info.boundaryEpValences[n];
+        } else if (n != 4) {
+            ++info.epValences[n];
+        }
+    }
+    for (int f = 0; f < mesh.numFaces(); ++f) ++info.faceSizes[mesh.faceSize(f)];
+    const auto& w = m.obj.weights;
+    info.rational = !w.empty();
+    if (info.rational) {
+        info.minWeight = *std::min_element(w.begin(), w.end());
+        info.maxWeight = *std::max_element(w.begin(), w.end());
+    }
+    return info;
+}
+
+std::string histogramText(const std::map<int, int>& h) {
+    if (h.empty()) return "-";
+    std::string s;
+    for (const auto& kv : h) {
+        if (!s.empty()) s += ", ";
+        s += std::to_string(kv.first) + ": " + std::to_string(kv.second);
+    }
+    return s;
+}
+
+std::string histogramJson(const std::map<int, int>& h) {
+    std::string s = "{";
+    for (const auto& kv : h) {
+        if (s.size() > 1) s += ", ";
+        s += "\"" + std::to_string(kv.first) + "\": " + std::to_string(kv.second);
+    }
+    return s + "}";
+}
+
+void printText(const MeshInfo& i) {
+    auto row = [](const char* label, const std::string& value) {
+        std::cout << std::left << std::setw(19) << label << " " << value << "\n";
+    };
+    row("mesh:", i.name);
+    row("vertices:", std::to_string(i.vertices));
+    row("faces:", std::to_string(i.faces));
+    row("edges:", std::to_string(i.edges));
+    row("boundary edges:", std::to_string(i.boundaryEdges));
+    row("boundary vertices:", std::to_string(i.boundaryVertices));
+    row("valences:", histogramText(i.valences));
+    const int eps = total(i.epValences);
+    row("EPs:", std::to_string(eps) + (eps ? " (valence " + histogramText(i.epValences) + ")" : ""));
+    const int beps = total(i.boundaryEpValences);
+    if (beps)
+        row("boundary EPs:",
+            std::to_string(beps) + " (valence " + histogramText(i.boundaryEpValences) + ")");
+    row("face sizes:", histogramText(i.faceSizes));
+    std::string iv = std::to_string(i.intervals.size()) + " distinct";
+    if (!i.intervals.empty()) {
+        iv += ", min " + shortNumber(*i.intervals.begin()) + ", max " +
+              shortNumber(*i.intervals.rbegin());
+        if (i.intervals.size() <= 8) {
+            iv += " (";
+            bool first = true;
+            for (double d : i.intervals) {
+                iv += (first ? "" : " ") + shortNumber(d);
+                first = false;
+            }
+            iv += ")";
+        }
+    }
+    row("intervals:", iv);
+    row("zero intervals:", std::to_string(i.zeroIntervalEdges) + " edges");
+    row("rational:", i.rational ? "yes (weights " + shortNumber(i.minWeight) + " .. " +
+                                      shortNumber(i.maxWeight) + ")"
+                                : std::string("no"));
+}
+
+void printJson(const MeshInfo& i) {
+    std::string s = "{\n";
+    s += "  \"mesh\": " + jsonString(i.name) + ",\n";
+    s += "  \"vertices\": " + std::to_string(i.vertices) + ",\n";
+    s += "  \"faces\": " + std::to_string(i.faces) + ",\n";
+    s += "  \"edges\": " + std::to_string(i.edges) + ",\n";
+    s += "  \"boundaryEdges\": " + std::to_string(i.boundaryEdges) + ",\n";
+    s += "  \"boundaryVertices\": " + std::to_string(i.boundaryVertices) + ",\n";
+    s += "  \"valences\": " + histogramJson(i.valences) + ",\n";
+    s += "  \"eps\": {\"count\": " + std::to_string(total(i.epValences)) +
+         ", \"valences\": " + histogramJson(i.epValences) + "},\n";
+    s += "  \"boundaryEps\": {\"count\": " + std::to_string(total(i.boundaryEpValences)) +
+         ", \"valences\": " + histogramJson(i.boundaryEpValences) + "},\n";
+    s += "  \"faceSizes\": " + histogramJson(i.faceSizes) + ",\n";
+    s += "  \"intervals\": {\"distinct\": " + std::to_string(i.intervals.size());
+    s += ", \"min\": " + (i.intervals.empty() ? "null" : jsonNumber(*i.intervals.begin()));
+    s += ", \"max\": " + (i.intervals.empty() ? "null" : jsonNumber(*i.intervals.rbegin()));
+    s += ", \"values\": [";
+    size_t k = 0;
+    for (double d : i.intervals) {
+        if (k == kMaxListedIntervals) break;
+        s += (k++ ? ", " : "") + jsonNumber(d);
+    }
+    s += "], \"valuesComplete\": " + jsonBool(i.intervals.size() <= kMaxListedIntervals);
+    s += ", \"zeroEdges\": " + std::to_string(i.zeroIntervalEdges) + "},\n";
+    s += "  \"rational\": " + jsonBool(i.rational);
+    if (i.rational)
+        s += ",\n  \"weights\": {\"min\": " + jsonNumber(i.minWeight) +
+             ", \"max\": " + jsonNumber(i.maxWeight) + "}";
+    s += "\n}\n";
+    std::cout << s;
+}
+
+int runInfo(const ParsedArgs& args) {
+    const std::string& path = args.meshPath();
+    LoadedMesh m = loadMesh(path);
+    MeshInfo info = gather(path, m);
+    if (args.has("--json"))
+        printJson(info);
+    else
+        printText(info);
+    return kExitOk;
+}
+
+}  // namespace
+
+LoadedMesh loadMesh(const std::string& path) {
+    far::ObjData obj = far::readObj(path);
+    far::Mesh mesh = far::Mesh::fromDescriptor(obj.topology);
+    return LoadedMesh{std::move(obj), std::move(mesh)};
+}
+
+void rethrowWithMesh(const std::string& path, const far::Error& e) {
+    std::string name = std::filesystem::path(path).filename().string();
+    if (name.empty()) name = path;
+    throw far::Error(name + ": " + e.what());
+}
+
+const Command& infoCommand() {
+    static const Command c{
+        "info",
+        "MESH.obj [--json]",
+        "counts, valences, extraordinary points, face sizes, knot intervals, rational weights",
+        "EPs are interior vertices of valence != 4; boundary EPs are boundary vertices of\n"
+        "valence > 3. Intervals are those of the edges after tag propagation (untagged: 1).",
+        {{"--json", "", "print one JSON object instead of text"}},
+        &runInfo,
+    };
+    return c;
+}
+
+}  // namespace hnuss::cli

@@ -1,0 +1,122 @@
+// hnuss refine MESH.obj --level N -o OUT.obj: the refined mesh, with its knot intervals as tags.
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "far/error.h"
+#include "far/refiner.h"
+#include "json.h"
+
+namespace hnuss::cli {
+
+namespace {
+
+struct RefinedPoints {
+    std::vector<double> positions;  // 3 per vertex
+    std::vector<double> weights;    // 1 per vertex if rational, else empty
+};
+
+// Positions of `level`; rational control points are refined as homogeneous (w x, w y, w z, w)
+// and projected back (design.md, Remark 2 of the paper).
+RefinedPoints refinedPoints(const far::Refiner& refiner, int level, const far::ObjData& obj) {
+    RefinedPoints out;
+    if (obj.weights.empty()) {
+        out.positions = far::refinePoints(refiner, level, obj.positions, 3);
+        return out;
+    }
+    const size_t n = obj.weights.size();
+    std::vector<double> h(4 * n);
+    for (size_t v = 0; v < n; ++v) {
+        const double w = obj.weights[v];
+        for (int c = 0; c < 3; ++c) h[4 * v + c] = w * obj.positions[3 * v + c];
+        h[4 * v + 3] = w;
+    }
+    std::vector<double> r = far::refinePoints(refiner, level, h, 4);
+    const size_t m = r.size() / 4;
+    out.positions.resize(3 * m);
+    out.weights.resize(m);
+    for (size_t v = 0; v < m; ++v) {
+        const double w = r[4 * v + 3];
+        if (!(w > 0.0) || !std::isfinite(w))
+            throw far::Error("refined vertex " + std::to_string(v) + " of level " +
+                             std::to_string(level) + " has weight " + shortNumber(w) +
+                             " (not > 0): cannot project the rational point");
+        for (int c = 0; c < 3; ++c) out.positions[3 * v + c] = r[4 * v + c] / w;
+        out.weights[v] = w;
+    }
+    return out;
+}
+
+void writeFile(const std::string& path, const far::Mesh& mesh, const RefinedPoints& p) {
+    const std::vector<double>* w = p.weights.empty() ? nullptr : &p.weights;
+    if (path == "-") {
+        far::writeObj(std::cout, mesh, p.positions, w);
+        return;
+    }
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    if (!out) throw far::Error(path + ": cannot open for writing (" + std::strerror(errno) + ")");
+    try {
+        far::writeObj(out, mesh, p.positions, w);
+        out.close();
+        if (!out) throw far::Error(path + ": write failed");
+    } catch (...) {
+        out.close();
+        std::remove(path.c_str());  // no half-written mesh left behind
+        throw;
+    }
+}
+
+int runRefine(const ParsedArgs& args) {
+    const std::string& path = args.meshPath();
+    const int level = args.level("--level");
+    const std::string& outPath = args.required("-o", "OUT.obj");
+
+    const auto t0 = std::chrono::steady_clock::now();
+    LoadedMesh m = loadMesh(path);
+    far::Refiner refiner(m.mesh, schemeOptions(args));
+    RefinedPoints p;
+    try {
+        refiner.refineTo(level);
+        p = refinedPoints(refiner, level, m.obj);
+    } catch (const far::Error& e) {
+        rethrowWithMesh(path, e);
+    }
+    const far::Mesh& mesh = refiner.mesh(level);
+    writeFile(outPath, mesh, p);
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+
+    if (outPath != "-")
+        std::cout << outPath << ": level " << level << ", " << mesh.numVertices() << " vertices, "
+                  << mesh.numFaces() << " faces, " << mesh.numEdges() << " edges"
+                  << (p.weights.empty() ? "" : ", rational") << " (" << shortNumber(ms)
+                  << " ms)\n";
+    return kExitOk;
+}
+
+}  // namespace
+
+const Command& refineCommand() {
+    static const Command c{
+        "refine",
+        "MESH.obj --level N -o OUT.obj",
+        "refine to level N and write the mesh as OBJ with its knot intervals as tags",
+        "The output reloads: one \"t interval 2/1/0 i j d\" tag per edge. Rational meshes\n"
+        "(\"v x y z w\") are refined in homogeneous coordinates and written with weights.\n"
+        "OUT.obj may be '-' for standard output (then no summary line is printed).",
+        {{"--level", "N", "refinement level, 0 (the control mesh) to " +
+                              std::to_string(far::Refiner::kMaxLevel)},
+         {"-o", "OUT.obj", "output file"}},
+        &runRefine,
+    };
+    return c;
+}
+
+}  // namespace hnuss::cli

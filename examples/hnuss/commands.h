@@ -1,0 +1,41 @@
+#pragma once
+// The `hnuss` commands: one Command per cmd_*.cpp, dispatched by main.cpp.
+#include <string>
+#include <vector>
+
+#include "far/error.h"
+#include "far/mesh.h"
+#include "far/obj_io.h"
+#include "options.h"
+
+namespace hnuss::cli {
+
+struct Command {
+    std::string name;
+    std::string synopsis;  // arguments after the name, e.g. "MESH.obj --level N -o OUT.obj"
+    std::string summary;   // one line for `hnuss --help`
+    std::string details;   // further help for `hnuss NAME --help` (may be empty)
+    std::vector<FlagSpec> flags;
+    // Runs the command and returns the exit status; null: not implemented yet (exit 2).
+    int (*run)(const ParsedArgs& args) = nullptr;
+};
+
+const Command& infoCommand();
+const Command& refineCommand();
+const Command& stencilsCommand();
+const Command& evalCommand();
+const Command& limitCommand();
+const Command& benchCommand();
+
+// A control mesh read from an OBJ file and validated (throws far::Error naming the problem).
+struct LoadedMesh {
+    far::ObjData obj;
+    far::Mesh mesh;
+};
+LoadedMesh loadMesh(const std::string& path);
+
+// Errors of the refinement rules name vertices and faces but not the file: this puts the mesh's
+// file name in front ("cube.obj: vertex 3 ..."), as the OBJ reader does for its own messages.
+[[noreturn]] void rethrowWithMesh(const std::string& path, const far::Error& e);
+
+}  // namespace hnuss::cli

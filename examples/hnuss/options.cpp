@@ -1,0 +1,203 @@
+#include "options.h"
+
+#include <cstdint>
+#include <cstdio>
+
+#include "far/refiner.h"
+
+namespace hnuss::cli {
+
+namespace {
+
+const char* const kAlphaFlag = "--alpha";
+const char* const kFirstLevelFlag = "--first-level";
+
+}  // namespace
+
+std::string quoted(const std::string& token) {
+    constexpr size_t kMax = 60;
+    std::string s = "'";
+    for (size_t i = 0; i < token.size() && i < kMax; ++i) {
+        unsigned char c = static_cast<unsigned char>(token[i]);
+        s += (c >= 0x20 && c < 0x7f) ? static_cast<char>(c) : '?';
+    }
+    if (token.size() > kMax) s += "...";
+    return s + "'";
+}
+
+namespace {
+
+template <class E>
+std::string valueList(const std::vector<EnumValue<E>>& values) {
+    std::string s;
+    for (size_t i = 0; i < values.size(); ++i) s += (i ? "|" : "") + std::string(values[i].name);
+    return s;
+}
+
+template <class E>
+E parseEnum(const std::vector<EnumValue<E>>& values, const std::string& command,
+            const std::string& flag, const std::string& text) {
+    for (const auto& v : values)
+        if (text == v.name) return v.value;
+    throw UsageError(command + ": unknown value " + quoted(text) + " for " + flag + " (expected " +
+                     valueList(values) + ")");
+}
+
+template <class E>
+const char* enumName(const std::vector<EnumValue<E>>& values, E e) {
+    for (const auto& v : values)
+        if (v.value == e) return v.name;
+    return "?";
+}
+
+template <class E>
+std::string enumHelp(const char* flag, const std::vector<EnumValue<E>>& values, const char* what) {
+    std::string s = "  " + std::string(flag) + " " + valueList(values) + "\n      " + what +
+                    " (default " + values.front().name + ")\n";
+    for (const auto& v : values) s += "        " + std::string(v.name) + ": " + v.help + "\n";
+    return s;
+}
+
+struct Spec {
+    bool takesValue;
+};
+
+}  // namespace
+
+// The first row of each table is the default (it must match far::RefineOptions).
+const std::vector<EnumValue<far::AlphaVariant>>& alphaValues() {
+    static const std::vector<EnumValue<far::AlphaVariant>> v = {
+        {"corrected", far::AlphaVariant::Corrected,
+         "d_j d_{j+1} in the numerator; reproduces bicubic NURBS at valence 4"},
+        {"printed", far::AlphaVariant::Printed, "d_{j-1} d_{j+2}, as printed in the paper"},
+    };
+    return v;
+}
+
+const std::vector<EnumValue<far::FirstLevelRule>>& firstLevelValues() {
+    static const std::vector<EnumValue<far::FirstLevelRule>> v = {
+        {"section3", far::FirstLevelRule::Section3,
+         "the EP points P^{0,0} of the first level as in Section 3 of the paper"},
+    };
+    return v;
+}
+
+const char* toString(far::AlphaVariant a) { return enumName(alphaValues(), a); }
+const char* toString(far::FirstLevelRule r) { return enumName(firstLevelValues(), r); }
+
+const std::string& ParsedArgs::required(const std::string& flag, const std::string& valueName) const {
+    auto it = values.find(flag);
+    if (it == values.end()) throw UsageError(command + ": missing " + flag + " " + valueName);
+    return it->second;
+}
+
+const std::string& ParsedArgs::meshPath() const {
+    if (positional.empty()) throw UsageError(command + ": missing MESH.obj");
+    if (positional.size() > 1)
+        throw UsageError(command + ": unexpected argument " + quoted(positional[1]) +
+                         " (one MESH.obj expected)");
+    return positional[0];
+}
+
+ParsedArgs parseArgs(const std::string& command, const std::vector<std::string>& args,
+                     const std::vector<FlagSpec>& flags) {
+    ParsedArgs out;
+    out.command = command;
+    for (const auto& a : args) {
+        if (a == "--") break;
+        if (a == "--help" || a == "-h") {
+            out.help = true;
+            return out;
+        }
+    }
+
+    std::map<std::string, Spec> specs;
+    for (const auto& f : flags) specs[f.name] = Spec{!f.value.empty()};
+    specs[kAlphaFlag] = Spec{true};
+    specs[kFirstLevelFlag] = Spec{true};
+
+    bool flagsDone = false;
+    for (size_t i = 0; i < args.size(); ++i) {
+        const std::string& a = args[i];
+        if (flagsDone || a.size() < 2 || a[0] != '-') {
+            out.positional.push_back(a);
+            continue;
+        }
+        if (a == "--") {
+            flagsDone = true;
+            continue;
+        }
+        std::string name = a, value;
+        bool inlineValue = false;
+        if (a.compare(0, 2, "--") == 0) {
+            size_t eq = a.find('=');
+            if (eq != std::string::npos) {
+                name = a.substr(0, eq);
+                value = a.substr(eq + 1);
+                inlineValue = true;
+            }
+        }
+        auto it = specs.find(name);
+        if (it == specs.end())
+            throw UsageError(command + ": unknown flag " + quoted(name) + " (see 'hnuss " + command +
+                             " --help')");
+        if (!it->second.takesValue) {
+            if (inlineValue) throw UsageError(command + ": flag " + name + " takes no value");
+            out.switches.insert(name);
+            continue;
+        }
+        if (!inlineValue) {
+            if (i + 1 >= args.size()) throw UsageError(command + ": flag " + name + " needs a value");
+            value = args[++i];
+        }
+        if (value.empty()) throw UsageError(command + ": flag " + name + " needs a non-empty value");
+        if (out.values.count(name)) throw UsageError(command + ": flag " + name + " given twice");
+        out.values[name] = value;
+    }
+
+    // Validate the scheme flags now, so that every command reports them the same way.
+    (void)schemeOptions(out);
+    return out;
+}
+
+far::RefineOptions schemeOptions(const ParsedArgs& args) {
+    far::RefineOptions o;
+    auto it = args.values.find(kAlphaFlag);
+    if (it != args.values.end()) o.alpha = parseEnum(alphaValues(), args.command, kAlphaFlag, it->second);
+    it = args.values.find(kFirstLevelFlag);
+    if (it != args.values.end())
+        o.firstLevelRule = parseEnum(firstLevelValues(), args.command, kFirstLevelFlag, it->second);
+    return o;
+}
+
+int ParsedArgs::level(const std::string& flag) const {
+    const std::string& text = required(flag, "N");
+    bool digits = !text.empty();
+    for (char c : text) digits = digits && c >= '0' && c <= '9';
+    if (!digits) throw UsageError(command + ": " + flag + " must be a non-negative integer, got " + quoted(text));
+    int64_t level = 0;
+    for (char c : text) {
+        level = level * 10 + (c - '0');
+        if (level > far::Refiner::kMaxLevel) break;  // stop before any overflow
+    }
+    if (level > far::Refiner::kMaxLevel)
+        throw UsageError(command + ": " + flag + " " + quoted(text) + " exceeds the maximum level " +
+                         std::to_string(far::Refiner::kMaxLevel));
+    return static_cast<int>(level);
+}
+
+std::string schemeFlagsHelp() {
+    return enumHelp(kAlphaFlag, alphaValues(), "alpha_j of the zero-face rule") +
+           enumHelp(kFirstLevelFlag, firstLevelValues(), "rule for the EP points of level 1");
+}
+
+std::string flagsHelp(const std::vector<FlagSpec>& flags) {
+    std::string s;
+    for (const auto& f : flags) {
+        std::string head = "  " + f.name + (f.value.empty() ? "" : " " + f.value);
+        s += head + "\n      " + f.help + "\n";
+    }
+    return s;
+}
+
+}  // namespace hnuss::cli
