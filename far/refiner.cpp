@@ -4,6 +4,7 @@
 
 #include "error.h"
 #include "hybrid_step.h"
+#include "nurss_step.h"
 
 namespace hnuss::far {
 
@@ -18,9 +19,16 @@ void Refiner::refineTo(int level) {
         throw Error("refinement level " + std::to_string(level) + " exceeds the maximum " +
                     std::to_string(kMaxLevel));
     while (maxLevel() < level) {
-        const bool first = maxLevel() == 0;
+        if (maxLevel() == 0 && needsNurssStep(levels_[0].mesh)) {
+            // Non-quad faces: level 1 is one NURSS step, HNUSS starts from its all-quad mesh.
+            SplitResult s = nurssStep(levels_[0].mesh);
+            levels_.push_back(Level{std::move(s.mesh), std::move(s.table), std::move(s.origins)});
+            continue;
+        }
+        const bool first = !hybrid_;
         if (first) {
-            HybridResult h = hybridStep(levels_[0].mesh, options_);
+            hybridBaseLevel_ = maxLevel();
+            HybridResult h = hybridStep(levels_.back().mesh, options_);
             hybrid_ = std::make_unique<Level>(Level{std::move(h.mesh), std::move(h.table), {}});
             hybridParents_ = std::move(h.parents);
         }

@@ -3,6 +3,8 @@
 // -- every EP becomes a zero-interval n-gon, every virtual edge a zero-width strip -- followed by
 // the first split; level k >= 2 is one more split of level k-1 (Section 3, Fig. 4). A mesh without
 // EPs is unchanged by the hybrid step, so its level k is k rounds of midpoint knot insertion.
+// A control mesh with non-quad faces first gets one NURSS step (nurss_step.h) as level 1; the
+// hybrid step then applies to level 1 and is followed by the split that makes level 2.
 //
 // Every rule produces weights only; refined points are those weights applied to the previous
 // level, so the per-level stencil tables are the refinement (one place for every rule).
@@ -33,15 +35,17 @@ public:
     const StencilTable<double>& levelTable(int level) const;
     // Vertices of level `level` from the control vertices (product of the per-level tables).
     StencilTable<double> factorizedTable(int level) const;
-    // Origins of level `level`'s vertices in level-1's mesh; for level 1 the parent is the hybrid
-    // mesh (hybridMesh()), whose own vertices come from the control mesh by hybridOrigins().
+    // Origins of level `level`'s vertices in level-1's mesh; for level hybridBaseLevel()+1 the
+    // parent is the hybrid mesh (hybridMesh()), whose vertices are wedges of hybridParents().
     const std::vector<ChildOrigin>& origins(int level) const;
 
     // The paper's first level alone (the hybrid dual mesh) and its stencils from the control mesh.
     const Mesh& hybridMesh() const;
     const StencilTable<double>& hybridTable() const;
-    // For each hybrid-mesh vertex: the control vertex it is a wedge of.
+    // For each hybrid-mesh vertex: the vertex of level hybridBaseLevel() it is a wedge of.
     const std::vector<int>& hybridParents() const;
+    // The level the hybrid step was applied to: 0, or 1 after a NURSS pre-step.
+    int hybridBaseLevel() const { return hybridBaseLevel_; }
 
     const RefineOptions& options() const { return options_; }
 
@@ -55,6 +59,7 @@ private:
     std::vector<Level> levels_;
     std::unique_ptr<Level> hybrid_;
     std::vector<int> hybridParents_;
+    int hybridBaseLevel_ = 0;
 };
 
 // Convenience: refined positions (stride doubles per vertex) at `level`. Rational control points

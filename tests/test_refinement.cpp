@@ -138,7 +138,9 @@ TEST(Lemma1, EigenvaluesOfTheStationaryMatrixFromTables) {
             const Eigen::MatrixXd S3 = localSubdivisionMatrix(r, 3, n);
             EXPECT_LT((S3 - S).cwiseAbs().maxCoeff(), 1e-12) << "n=" << n;
             // Uniform intervals: 1, 1/2, 1/2, 1/4, 1/4 (math.md §4).
-            if (trial == 0) EXPECT_NEAR(mod[3], 0.25, 1e-3) << "n=" << n;
+            if (trial == 0) {
+                EXPECT_NEAR(mod[3], 0.25, 1e-3) << "n=" << n;
+            }
         }
     }
     RecordProperty("worst_lambda4", std::to_string(worstSubdominant));
@@ -219,10 +221,10 @@ TEST(Structure, SingleEpFansAndBundledSquares) {
             int ngons = 0;
             for (int f = 0; f < h.numFaces(); ++f) ngons += h.faceSize(f) == n && n != 4;
             EXPECT_EQ(ngons, n == 4 ? 0 : 1);
-            for (int f = 0; f < h.numFaces(); ++f)
-                if (h.faceSize(f) != 4)
-                    for (int c = 0; c < h.faceSize(f); ++c)
-                        EXPECT_EQ(h.edgeInterval(h.faceEdge(f, c)), 0.0);
+            for (int f = 0; f < h.numFaces(); ++f) {
+                if (h.faceSize(f) == 4) continue;
+                for (int c = 0; c < h.faceSize(f); ++c) EXPECT_EQ(h.edgeInterval(h.faceEdge(f, c)), 0.0);
+            }
             // Subsequent levels: a face splits by its nonzero edges (4, 2 or 1 children).
             for (int l = 1; l <= 3; ++l) {
                 const Mesh& p = l == 1 ? h : r.mesh(l - 1);

@@ -172,17 +172,21 @@ TEST(Validation, ZeroIntervalsAwayFromEpsAreMultipleKnots) {
         for (int v = 0; v < d.numVertices; ++v) p.insert(p.end(), {double(v % 8), double(v / 8), 0.0});
         const auto q = far::refinePoints(r, 1, p, 3);
         for (double x : q) EXPECT_TRUE(std::isfinite(x));
-        if (zeros == 2)
+        if (zeros == 2) {
             for (int j = 0; j <= 3; ++j) EXPECT_DOUBLE_EQ(q[3 * (j * 8 + 3)], 3.0) << "row " << j;
+        }
     }
 }
 
-TEST(Validation, NonQuadFaceIsReportedAsUnsupported) {
+TEST(Validation, NonQuadFaceGoesThroughTheNurssStep) {
     TopologyDescriptor d;
     d.numVertices = 3;
     d.faceVertexCounts = {3};
     d.faceVertexIndices = {0, 1, 2};
-    expectError([&] { refine(d); }, {"face 0", "3 sides"});
+    far::Refiner r(Mesh::fromDescriptor(d));
+    r.refineTo(2);
+    EXPECT_EQ(r.hybridBaseLevel(), 1);
+    EXPECT_EQ(r.mesh(1).numFaces(), 3);
 }
 
 TEST(Validation, LevelLimits) {

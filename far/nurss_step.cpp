@@ -1,0 +1,204 @@
+#include "nurss_step.h"
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "error.h"
+#include "knot_insertion.h"
+#include "stencil_builder.h"
+
+namespace hnuss::far {
+
+namespace {
+
+using Row = std::vector<std::pair<int, double>>;
+
+// Interval beyond vertex w along edge e: the next edge of the line; at an EP (spoke i) the average
+// (d_{i-2} + d_{i+2}) / 2 of Eq 5's ω_i; at the boundary the mirrored phantom (the edge's own).
+double beyond(const Mesh& m, int w, int e) {
+    const int next = m.continuationEdge(w, e);
+    if (next >= 0) return m.edgeInterval(next);
+    if (!m.isBoundaryVertex(w) && m.valence(w) != 4) {
+        const int n = m.valence(w), i = m.vertexEdgeSlot(w, e);
+        return 0.5 * (m.edgeInterval(m.vertexEdge(w, (i + n - 2) % n)) +
+                      m.edgeInterval(m.vertexEdge(w, (i + 2) % n)));
+    }
+    return m.edgeInterval(e);
+}
+
+void validate(const Mesh& m) {
+    for (int e = 0; e < m.numEdges(); ++e)
+        if (!(m.edgeInterval(e) > 0.0)) {
+            const auto ends = m.edgeVertices(e);
+            throw Error("edge " + std::to_string(ends[0]) + "-" + std::to_string(ends[1]) +
+                        " has interval 0: zero intervals are not supported in a mesh with non-quad "
+                        "faces (its NURSS pre-step splits every edge)");
+        }
+    for (int v = 0; v < m.numVertices(); ++v) {
+        const int n = m.valence(v);
+        if (m.isBoundaryVertex(v) && n > 3)
+            throw Error("boundary vertex " + std::to_string(v) + " has valence " + std::to_string(n) +
+                        ": extraordinary boundary vertices are not supported");
+        if (!m.isBoundaryVertex(v) && n < 3)
+            throw Error("interior vertex " + std::to_string(v) + " has valence " + std::to_string(n));
+    }
+    for (int f = 0; f < m.numFaces(); ++f) {
+        const int n = m.faceSize(f);
+        for (int k = 0; k < n; ++k) {
+            const double a = m.edgeInterval(m.faceEdge(f, (k + n - 1) % n));
+            const double b = m.edgeInterval(m.faceEdge(f, (k + 1) % n));
+            if (a != b)
+                throw Error("face " + std::to_string(f) + " (" + std::to_string(n) +
+                            " sides): intervals of edges " + std::to_string((k + n - 1) % n) + " and " +
+                            std::to_string((k + 1) % n) + " differ (" + std::to_string(a) + " vs " +
+                            std::to_string(b) + "); the NURSS pre-step needs equal intervals on "
+                            "alternate edges of a non-quad face");
+        }
+    }
+}
+
+bool regularGrid(const Mesh& m, int v) {
+    if (m.isBoundaryVertex(v) || m.valence(v) != 4) return false;
+    for (int k = 0; k < 4; ++k)
+        if (m.faceSize(m.vertexFace(v, k)) != 4) return false;
+    return true;
+}
+
+}  // namespace
+
+bool needsNurssStep(const Mesh& mesh) {
+    for (int f = 0; f < mesh.numFaces(); ++f)
+        if (mesh.faceSize(f) != 4) return true;
+    return false;
+}
+
+SplitResult nurssStep(const Mesh& m) {
+    validate(m);
+    const int nv = m.numVertices(), ne = m.numEdges(), nf = m.numFaces();
+
+    // Face points.
+    std::vector<Row> faceRows(nf);
+    for (int f = 0; f < nf; ++f) {
+        Row& row = faceRows[f];
+        const int n = m.faceSize(f);
+        if (n != 4) {
+            for (int k = 0; k < n; ++k) row.emplace_back(m.faceVertex(f, k), 1.0 / n);
+            continue;
+        }
+        int c[4];
+        for (int k = 0; k < 4; ++k) c[k] = m.faceVertex(f, k);
+        const int e0 = m.faceEdge(f, 0), e3 = m.faceEdge(f, 3);
+        const auto wu = edgePointWeights(beyond(m, c[0], e0), m.edgeInterval(e0), beyond(m, c[1], e0));
+        const auto wv = edgePointWeights(beyond(m, c[0], e3), m.edgeInterval(e3), beyond(m, c[3], e3));
+        row = {{c[0], wu[0] * wv[0]}, {c[1], wu[1] * wv[0]}, {c[2], wu[1] * wv[1]}, {c[3], wu[0] * wv[1]}};
+    }
+    // Midpoint rule along an edge (M_i of Eqs 6-7): weights on (a, b).
+    auto midpoint = [&](int e, int a, int b) {
+        return edgePointWeights(beyond(m, a, e), m.edgeInterval(e), beyond(m, b, e));
+    };
+
+    StencilBuilder rows(nv, nv + ne + nf);
+    auto addRow = [&](const Row& r, double s) {
+        for (const auto& [src, w] : r) rows.add(src, s * w);
+    };
+
+    // Vertex points.
+    for (int v = 0; v < nv; ++v) {
+        const int n = m.valence(v);
+        auto d = [&](int k) { return m.edgeInterval(m.vertexEdge(v, ((k % n) + n) % n)); };
+        if (m.isBoundaryVertex(v)) {
+            if (n == 2) {
+                rows.add(v, 1.0);
+            } else {
+                const int e0 = m.vertexEdge(v, 0), e2 = m.vertexEdge(v, 2);
+                const auto w = vertexPointWeights(beyond(m, m.vertexNeighbor(v, 2), e2), d(2), d(0),
+                                                  beyond(m, m.vertexNeighbor(v, 0), e0));
+                rows.add(m.vertexNeighbor(v, 2), w[0]);
+                rows.add(v, w[1]);
+                rows.add(m.vertexNeighbor(v, 0), w[2]);
+            }
+        } else if (regularGrid(m, v)) {
+            // Eq 3: tensor product of the 1D vertex rules (as in split_step.cpp).
+            auto bey = [&](int k) { return beyond(m, m.vertexNeighbor(v, k), m.vertexEdge(v, k)); };
+            const auto wu = vertexPointWeights(bey(2), d(2), d(0), bey(0));
+            const auto wv = vertexPointWeights(bey(3), d(3), d(1), bey(1));
+            rows.add(v, wu[1] * wv[1]);
+            rows.add(m.vertexNeighbor(v, 0), wu[2] * wv[1]);
+            rows.add(m.vertexNeighbor(v, 2), wu[0] * wv[1]);
+            rows.add(m.vertexNeighbor(v, 1), wu[1] * wv[2]);
+            rows.add(m.vertexNeighbor(v, 3), wu[1] * wv[0]);
+            const double diag[4] = {wu[2] * wv[2], wu[0] * wv[2], wu[0] * wv[0], wu[2] * wv[0]};
+            for (int k = 0; k < 4; ++k) rows.add(m.heTip(m.heNext(m.vertexCorner(v, k))), diag[k]);
+        } else {
+            // Eq 7: V̄ = (n-3)/n V + 3/n Σ(m_i M_i + f_i F̄_i) / Σ(m_i + f_i),
+            // f_i = d_{i-1} d_{i+2} (face i between spokes i and i+1), m_i = f_i + f_{i-1}.
+            std::vector<double> f(n), mm(n);
+            for (int i = 0; i < n; ++i) f[i] = d(i - 1) * d(i + 2);
+            double total = 0;
+            for (int i = 0; i < n; ++i) {
+                mm[i] = f[i] + f[(i + n - 1) % n];
+                total += mm[i] + f[i];
+            }
+            rows.add(v, double(n - 3) / n);
+            const double s = 3.0 / (n * total);
+            for (int i = 0; i < n; ++i) {
+                const int e = m.vertexEdge(v, i), w = m.vertexNeighbor(v, i);
+                const auto mw = midpoint(e, v, w);
+                rows.add(v, s * mm[i] * mw[0]);
+                rows.add(w, s * mm[i] * mw[1]);
+                addRow(faceRows[m.vertexFace(v, i)], s * f[i]);
+            }
+        }
+        rows.finishRow();
+    }
+
+    // Edge points (Eq 6): Ē = (dR F̄_1 + dL F̄_2) / (2 (dL + dR)) + M / 2; on the boundary Ē = M.
+    std::vector<ChildOrigin> origins;
+    origins.reserve(static_cast<size_t>(nv) + ne + nf);
+    for (int v = 0; v < nv; ++v) origins.push_back({ChildKind::Vertex, v});
+    for (int e = 0; e < ne; ++e) {
+        origins.push_back({ChildKind::Edge, e});
+        const int h = m.edgeHalfEdge(e), t = m.heTwin(h);
+        const int a = m.heVertex(h), b = m.heTip(h);
+        const auto mw = midpoint(e, a, b);
+        if (t < 0) {
+            rows.add(a, mw[0]);
+            rows.add(b, mw[1]);
+        } else {
+            const double dL = m.heInterval(m.hePrev(h)), dR = m.heInterval(m.heNext(t));
+            const double s = 1.0 / (2.0 * (dL + dR));
+            addRow(faceRows[m.heFace(h)], dR * s);
+            addRow(faceRows[m.heFace(t)], dL * s);
+            rows.add(a, 0.5 * mw[0]);
+            rows.add(b, 0.5 * mw[1]);
+        }
+        rows.finishRow();
+    }
+    for (int f = 0; f < nf; ++f) {
+        origins.push_back({ChildKind::Face, f});
+        addRow(faceRows[f], 1.0);
+        rows.finishRow();
+    }
+
+    // Topology: face f with corners c_k becomes quads (c_k, mid_k, F, mid_{k-1}).
+    std::vector<int> counts, indices;
+    std::vector<double> intervals;
+    for (int f = 0; f < nf; ++f) {
+        const int n = m.faceSize(f), F = nv + ne + f;
+        for (int k = 0; k < n; ++k) {
+            const int km = (k + n - 1) % n, kp = (k + 1) % n;
+            const double dk = m.edgeInterval(m.faceEdge(f, k));
+            counts.push_back(4);
+            indices.insert(indices.end(), {m.faceVertex(f, k), nv + m.faceEdge(f, k), F,
+                                           nv + m.faceEdge(f, km)});
+            intervals.insert(intervals.end(), {dk / 2, m.edgeInterval(m.faceEdge(f, kp)) / 2, dk / 2,
+                                               m.edgeInterval(m.faceEdge(f, km)) / 2});
+        }
+    }
+    SplitResult result{Mesh::fromFacesAndIntervals(nv + ne + nf, counts, indices, intervals),
+                       rows.take(), std::move(origins)};
+    return result;
+}
+
+}  // namespace hnuss::far
