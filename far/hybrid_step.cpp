@@ -14,13 +14,6 @@ namespace {
 
 bool isExtraordinary(const Mesh& m, int v) { return !m.isBoundaryVertex(v) && m.valence(v) != 4; }
 
-// Interval of the edge continuing edge e beyond vertex w; where the line ends there (an EP or the
-// boundary) the edge's own interval is used. At the boundary this is the end condition of a
-// mirrored phantom knot interval (README, "Boundaries"), at an EP a choice the paper leaves open.
-double intervalBeyond(const Mesh& m, int w, int e) {
-    const int next = m.continuationEdge(w, e);
-    return next >= 0 ? m.edgeInterval(next) : m.edgeInterval(e);
-}
 
 void validate(const Mesh& m) {
     for (int f = 0; f < m.numFaces(); ++f)
@@ -125,7 +118,7 @@ HybridResult hybridStep(const Mesh& m, const RefineOptions& options) {
         auto nb = [&](int k) { return m.vertexNeighbor(v, ((k % n) + n) % n); };
         auto beyond = [&](int k) {
             k = ((k % n) + n) % n;
-            return intervalBeyond(m, m.vertexNeighbor(v, k), m.vertexEdge(v, k));
+            return m.intervalBeyond(m.vertexNeighbor(v, k), m.vertexEdge(v, k));
         };
         auto diagonal = [&](int j) { return m.heTip(m.heNext(m.vertexCorner(v, j))); };
         // Zero insertion across the line at v towards the neighbour in slot t (opposite slot o).

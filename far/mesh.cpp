@@ -83,6 +83,11 @@ int Mesh::continuationEdge(int v, int e) const {
     return vertexEdge(v, 2 - slot);
 }
 
+double Mesh::intervalBeyond(int w, int e) const {
+    const int next = continuationEdge(w, e);
+    return next >= 0 ? edgeInterval_[next] : edgeInterval_[e];
+}
+
 void Mesh::build(int numVertices, const std::vector<int>& counts, const std::vector<int>& indices,
                  const std::vector<int>* faceLines, const std::string& sourceName) {
     if (numVertices < 0) throw Error("negative vertex count");

@@ -7,6 +7,7 @@
 #include "error.h"
 #include "knot_insertion.h"
 #include "stencil_builder.h"
+#include "tensor_rules.h"
 
 namespace hnuss::far {
 
@@ -17,14 +18,12 @@ using Row = std::vector<std::pair<int, double>>;
 // Interval beyond vertex w along edge e: the next edge of the line; at an EP (spoke i) the average
 // (d_{i-2} + d_{i+2}) / 2 of Eq 5's ω_i; at the boundary the mirrored phantom (the edge's own).
 double beyond(const Mesh& m, int w, int e) {
-    const int next = m.continuationEdge(w, e);
-    if (next >= 0) return m.edgeInterval(next);
-    if (!m.isBoundaryVertex(w) && m.valence(w) != 4) {
+    if (m.continuationEdge(w, e) < 0 && !m.isBoundaryVertex(w) && m.valence(w) != 4) {
         const int n = m.valence(w), i = m.vertexEdgeSlot(w, e);
         return 0.5 * (m.edgeInterval(m.vertexEdge(w, (i + n - 2) % n)) +
                       m.edgeInterval(m.vertexEdge(w, (i + 2) % n)));
     }
-    return m.edgeInterval(e);
+    return m.intervalBeyond(w, e);
 }
 
 void validate(const Mesh& m) {
@@ -77,6 +76,8 @@ SplitResult nurssStep(const Mesh& m) {
     validate(m);
     const int nv = m.numVertices(), ne = m.numEdges(), nf = m.numFaces();
 
+    auto beyondN = [&m](int w, int e) { return beyond(m, w, e); };
+
     // Face points.
     std::vector<Row> faceRows(nf);
     for (int f = 0; f < nf; ++f) {
@@ -86,12 +87,8 @@ SplitResult nurssStep(const Mesh& m) {
             for (int k = 0; k < n; ++k) row.emplace_back(m.faceVertex(f, k), 1.0 / n);
             continue;
         }
-        int c[4];
-        for (int k = 0; k < 4; ++k) c[k] = m.faceVertex(f, k);
-        const int e0 = m.faceEdge(f, 0), e3 = m.faceEdge(f, 3);
-        const auto wu = edgePointWeights(beyond(m, c[0], e0), m.edgeInterval(e0), beyond(m, c[1], e0));
-        const auto wv = edgePointWeights(beyond(m, c[0], e3), m.edgeInterval(e3), beyond(m, c[3], e3));
-        row = {{c[0], wu[0] * wv[0]}, {c[1], wu[1] * wv[0]}, {c[2], wu[1] * wv[1]}, {c[3], wu[0] * wv[1]}};
+        const auto w = tensorFacePointWeights(m, f, beyondN);
+        for (int k = 0; k < 4; ++k) row.emplace_back(m.faceVertex(f, k), w[k]);
     }
     // Midpoint rule along an edge (M_i of Eqs 6-7): weights on (a, b).
     auto midpoint = [&](int e, int a, int b) {
@@ -119,17 +116,7 @@ SplitResult nurssStep(const Mesh& m) {
                 rows.add(m.vertexNeighbor(v, 0), w[2]);
             }
         } else if (regularGrid(m, v)) {
-            // Eq 3: tensor product of the 1D vertex rules (as in split_step.cpp).
-            auto bey = [&](int k) { return beyond(m, m.vertexNeighbor(v, k), m.vertexEdge(v, k)); };
-            const auto wu = vertexPointWeights(bey(2), d(2), d(0), bey(0));
-            const auto wv = vertexPointWeights(bey(3), d(3), d(1), bey(1));
-            rows.add(v, wu[1] * wv[1]);
-            rows.add(m.vertexNeighbor(v, 0), wu[2] * wv[1]);
-            rows.add(m.vertexNeighbor(v, 2), wu[0] * wv[1]);
-            rows.add(m.vertexNeighbor(v, 1), wu[1] * wv[2]);
-            rows.add(m.vertexNeighbor(v, 3), wu[1] * wv[0]);
-            const double diag[4] = {wu[2] * wv[2], wu[0] * wv[2], wu[0] * wv[0], wu[2] * wv[0]};
-            for (int k = 0; k < 4; ++k) rows.add(m.heTip(m.heNext(m.vertexCorner(v, k))), diag[k]);
+            addTensorVertexPoint(m, v, beyondN, rows);  // Eq 3; intervals are positive here
         } else {
             // Eq 7: V̄ = (n-3)/n V + 3/n Σ(m_i M_i + f_i F̄_i) / Σ(m_i + f_i),
             // f_i = d_{i-1} d_{i+2} (face i between spokes i and i+1), m_i = f_i + f_{i-1}.

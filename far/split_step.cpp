@@ -6,17 +6,13 @@
 #include "error.h"
 #include "knot_insertion.h"
 #include "stencil_builder.h"
+#include "tensor_rules.h"
 #include "zero_face_rule.h"
 
 namespace hnuss::far {
 
 namespace {
 
-// As in hybrid_step.cpp: where a line ends (boundary), the mirrored phantom interval.
-double intervalBeyond(const Mesh& m, int w, int e) {
-    const int next = m.continuationEdge(w, e);
-    return next >= 0 ? m.edgeInterval(next) : m.edgeInterval(e);
-}
 
 enum class FaceSplit : unsigned char { Keep, TwoEven, TwoOdd, Four };
 
@@ -92,6 +88,7 @@ SplitResult splitStep(const Mesh& m, const RefineOptions& options) {
     }
 
     StencilBuilder rows(nv, static_cast<int>(origins.size()));
+    auto beyondM = [&m](int w, int e) { return m.intervalBeyond(w, e); };
 
     // Vertex points.
     for (int v = 0; v < nv; ++v) {
@@ -99,7 +96,7 @@ SplitResult splitStep(const Mesh& m, const RefineOptions& options) {
         auto d = [&](int k) { return m.edgeInterval(m.vertexEdge(v, k % val)); };
         auto beyond = [&](int k) {
             k %= val;
-            return intervalBeyond(m, m.vertexNeighbor(v, k), m.vertexEdge(v, k));
+            return m.intervalBeyond(m.vertexNeighbor(v, k), m.vertexEdge(v, k));
         };
         if (ngonOf[v] >= 0) {
             const int f = ngonOf[v], n = m.faceSize(f), j = cornerIndex[v];
@@ -124,25 +121,7 @@ SplitResult splitStep(const Mesh& m, const RefineOptions& options) {
             if (val != 4)
                 throw Error("vertex " + std::to_string(v) + " has valence " + std::to_string(val) +
                             " after the first level (expected 4)");
-            if (!vertexPointDefined(beyond(2), d(2), d(0), beyond(0)) ||
-                !vertexPointDefined(beyond(3), d(3), d(1), beyond(1)))
-                multiplicity4("vertex " + std::to_string(v));
-            const auto wu = vertexPointWeights(beyond(2), d(2), d(0), beyond(0));  // n2, v, n0
-            const auto wv = vertexPointWeights(beyond(3), d(3), d(1), beyond(1));  // n3, v, n1
-            // Grid around v: neighbour k at slot k, diagonal c_k in face k = (v, n_k, c_k, n_{k+1}).
-            const int n0 = m.vertexNeighbor(v, 0), n1 = m.vertexNeighbor(v, 1);
-            const int n2 = m.vertexNeighbor(v, 2), n3 = m.vertexNeighbor(v, 3);
-            int c[4];
-            for (int k = 0; k < 4; ++k) c[k] = m.heTip(m.heNext(m.vertexCorner(v, k)));
-            rows.add(v, wu[1] * wv[1]);
-            rows.add(n0, wu[2] * wv[1]);
-            rows.add(n2, wu[0] * wv[1]);
-            rows.add(n1, wu[1] * wv[2]);
-            rows.add(n3, wu[1] * wv[0]);
-            rows.add(c[0], wu[2] * wv[2]);
-            rows.add(c[1], wu[0] * wv[2]);
-            rows.add(c[2], wu[0] * wv[0]);
-            rows.add(c[3], wu[2] * wv[0]);
+            if (!addTensorVertexPoint(m, v, beyondM, rows)) multiplicity4("vertex " + std::to_string(v));
         }
         rows.finishRow();
     }
@@ -152,7 +131,7 @@ SplitResult splitStep(const Mesh& m, const RefineOptions& options) {
         if (edgePoint[e] < 0) continue;
         const int h = m.edgeHalfEdge(e);
         const int a = m.heVertex(h), b = m.heTip(h);
-        const double dA = intervalBeyond(m, a, e), dB = intervalBeyond(m, b, e);
+        const double dA = m.intervalBeyond(a, e), dB = m.intervalBeyond(b, e);
         if (!edgePointDefined(dA, m.edgeInterval(e), dB)) multiplicity4("edge " + std::to_string(e));
         const auto we = edgePointWeights(dA, m.edgeInterval(e), dB);  // a, b
         const int t = m.heTwin(h);
@@ -167,7 +146,7 @@ SplitResult splitStep(const Mesh& m, const RefineOptions& options) {
             const int p = m.heTip(tp), q = m.heTip(tq);
             const int eY = m.heEdge(m.heNext(hy)), eP = m.heEdge(tp);
             const double dY = m.edgeInterval(eY), dP = m.edgeInterval(eP);
-            const double bY = intervalBeyond(m, y, eY), bP = intervalBeyond(m, p, eP);
+            const double bY = m.intervalBeyond(y, eY), bP = m.intervalBeyond(p, eP);
             if (!vertexPointDefined(bY, dY, dP, bP)) multiplicity4("edge " + std::to_string(e));
             const auto wt = vertexPointWeights(bY, dY, dP, bP);  // y-row, a-row, p-row
             rows.add(y, wt[0] * we[0]);
@@ -183,17 +162,8 @@ SplitResult splitStep(const Mesh& m, const RefineOptions& options) {
     // Face points: tensor product of two edge rules (Eq 1).
     for (int f = 0; f < m.numFaces(); ++f) {
         if (facePoint[f] < 0) continue;
-        int c[4];
-        for (int k = 0; k < 4; ++k) c[k] = m.faceVertex(f, k);
-        const int e0 = m.faceEdge(f, 0), e3 = m.faceEdge(f, 3);
-        const double u0 = intervalBeyond(m, c[0], e0), u1 = intervalBeyond(m, c[1], e0);
-        const double v0 = intervalBeyond(m, c[0], e3), v3 = intervalBeyond(m, c[3], e3);
-        const auto wu = edgePointWeights(u0, m.edgeInterval(e0), u1);  // c0, c1
-        const auto wv = edgePointWeights(v0, m.edgeInterval(e3), v3);  // c0, c3
-        rows.add(c[0], wu[0] * wv[0]);
-        rows.add(c[1], wu[1] * wv[0]);
-        rows.add(c[2], wu[1] * wv[1]);
-        rows.add(c[3], wu[0] * wv[1]);
+        const auto w = tensorFacePointWeights(m, f, beyondM);
+        for (int k = 0; k < 4; ++k) rows.add(m.faceVertex(f, k), w[k]);
         rows.finishRow();
     }
 
