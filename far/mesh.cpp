@@ -5,17 +5,12 @@
 #include <numeric>
 #include <sstream>
 #include <string>
-#include <unordered_map>
 
 #include "error.h"
 
 namespace hnuss::far {
 
 namespace {
-
-uint64_t directedKey(int a, int b) {
-    return (static_cast<uint64_t>(static_cast<uint32_t>(a)) << 32) | static_cast<uint32_t>(b);
-}
 
 std::string facePlace(int f, const std::vector<int>* faceLines, const std::string& sourceName) {
     std::ostringstream s;
@@ -43,12 +38,6 @@ void checkInterval(double d, const std::string& where) {
 
 }  // namespace
 
-int Mesh::heNext(int h) const {
-    const int f = heFace_[h];
-    const int off = faceOffsets_[f];
-    const int n = faceOffsets_[f + 1] - off;
-    return off + (h - off + 1) % n;
-}
 
 int Mesh::hePrev(int h) const {
     const int f = heFace_[h];
@@ -124,26 +113,37 @@ void Mesh::build(int numVertices, const std::vector<int>& counts, const std::vec
     }
     heVertex_ = indices;
 
-    // Twins by directed-edge lookup; a repeated directed edge means inconsistent orientation or a
-    // non-manifold edge (three or more faces).
+    // Outgoing half-edges bucketed by origin (CSR). Twins are found in the short bucket of the tip
+    // vertex; a repeated directed edge means inconsistent orientation or a non-manifold edge.
     const int numHe = static_cast<int>(indices.size());
-    std::unordered_map<uint64_t, int> directed;
-    directed.reserve(static_cast<size_t>(numHe) * 2);
-    for (int h = 0; h < numHe; ++h) {
-        const int a = heVertex_[h], b = heTip(h);
-        auto [it, inserted] = directed.emplace(directedKey(a, b), h);
-        if (!inserted)
-            throw Error("edge " + std::to_string(a) + "-" + std::to_string(b) + " is used in the same " +
-                        "direction by " + facePlace(heFace_[it->second], faceLines, sourceName) +
-                        " and " + facePlace(heFace_[h], faceLines, sourceName) +
-                        ": inconsistent orientation or non-manifold edge");
+    heNext_.resize(numHe);
+    for (int f = 0; f < static_cast<int>(counts.size()); ++f) {
+        const int off = faceOffsets_[f], n = counts[f];
+        for (int k = 0; k < n; ++k) heNext_[off + k] = off + (k + 1 == n ? 0 : k + 1);
     }
+    std::vector<int> bucketStart(static_cast<size_t>(numVertices) + 1, 0), bucket(numHe);
+    for (int h = 0; h < numHe; ++h) ++bucketStart[heVertex_[h] + 1];
+    for (int v = 0; v < numVertices; ++v) bucketStart[v + 1] += bucketStart[v];
+    {
+        std::vector<int> fill(bucketStart.begin(), bucketStart.end() - 1);
+        for (int h = 0; h < numHe; ++h) bucket[fill[heVertex_[h]]++] = h;
+    }
+    for (int v = 0; v < numVertices; ++v)
+        for (int i = bucketStart[v]; i < bucketStart[v + 1]; ++i)
+            for (int j = bucketStart[v]; j < i; ++j)
+                if (heTip(bucket[i]) == heTip(bucket[j]))
+                    throw Error("edge " + std::to_string(v) + "-" + std::to_string(heTip(bucket[i])) +
+                                " is used in the same direction by " +
+                                facePlace(heFace_[bucket[j]], faceLines, sourceName) + " and " +
+                                facePlace(heFace_[bucket[i]], faceLines, sourceName) +
+                                ": inconsistent orientation or non-manifold edge");
     heTwin_.assign(numHe, -1);
     heEdge_.assign(numHe, -1);
     edgeHalfEdge_.clear();
     for (int h = 0; h < numHe; ++h) {
-        auto it = directed.find(directedKey(heTip(h), heVertex_[h]));
-        if (it != directed.end()) heTwin_[h] = it->second;
+        const int a = heVertex_[h], b = heTip(h);
+        for (int i = bucketStart[b]; i < bucketStart[b + 1]; ++i)
+            if (heTip(bucket[i]) == a) heTwin_[h] = bucket[i];
     }
     for (int h = 0; h < numHe; ++h) {
         if (heEdge_[h] >= 0) continue;
@@ -154,9 +154,9 @@ void Mesh::build(int numVertices, const std::vector<int>& counts, const std::vec
     }
 
     // Vertex fans in rotation order: h -> twin(prev(h)).
-    std::vector<int> outgoingCount(numVertices, 0), boundaryStart(numVertices, -1);
+    std::vector<int> boundaryStart(numVertices, -1);
+    auto outgoingCount = [&](int v) { return bucketStart[v + 1] - bucketStart[v]; };
     for (int h = 0; h < numHe; ++h) {
-        ++outgoingCount[heVertex_[h]];
         if (heTwin_[h] < 0) {
             if (boundaryStart[heVertex_[h]] >= 0)
                 throw Error("non-manifold vertex " + std::to_string(heVertex_[h]) +
@@ -164,19 +164,23 @@ void Mesh::build(int numVertices, const std::vector<int>& counts, const std::vec
             boundaryStart[heVertex_[h]] = h;
         }
     }
-    std::vector<int> anyOutgoing(numVertices, -1);
-    for (int h = numHe - 1; h >= 0; --h) anyOutgoing[heVertex_[h]] = h;
+    auto anyOutgoing = [&](int v) { return outgoingCount(v) > 0 ? bucket[bucketStart[v]] : -1; };
 
     vertexOffsets_.assign(1, 0);
+    vertexOffsets_.reserve(static_cast<size_t>(numVertices) + 1);
     vertexCorner_.clear();
     vertexNeighbor_.clear();
     vertexEdge_.clear();
+    const size_t slots = static_cast<size_t>(numHe) + numHe / 8 + 16;  // boundary fans add one
+    vertexCorner_.reserve(slots);
+    vertexNeighbor_.reserve(slots);
+    vertexEdge_.reserve(slots);
     vertexIsBoundary_.assign(numVertices, 0);
     for (int v = 0; v < numVertices; ++v) {
-        if (anyOutgoing[v] < 0) throw Error("vertex " + std::to_string(v) + " is used by no face");
+        if (anyOutgoing(v) < 0) throw Error("vertex " + std::to_string(v) + " is used by no face");
         const bool boundary = boundaryStart[v] >= 0;
         vertexIsBoundary_[v] = boundary;
-        int h = boundary ? boundaryStart[v] : anyOutgoing[v];
+        int h = boundary ? boundaryStart[v] : anyOutgoing(v);
         const int first = h;
         int visited = 0;
         while (true) {
@@ -194,9 +198,9 @@ void Mesh::build(int numVertices, const std::vector<int>& counts, const std::vec
             }
             if (next == first) break;
             h = next;
-            if (visited > outgoingCount[v]) break;
+            if (visited > outgoingCount(v)) break;
         }
-        if (visited != outgoingCount[v])
+        if (visited != outgoingCount(v))
             throw Error("non-manifold vertex " + std::to_string(v) +
                         ": its faces form more than one fan");
         vertexOffsets_.push_back(static_cast<int>(vertexEdge_.size()));
@@ -218,13 +222,12 @@ Mesh Mesh::fromDescriptor(const TopologyDescriptor& desc, double defaultInterval
             strips.unite(mesh.faceEdge(f, 0), mesh.faceEdge(f, 2));
             strips.unite(mesh.faceEdge(f, 1), mesh.faceEdge(f, 3));
         }
-    std::unordered_map<uint64_t, int> edgeOf;
-    edgeOf.reserve(static_cast<size_t>(numEdges) * 2);
-    for (int e = 0; e < numEdges; ++e) {
-        auto ends = mesh.edgeVertices(e);
-        edgeOf[directedKey(ends[0], ends[1])] = e;
-        edgeOf[directedKey(ends[1], ends[0])] = e;
-    }
+    auto edgeBetween = [&](int a, int b) {
+        if (a < 0 || a >= mesh.numVertices()) return -1;
+        for (int k = 0; k < mesh.valence(a); ++k)
+            if (mesh.vertexNeighbor(a, k) == b) return mesh.vertexEdge(a, k);
+        return -1;
+    };
     std::vector<double> stripValue(numEdges, -1.0);
     std::vector<int> stripTag(numEdges, -1);
     auto tagPlace = [&](const IntervalTag& t) {
@@ -234,9 +237,9 @@ Mesh Mesh::fromDescriptor(const TopologyDescriptor& desc, double defaultInterval
     for (int i = 0; i < static_cast<int>(desc.intervals.size()); ++i) {
         const IntervalTag& t = desc.intervals[i];
         checkInterval(t.value, tagPlace(t));
-        auto it = edgeOf.find(directedKey(t.vertex0, t.vertex1));
-        if (it == edgeOf.end()) throw Error(tagPlace(t) + ": these vertices share no edge");
-        const int root = strips.find(it->second);
+        const int edge = edgeBetween(t.vertex0, t.vertex1);
+        if (edge < 0) throw Error(tagPlace(t) + ": these vertices share no edge");
+        const int root = strips.find(edge);
         if (stripTag[root] >= 0 && stripValue[root] != t.value) {
             const IntervalTag& o = desc.intervals[stripTag[root]];
             throw Error(tagPlace(t) + " = " + std::to_string(t.value) + " conflicts with " +
@@ -255,6 +258,31 @@ Mesh Mesh::fromDescriptor(const TopologyDescriptor& desc, double defaultInterval
     return mesh;
 }
 
+Mesh Mesh::fromFaceList(const FaceList& faces) {
+    if (!faces.cornerIntervals.empty())
+        return fromFacesAndIntervals(faces.numVertices, faces.counts, faces.indices,
+                                     faces.cornerIntervals);
+    if (faces.faceIntervals.size() != 2 * faces.counts.size())
+        throw Error("face interval count does not match face count");
+    Mesh mesh;
+    mesh.build(faces.numVertices, faces.counts, faces.indices, nullptr, "");
+    mesh.edgeInterval_.assign(mesh.numEdges(), -1.0);
+    for (int f = 0; f < mesh.numFaces(); ++f) {
+        const bool quad = mesh.faceSize(f) == 4;
+        for (int k = 0; k < mesh.faceSize(f); ++k) {
+            const double d = quad ? faces.faceIntervals[2 * f + (k & 1)] : 0.0;
+            if (!quad && faces.faceIntervals[2 * f + (k & 1)] != 0.0)
+                throw Error("face " + std::to_string(f) + ": a non-quad face must have zero intervals");
+            const int e = mesh.heEdge_[mesh.faceOffsets_[f] + k];
+            if (!(d >= 0.0) || !std::isfinite(d)) checkInterval(d, "edge " + std::to_string(e));
+            if (mesh.edgeInterval_[e] >= 0 && mesh.edgeInterval_[e] != d)
+                throw Error("edge " + std::to_string(e) + " has two different intervals");
+            mesh.edgeInterval_[e] = d;
+        }
+    }
+    return mesh;
+}
+
 Mesh Mesh::fromFacesAndIntervals(int numVertices, const std::vector<int>& faceVertexCounts,
                                  const std::vector<int>& faceVertexIndices,
                                  const std::vector<double>& cornerIntervals) {
@@ -266,7 +294,7 @@ Mesh Mesh::fromFacesAndIntervals(int numVertices, const std::vector<int>& faceVe
     for (int h = 0; h < mesh.numHalfEdges(); ++h) {
         const double d = cornerIntervals[h];
         const int e = mesh.heEdge_[h];
-        checkInterval(d, "edge " + std::to_string(e));
+        if (!(d >= 0.0) || !std::isfinite(d)) checkInterval(d, "edge " + std::to_string(e));
         if (mesh.edgeInterval_[e] >= 0 && mesh.edgeInterval_[e] != d)
             throw Error("edge " + std::to_string(e) + " has two different intervals");
         mesh.edgeInterval_[e] = d;

@@ -11,6 +11,16 @@
 
 namespace hnuss::far {
 
+// Faces with one interval per corner (the edge from corner k to k+1): what refinement produces.
+// Building the half-edge structure from it is the costly part of a level, so the finest level is
+// built only when asked for.
+struct FaceList {
+    int numVertices = 0;
+    std::vector<int> counts, indices;
+    std::vector<double> cornerIntervals;  // one per corner, or empty and then:
+    std::vector<double> faceIntervals;    // two per face: edges 0 and 1 (2, 3 equal; non-quads 0)
+};
+
 class Mesh {
 public:
     // Validates and builds. Throws Error naming the vertex / edge / face (and OBJ line) at fault.
@@ -24,6 +34,8 @@ public:
     static Mesh fromFacesAndIntervals(int numVertices, const std::vector<int>& faceVertexCounts,
                                       const std::vector<int>& faceVertexIndices,
                                       const std::vector<double>& cornerIntervals);
+
+    static Mesh fromFaceList(const FaceList& faces);
 
     int numVertices() const { return numVertices_; }
     int numFaces() const { return static_cast<int>(faceOffsets_.size()) - 1; }
@@ -42,7 +54,7 @@ public:
     int heFace(int h) const { return heFace_[h]; }
     int heEdge(int h) const { return heEdge_[h]; }
     int heTwin(int h) const { return heTwin_[h]; }  // -1 on the boundary
-    int heNext(int h) const;
+    int heNext(int h) const { return heNext_[h]; }
     int hePrev(int h) const;
     double heInterval(int h) const { return edgeInterval_[heEdge_[h]]; }
 
@@ -81,7 +93,7 @@ public:
 private:
     int numVertices_ = 0;
     std::vector<int> faceOffsets_{0};
-    std::vector<int> heVertex_, heFace_, heEdge_, heTwin_;
+    std::vector<int> heVertex_, heFace_, heEdge_, heTwin_, heNext_;
     std::vector<int> edgeHalfEdge_;
     std::vector<double> edgeInterval_;
     std::vector<int> vertexOffsets_{0};

@@ -171,7 +171,9 @@ SplitResult nurssStep(const Mesh& m) {
     // Topology: face f with corners c_k becomes quads (c_k, mid_k, F, mid_{k-1}).
     std::vector<int> counts, indices;
     std::vector<double> intervals;
+    std::vector<int> childFaceOffsets;
     for (int f = 0; f < nf; ++f) {
+        childFaceOffsets.push_back(static_cast<int>(counts.size()));
         const int n = m.faceSize(f), F = nv + ne + f;
         for (int k = 0; k < n; ++k) {
             const int km = (k + n - 1) % n, kp = (k + 1) % n;
@@ -183,8 +185,9 @@ SplitResult nurssStep(const Mesh& m) {
                                                m.edgeInterval(m.faceEdge(f, km)) / 2});
         }
     }
-    SplitResult result{Mesh::fromFacesAndIntervals(nv + ne + nf, counts, indices, intervals),
-                       rows.take(), std::move(origins)};
+    childFaceOffsets.push_back(static_cast<int>(counts.size()));
+    SplitResult result{FaceList{nv + ne + nf, std::move(counts), std::move(indices), std::move(intervals), {}},
+                       rows.take(), std::move(origins), std::move(childFaceOffsets)};
     return result;
 }
 

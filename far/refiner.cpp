@@ -9,8 +9,19 @@
 namespace hnuss::far {
 
 Refiner::Refiner(Mesh control, RefineOptions options) : options_(options) {
-    levels_.push_back(Level{std::move(control), identityTable(0), {}});
-    levels_[0].fromPrevious = identityTable(levels_[0].mesh.numVertices());
+    Level base;
+    base.fromPrevious = identityTable(control.numVertices());
+    base.mesh = std::make_unique<Mesh>(std::move(control));
+    levels_.push_back(std::move(base));
+}
+
+Refiner::Level Refiner::makeLevel(SplitResult&& s) {
+    Level l;
+    l.faces = std::move(s.faces);
+    l.fromPrevious = std::move(s.table);
+    l.origins = std::move(s.origins);
+    l.childFaceOffsets = std::move(s.childFaceOffsets);
+    return l;
 }
 
 void Refiner::refineTo(int level) {
@@ -19,24 +30,23 @@ void Refiner::refineTo(int level) {
         throw Error("refinement level " + std::to_string(level) + " exceeds the maximum " +
                     std::to_string(kMaxLevel));
     while (maxLevel() < level) {
-        if (maxLevel() == 0 && needsNurssStep(levels_[0].mesh)) {
+        if (maxLevel() == 0 && needsNurssStep(mesh(0))) {
             // Non-quad faces: level 1 is one NURSS step, HNUSS starts from its all-quad mesh.
-            SplitResult s = nurssStep(levels_[0].mesh);
-            levels_.push_back(Level{std::move(s.mesh), std::move(s.table), std::move(s.origins)});
+            levels_.push_back(makeLevel(nurssStep(mesh(0))));
             continue;
         }
         const bool first = !hybrid_;
         if (first) {
             hybridBaseLevel_ = maxLevel();
-            HybridResult h = hybridStep(levels_.back().mesh, options_);
-            hybrid_ = std::make_unique<Level>(Level{std::move(h.mesh), std::move(h.table), {}});
+            HybridResult h = hybridStep(mesh(maxLevel()), options_);
+            hybrid_ = std::make_unique<Level>();
+            hybrid_->mesh = std::make_unique<Mesh>(std::move(h.mesh));
+            hybrid_->fromPrevious = std::move(h.table);
             hybridParents_ = std::move(h.parents);
         }
-        const Mesh& parent = first ? hybrid_->mesh : levels_.back().mesh;
-        SplitResult s = splitStep(parent, options_);
-        StencilTable<double> table =
-            first ? composeTables(s.table, hybrid_->fromPrevious) : std::move(s.table);
-        levels_.push_back(Level{std::move(s.mesh), std::move(table), std::move(s.origins)});
+        Level next = makeLevel(splitStep(first ? *hybrid_->mesh : mesh(maxLevel()), options_));
+        if (first) next.fromPrevious = composeTables(next.fromPrevious, hybrid_->fromPrevious);
+        levels_.push_back(std::move(next));
     }
 }
 
@@ -44,7 +54,18 @@ const Mesh& Refiner::mesh(int level) const {
     if (level < 0 || level > maxLevel())
         throw Error("level " + std::to_string(level) + " has not been refined (max " +
                     std::to_string(maxLevel()) + ")");
-    return levels_[level].mesh;
+    const Level& l = levels_[level];
+    if (!l.mesh) {
+        l.mesh = std::make_unique<Mesh>(Mesh::fromFaceList(l.faces));
+        l.faces = FaceList();  // no longer needed
+    }
+    return *l.mesh;
+}
+
+const std::vector<int>& Refiner::childFaceOffsets(int level) const {
+    if (level < 1 || level > maxLevel())
+        throw Error("no child faces for level " + std::to_string(level));
+    return levels_[level].childFaceOffsets;
 }
 
 const StencilTable<double>& Refiner::levelTable(int level) const {
@@ -54,7 +75,7 @@ const StencilTable<double>& Refiner::levelTable(int level) const {
 }
 
 StencilTable<double> Refiner::factorizedTable(int level) const {
-    if (level == 0) return identityTable(levels_[0].mesh.numVertices());
+    if (level == 0) return identityTable(mesh(0).numVertices());
     StencilTable<double> t = levelTable(1);
     for (int k = 2; k <= level; ++k) t = composeTables(levelTable(k), t);
     return t;
@@ -67,7 +88,7 @@ const std::vector<ChildOrigin>& Refiner::origins(int level) const {
 
 const Mesh& Refiner::hybridMesh() const {
     if (!hybrid_) throw Error("the hybrid level exists once level 1 has been refined");
-    return hybrid_->mesh;
+    return *hybrid_->mesh;
 }
 
 const StencilTable<double>& Refiner::hybridTable() const {

@@ -30,7 +30,12 @@ public:
     void refineTo(int level);
     int maxLevel() const { return static_cast<int>(levels_.size()) - 1; }
 
+    // Built on first use (the finest level's half-edge structure is not needed for its tables).
     const Mesh& mesh(int level) const;
+    // Children of face f of level-1's mesh (the hybrid mesh for level hybridBaseLevel()+1) in
+    // level's faces: [childFaceOffsets(level)[f], childFaceOffsets(level)[f+1]), in the order of
+    // split_step.h / nurss_step.h.
+    const std::vector<int>& childFaceOffsets(int level) const;
     // Stencils of level `level` (>= 1) from level-1.
     const StencilTable<double>& levelTable(int level) const;
     // Vertices of level `level` from the control vertices (product of the per-level tables).
@@ -51,10 +56,13 @@ public:
 
 private:
     struct Level {
-        Mesh mesh;
+        mutable std::unique_ptr<Mesh> mesh;  // built from `faces` on first use
+        mutable FaceList faces;
         StencilTable<double> fromPrevious;
         std::vector<ChildOrigin> origins;
+        std::vector<int> childFaceOffsets;  // in the parent mesh's faces (hybrid for the first split)
     };
+    static Level makeLevel(SplitResult&& s);
     RefineOptions options_;
     std::vector<Level> levels_;
     std::unique_ptr<Level> hybrid_;

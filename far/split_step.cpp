@@ -169,21 +169,26 @@ SplitResult splitStep(const Mesh& m, const RefineOptions& options) {
 
     // Topology of the refined mesh, children of each face in face order.
     std::vector<int> counts, indices;
-    std::vector<double> intervals;
+    std::vector<double> intervals;  // two per child face (edges 0 and 1; opposite edges equal)
     counts.reserve(static_cast<size_t>(m.numFaces()) * 4);
-    auto addFace = [&](std::initializer_list<int> vs, std::initializer_list<double> ds) {
+    indices.reserve(static_cast<size_t>(m.numFaces()) * 16);
+    intervals.reserve(static_cast<size_t>(m.numFaces()) * 8);
+    std::vector<int> childFaceOffsets;
+    childFaceOffsets.reserve(static_cast<size_t>(m.numFaces()) + 1);
+    auto addFace = [&](std::initializer_list<int> vs, double d0, double d1) {
         counts.push_back(static_cast<int>(vs.size()));
         indices.insert(indices.end(), vs);
-        intervals.insert(intervals.end(), ds);
+        intervals.push_back(d0);
+        intervals.push_back(d1);
     };
     for (int f = 0; f < m.numFaces(); ++f) {
+        childFaceOffsets.push_back(static_cast<int>(counts.size()));
         const int n = m.faceSize(f);
         if (split[f] == FaceSplit::Keep) {
-            counts.push_back(n);
-            for (int k = 0; k < n; ++k) {
-                indices.push_back(m.faceVertex(f, k));
-                intervals.push_back(m.edgeInterval(m.faceEdge(f, k)));
-            }
+            counts.push_back(n);  // a zero face (non-quads are all zero, checked above)
+            for (int k = 0; k < n; ++k) indices.push_back(m.faceVertex(f, k));
+            intervals.push_back(m.edgeInterval(m.faceEdge(f, 0)));
+            intervals.push_back(m.edgeInterval(m.faceEdge(f, 1)));
             continue;
         }
         int c[4], mid[4];
@@ -196,22 +201,23 @@ SplitResult splitStep(const Mesh& m, const RefineOptions& options) {
         if (split[f] == FaceSplit::Four) {
             const int F = facePoint[f];
             for (int k = 0; k < 4; ++k) {
-                const int km = (k + 3) % 4, kp = (k + 1) % 4;
-                addFace({c[k], mid[k], F, mid[km]}, {d[k] / 2, d[kp] / 2, d[k] / 2, d[km] / 2});
+                const int kp = (k + 1) % 4;
+                addFace({c[k], mid[k], F, mid[(k + 3) % 4]}, d[k] / 2, d[kp] / 2);
             }
         } else {
             const int r = split[f] == FaceSplit::TwoEven ? 0 : 1;  // nonzero edges r and r+2
             const int a = c[r], b = c[(r + 1) % 4], cc = c[(r + 2) % 4], dd = c[(r + 3) % 4];
             const int ma = mid[r], mc = mid[(r + 2) % 4];
             const double h = d[r] / 2;
-            addFace({a, ma, mc, dd}, {h, 0.0, h, 0.0});
-            addFace({ma, b, cc, mc}, {h, 0.0, h, 0.0});
+            addFace({a, ma, mc, dd}, h, 0.0);
+            addFace({ma, b, cc, mc}, h, 0.0);
         }
     }
+    childFaceOffsets.push_back(static_cast<int>(counts.size()));
 
-    SplitResult result{Mesh::fromFacesAndIntervals(static_cast<int>(origins.size()), counts,
-                                                   indices, intervals),
-                       rows.take(), std::move(origins)};
+    SplitResult result{FaceList{static_cast<int>(origins.size()), std::move(counts), std::move(indices), {},
+                                std::move(intervals)},
+                       rows.take(), std::move(origins), std::move(childFaceOffsets)};
     return result;
 }
 

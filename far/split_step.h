@@ -21,9 +21,10 @@ struct ChildOrigin {
 };
 
 struct SplitResult {
-    Mesh mesh;
+    FaceList faces;                    // the refined mesh (Mesh::fromFaceList builds it)
     StencilTable<double> table;        // new vertices from the parent's vertices
     std::vector<ChildOrigin> origins;  // one per new vertex: vertex points, edge points, face points
+    std::vector<int> childFaceOffsets; // children of parent face f: [offsets[f], offsets[f+1])
 };
 
 SplitResult splitStep(const Mesh& parent, const RefineOptions& options);

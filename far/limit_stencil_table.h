@@ -1,0 +1,84 @@
+#pragma once
+// Limit stencils: weights that give the limit surface itself (not a refined approximation) and its
+// derivatives at chosen locations, relative to the control vertices or to the vertices of a chosen
+// refinement level. Same CSR layout as StencilTable, with derivative weights parallel to weights.
+//
+// A location is (face, u, v) in the face parameterization of design.md: for the quad with
+// corners (v0, v1, v2, v3) in file order, (0,0) at v0, (1,0) at v1, (1,1) at v2, (0,1) at v3, and
+// u, v map linearly onto the face's knot rectangle (its two interval values). Derivatives are with
+// respect to these u, v. Faces are the control mesh's quads in input order; if the control mesh
+// has non-quad faces, each of those is replaced by the quads of the NURSS pre-step, numbered after
+// all control quads in input face order (face with n corners: n quads, the one at corner k first,
+// (0,0) at corner k, (1,0) at the midpoint of edge k, (1,1) at the face point).
+//
+// Exact evaluation: where a face's 4x4 neighbourhood is a regular grid, the limit is the
+// non-uniform bicubic B-spline patch of those 16 points with their knot intervals (Cox–de Boor).
+// Elsewhere the face is subdivided (the same tables as refinement) until the location lies in a
+// regular patch; near an extraordinary n-gon the stationary local scheme of the Appendix is
+// iterated (a matrix read from the tables, checked closed), and the EP itself is the dominant
+// eigenvector limit with its tangents from the two 1/2-eigenvectors.
+#include <vector>
+
+#include "mesh.h"
+#include "refine_options.h"
+#include "refiner.h"
+#include "stencil_table.h"
+
+namespace hnuss::far {
+
+struct LimitLocation {
+    int face = 0;
+    double u = 0.0;
+    double v = 0.0;
+};
+
+template <class Real>
+struct LimitStencilTable : StencilTable<Real> {
+    std::vector<Real> duWeights, dvWeights;                 // parallel to weights
+    std::vector<Real> duuWeights, duvWeights, dvvWeights;   // empty unless requested
+};
+
+template <class Real>
+LimitStencilTable<Real> convertLimitTable(const LimitStencilTable<double>& table);
+
+struct LimitOptions {
+    bool secondDerivatives = false;
+    int sourceLevel = 0;  // stencils over the vertices of this refinement level
+};
+
+// Builds and owns the refinement it needs; create() may be called many times.
+class LimitStencilFactory {
+public:
+    explicit LimitStencilFactory(const Mesh& control, RefineOptions options = {});
+    ~LimitStencilFactory();
+    LimitStencilFactory(const LimitStencilFactory&) = delete;
+    LimitStencilFactory& operator=(const LimitStencilFactory&) = delete;
+
+    // Number of faces a LimitLocation may name.
+    int numFaces() const;
+
+    // Throws Error for a bad location (face out of range, u or v outside [0, 1], NaN), naming its
+    // index in the list.
+    LimitStencilTable<double> create(const std::vector<LimitLocation>& locations,
+                                     const LimitOptions& options = {});
+
+    // Limit position, du and dv of every vertex of `level`, at the location of that vertex (for
+    // drawing a refined mesh on the limit surface; normal = du x dv).
+    LimitStencilTable<double> createForVertices(int level, const LimitOptions& options = {});
+
+    const Refiner& refiner() const;
+
+private:
+    struct Impl;
+    Impl* impl_;
+};
+
+// Applies a limit table to points (stride doubles per vertex): position, du, dv per stencil,
+// each `stride` values (reference path for tests and the CLI).
+struct LimitPoints {
+    std::vector<double> position, du, dv;
+};
+LimitPoints applyLimitTable(const LimitStencilTable<double>& table, const std::vector<double>& points,
+                            int stride);
+
+}  // namespace hnuss::far
