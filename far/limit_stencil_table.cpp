@@ -1,0 +1,776 @@
+#include "limit_stencil_table.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <complex>
+#include <map>
+#include <memory>
+#include <string>
+#include <utility>
+
+#include "error.h"
+#include "nurss_step.h"
+#include "patch_basis.h"
+
+namespace hnuss::far {
+
+namespace {
+
+using Sparse = std::vector<std::pair<int, double>>;
+
+void compress(Sparse& v) {
+    std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    size_t out = 0;
+    for (size_t k = 0; k < v.size();) {
+        const int src = v[k].first;
+        double w = 0;
+        for (; k < v.size() && v[k].first == src; ++k) w += v[k].second;
+        if (w != 0.0) v[out++] = {src, w};
+    }
+    v.resize(out);
+}
+
+// Quantities a location needs: position, du, dv, duu, duv, dvv.
+constexpr int kPos = 0, kDu = 1, kDv = 2, kDuu = 3, kDuv = 4, kDvv = 5, kQuantities = 6;
+
+// 2x2 matrix T with gradient_control = T * gradient_leaf (row-major).
+struct Frame {
+    double t[4] = {1, 0, 0, 1};
+    // Descending into a child with (u', v') = J (u, v) + c: g_parent = J^T g_child, T <- T J^T.
+    void descend(double j00, double j01, double j10, double j11) {
+        const double a = t[0] * j00 + t[1] * j01, b = t[0] * j10 + t[1] * j11;
+        const double c = t[2] * j00 + t[3] * j01, d = t[2] * j10 + t[3] * j11;
+        t[0] = a, t[1] = b, t[2] = c, t[3] = d;
+    }
+};
+
+// Moves (u, v) of a face into its child `k` of `count` (split_step.h / nurss_step.h order) and
+// updates the frame. splitKind: for two children, 0 if the face's edge 0 is nonzero, else 1.
+void intoChild(int count, int splitKind, int k, double& u, double& v, Frame& fr) {
+    const double u0 = u, v0 = v;
+    if (count == 4) {
+        switch (k) {
+            case 0: u = 2 * u0, v = 2 * v0, fr.descend(2, 0, 0, 2); break;
+            case 1: u = 2 * v0, v = 2 * (1 - u0), fr.descend(0, 2, -2, 0); break;
+            case 2: u = 2 * (1 - u0), v = 2 * (1 - v0), fr.descend(-2, 0, 0, -2); break;
+            default: u = 2 * (1 - v0), v = 2 * u0, fr.descend(0, -2, 2, 0); break;
+        }
+    } else if (count == 2) {
+        if (splitKind == 0) {
+            u = k == 0 ? 2 * u0 : 2 * u0 - 1, v = v0, fr.descend(2, 0, 0, 1);
+        } else {
+            u = k == 0 ? 2 * v0 : 2 * v0 - 1, v = 1 - u0, fr.descend(0, 2, -1, 0);
+        }
+    }
+    u = std::clamp(u, 0.0, 1.0);
+    v = std::clamp(v, 0.0, 1.0);
+}
+
+int childContaining(int count, int splitKind, double u, double v) {
+    if (count == 4) {
+        const bool hu = u >= 0.5, hv = v >= 0.5;
+        return hu ? (hv ? 2 : 1) : (hv ? 3 : 0);
+    }
+    if (count == 2) return (splitKind == 0 ? u : v) >= 0.5 ? 1 : 0;
+    return 0;
+}
+
+// Inverse of intoChild for the parameter only.
+void outOfChild(int count, int splitKind, int k, double& u, double& v) {
+    const double a = u, b = v;
+    if (count == 4) {
+        switch (k) {
+            case 0: u = a / 2, v = b / 2; break;
+            case 1: v = a / 2, u = 1 - b / 2; break;
+            case 2: u = 1 - a / 2, v = 1 - b / 2; break;
+            default: u = b / 2, v = 1 - a / 2; break;
+        }
+    } else if (count == 2) {
+        if (splitKind == 0) u = (k == 0 ? a : a + 1) / 2, v = b;
+        else v = (k == 0 ? a : a + 1) / 2, u = 1 - b;
+    }
+}
+
+// The 4x4 control grid of a regular face in its own frame: grid (a, b), a, b in -1..2, (0,0) at
+// corner 0, (1,0) at corner 1, (0,1) at corner 3; points beyond an open boundary are the mirrored
+// phantoms 2 P_0 - P_1. intervalsU/V: (beyond, -1..0, face, 1..2, beyond) as in patch_basis.h.
+struct Patch {
+    std::array<Sparse, 16> points;  // index (b + 1) * 4 + (a + 1)
+    double intervalsU[5], intervalsV[5];
+};
+
+bool isRegularVertex(const Mesh& m, int v) {
+    return m.isBoundaryVertex(v) ? m.valence(v) <= 3 : m.valence(v) == 4;
+}
+
+// Fills `out` if face f is regular: every corner regular with only quads around it, so that the
+// 3x3 faces around f are quads (no extraordinary n-gon). Before the hybrid level (strictEps) all
+// 16 points must also be regular: an EP in the block is replaced by a zero n-gon whose first-level
+// points do not follow knot insertion.
+bool gatherPatch(const Mesh& m, int f, bool strictEps, Patch& out) {
+    if (m.faceSize(f) != 4) return false;
+    int grid[4][4];
+    for (auto& row : grid)
+        for (int& x : row) x = -1;
+    auto put = [&](int a, int b, int vertex) {
+        int& cell = grid[a + 1][b + 1];
+        if (cell >= 0 && cell != vertex) return false;  // not a grid (e.g. a tiny closed mesh)
+        cell = vertex;
+        return true;
+    };
+    static const int cornerPos[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    // Directions at corner j: towards corner j+1 ("a") and towards corner j-1 ("b").
+    static const int dirA[4][2] = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}};
+    static const int dirB[4][2] = {{0, 1}, {-1, 0}, {0, -1}, {1, 0}};
+    for (int j = 0; j < 4; ++j) {
+        const int c = m.faceVertex(f, j);
+        if (!isRegularVertex(m, c)) return false;
+        const int val = m.valence(c);
+        for (int k = 0; k < m.vertexFaceCount(c); ++k)
+            if (m.faceSize(m.vertexFace(c, k)) != 4) return false;
+        int s = -1;
+        for (int k = 0; k < val; ++k)
+            if (m.vertexCorner(c, k) == m.faceOffset(f) + j) s = k;
+        if (s < 0) return false;
+        const int px = cornerPos[j][0], py = cornerPos[j][1];
+        // Direction of slot s + m: a, b, -a, -b.
+        auto dir = [&](int mm, int& dx, int& dy) {
+            mm = ((mm % 4) + 4) % 4;
+            const int* d = (mm % 2 == 0) ? dirA[j] : dirB[j];
+            const int sign = mm < 2 ? 1 : -1;
+            dx = sign * d[0], dy = sign * d[1];
+        };
+        const bool boundary = m.isBoundaryVertex(c);
+        const int faces = m.vertexFaceCount(c);
+        for (int mm = (boundary ? -s : 0); mm < (boundary ? val - s : 4); ++mm) {
+            const int slot = boundary ? s + mm : (s + mm) % 4;
+            int dx, dy;
+            dir(mm, dx, dy);
+            if (!put(px + dx, py + dy, m.vertexNeighbor(c, slot))) return false;
+            if (slot < faces) {
+                int ex, ey;
+                dir(mm + 1, ex, ey);
+                const int diag = m.heTip(m.heNext(m.vertexCorner(c, slot)));
+                if (!put(px + dx + ex, py + dy + ey, diag)) return false;
+            }
+        }
+        if (!put(px, py, c)) return false;
+    }
+    if (strictEps)
+        for (auto& row : grid)
+            for (int x : row)
+                if (x >= 0 && !isRegularVertex(m, x)) return false;
+    // Phantoms beyond open boundaries (two passes: edges first, then the corners of the grid).
+    std::array<Sparse, 16>& P = out.points;
+    for (int a = -1; a <= 2; ++a)
+        for (int b = -1; b <= 2; ++b) {
+            Sparse& cell = P[(b + 1) * 4 + (a + 1)];
+            cell.clear();
+            if (grid[a + 1][b + 1] >= 0) cell.push_back({grid[a + 1][b + 1], 1.0});
+        }
+    auto at = [&](int a, int b) -> Sparse& { return P[(b + 1) * 4 + (a + 1)]; };
+    auto reflect = [](const Sparse& p0, const Sparse& p1) {
+        Sparse r;
+        for (const auto& [v, w] : p0) r.push_back({v, 2 * w});
+        for (const auto& [v, w] : p1) r.push_back({v, -w});
+        compress(r);
+        return r;
+    };
+    for (int pass = 0; pass < 2; ++pass)
+        for (int a = -1; a <= 2; ++a)
+            for (int b = -1; b <= 2; ++b) {
+                if (!at(a, b).empty()) continue;
+                if ((a == -1 || a == 2) && !at(a == -1 ? 0 : 1, b).empty() && !at(a == -1 ? 1 : 0, b).empty())
+                    at(a, b) = reflect(at(a == -1 ? 0 : 1, b), at(a == -1 ? 1 : 0, b));
+                else if ((b == -1 || b == 2) && !at(a, b == -1 ? 0 : 1).empty() &&
+                         !at(a, b == -1 ? 1 : 0).empty())
+                    at(a, b) = reflect(at(a, b == -1 ? 0 : 1), at(a, b == -1 ? 1 : 0));
+            }
+    for (const Sparse& p : P)
+        if (p.empty()) return false;
+
+    // Knot intervals along corner 0's two edges (opposite edges of quads are equal). Where the
+    // line ends at the boundary the phantom carries the first edge's interval and beyond it the
+    // second's (README, "Open boundaries").
+    auto line = [&](int edge, int from, int to, double* e) {
+        e[2] = m.edgeInterval(edge);
+        const int before = m.continuationEdge(from, edge), after = m.continuationEdge(to, edge);
+        e[1] = before >= 0 ? m.edgeInterval(before) : e[2];
+        e[3] = after >= 0 ? m.edgeInterval(after) : e[2];
+        e[0] = before >= 0 ? m.intervalBeyond(m.otherVertex(before, from), before) : e[3];
+        e[4] = after >= 0 ? m.intervalBeyond(m.otherVertex(after, to), after) : e[1];
+    };
+    line(m.faceEdge(f, 0), m.faceVertex(f, 0), m.faceVertex(f, 1), out.intervalsU);
+    line(m.faceEdge(f, 3), m.faceVertex(f, 0), m.faceVertex(f, 3), out.intervalsV);
+    return true;
+}
+
+// Weights of the 16 patch points for each quantity at (u, v) of the patch's face.
+std::array<std::array<double, 16>, kQuantities> patchWeights(const Patch& p, double u, double v) {
+    const CubicBasis bu = cubicBasis(p.intervalsU, u), bv = cubicBasis(p.intervalsV, v);
+    std::array<std::array<double, 16>, kQuantities> w{};
+    for (int b = 0; b < 4; ++b)
+        for (int a = 0; a < 4; ++a) {
+            const int i = b * 4 + a;
+            w[kPos][i] = bu.value[a] * bv.value[b];
+            w[kDu][i] = bu.d1[a] * bv.value[b];
+            w[kDv][i] = bu.value[a] * bv.d1[b];
+            w[kDuu][i] = bu.d2[a] * bv.value[b];
+            w[kDuv][i] = bu.d1[a] * bv.d1[b];
+            w[kDvv][i] = bu.value[a] * bv.d2[b];
+        }
+    return w;
+}
+
+// Maps leaf-frame derivatives to the control face's frame: g = T g_leaf, H = T H_leaf T^T.
+void toControlFrame(const Frame& fr, std::array<Sparse, kQuantities>& q) {
+    const double* t = fr.t;
+    auto combine = [](std::initializer_list<std::pair<const Sparse*, double>> parts) {
+        Sparse r;
+        for (const auto& [s, c] : parts)
+            if (c != 0.0)
+                for (const auto& [v, w] : *s) r.push_back({v, c * w});
+        compress(r);
+        return r;
+    };
+    const Sparse du = q[kDu], dv = q[kDv], duu = q[kDuu], duv = q[kDuv], dvv = q[kDvv];
+    q[kDu] = combine({{&du, t[0]}, {&dv, t[1]}});
+    q[kDv] = combine({{&du, t[2]}, {&dv, t[3]}});
+    q[kDuu] = combine({{&duu, t[0] * t[0]}, {&duv, 2 * t[0] * t[1]}, {&dvv, t[1] * t[1]}});
+    q[kDuv] = combine({{&duu, t[0] * t[2]}, {&duv, t[0] * t[3] + t[1] * t[2]}, {&dvv, t[1] * t[3]}});
+    q[kDvv] = combine({{&duu, t[2] * t[2]}, {&duv, 2 * t[2] * t[3]}, {&dvv, t[3] * t[3]}});
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+
+struct LimitStencilFactory::Impl {
+    Refiner refiner;
+    int base = 0;  // level whose quads are the evaluation domain (1 after a NURSS step)
+    std::vector<int> quadOfControl;        // control face -> location face, -1 for non-quads
+    std::vector<int> locationBaseFace;     // location face -> face of level `base`
+    std::vector<int> locationCornerOffset; // for NURSS: control quad's 4 children, else -1
+    // Local stationary schemes around extraordinary n-gons, keyed by corner face at level K0.
+    struct EpScheme {
+        int level = 0;                  // level K of the points G
+        std::vector<int> points;        // G: vertices of level K
+        Eigen::MatrixXd A;              // G(K+1) = A G(K), stationary
+        std::vector<std::array<int, 16>> picks;  // per (sector, child 1..3): indices into G
+        std::vector<std::array<double, 5>> pickU, pickV;
+        Eigen::MatrixXd projectorOne, projectorHalf;  // spectral projectors of A
+    };
+    int k0 = -1;  // level of the corner faces handled by EpScheme
+    std::map<int, int> schemeOfCornerFace;  // face at level k0 -> index into schemes
+    std::map<int, int> sectorOfCornerFace;  // face at level k0 -> sector index
+    std::vector<EpScheme> schemes;
+    std::vector<std::vector<int>> parentFace;  // per level: parent face of each face
+
+    Impl(const Mesh& control, RefineOptions options) : refiner(control, options) {
+        base = needsNurssStep(control) ? 1 : 0;
+        refiner.refineTo(base + 1);  // the hybrid step exists from here on
+        const Mesh& m0 = refiner.mesh(0);
+        quadOfControl.assign(m0.numFaces(), -1);
+        if (base == 0) {
+            for (int f = 0; f < m0.numFaces(); ++f) {
+                quadOfControl[f] = f;
+                locationBaseFace.push_back(f);
+                locationCornerOffset.push_back(-1);
+            }
+        } else {
+            const auto& off = refiner.childFaceOffsets(1);
+            for (int f = 0; f < m0.numFaces(); ++f)
+                if (m0.faceSize(f) == 4) {
+                    quadOfControl[f] = static_cast<int>(locationBaseFace.size());
+                    locationBaseFace.push_back(-1);
+                    locationCornerOffset.push_back(off[f]);
+                }
+            for (int f = 0; f < m0.numFaces(); ++f)
+                if (m0.faceSize(f) != 4)
+                    for (int k = off[f]; k < off[f + 1]; ++k) {
+                        locationBaseFace.push_back(k);
+                        locationCornerOffset.push_back(-1);
+                    }
+        }
+    }
+
+    // Children of face f of the mesh one step above `level` (the hybrid mesh for level base+1).
+    void children(int level, int f, int& first, int& count, int& kind) {
+        const auto& off = refiner.childFaceOffsets(level);
+        first = off[f];
+        count = off[f + 1] - off[f];
+        const Mesh& parent = level == base + 1 ? refiner.hybridMesh() : refiner.mesh(level - 1);
+        kind = (count == 2 && parent.edgeInterval(parent.faceEdge(f, 0)) == 0.0) ? 1 : 0;
+    }
+
+    // Expands weights over vertices of `level` (or of the hybrid mesh when hybrid) down to
+    // `target` through the per-level tables.
+    Sparse expand(Sparse w, int level, bool hybrid, int target) {
+        if (hybrid) {
+            w = applyRows(refiner.hybridTable(), w);
+            level = base;
+        }
+        for (int l = level; l > target; --l) w = applyRows(refiner.levelTable(l), w);
+        return w;
+    }
+
+    static Sparse applyRows(const StencilTable<double>& t, const Sparse& w) {
+        Sparse r;
+        for (const auto& [row, c] : w)
+            for (int k = 0; k < t.sizes[row]; ++k)
+                r.push_back({t.indices[t.offsets[row] + k], c * t.weights[t.offsets[row] + k]});
+        compress(r);
+        return r;
+    }
+
+    bool buildSchemes(int K0);
+    void evaluate(int locFace, double u, double v, int sourceLevel, std::array<Sparse, kQuantities>& q);
+    void evaluateAtScheme(int face, double u, double v, Frame fr, int sourceLevel,
+                          std::array<Sparse, kQuantities>& q);
+    void ensureSchemes(int sourceLevel);
+};
+
+// Local schemes at corner faces of level K0: G = points of the three regular children of every
+// sector's corner face at level K0+1; A from the table of level K0+2 (checked closed on G and
+// stationary in structure and intervals). Returns false if the neighbourhoods are not yet clean.
+bool LimitStencilFactory::Impl::buildSchemes(int K0) {
+    refiner.refineTo(K0 + 2);
+    schemes.clear();
+    schemeOfCornerFace.clear();
+    sectorOfCornerFace.clear();
+    const Mesh& m = refiner.mesh(K0);
+    for (int f = 0; f < m.numFaces(); ++f) {
+        if (m.faceSize(f) == 4) continue;
+        // An extraordinary zero n-gon: its corners' sector faces, each with the corner at index 0.
+        const int n = m.faceSize(f);
+        std::vector<int> corner(n);
+        for (int i = 0; i < n; ++i) {
+            const int c = m.faceVertex(f, i);
+            corner[i] = -1;
+            for (int k = 0; k < m.vertexFaceCount(c); ++k) {
+                const int g = m.vertexFace(c, k);
+                if (g != f && m.faceVertex(g, 0) == c && m.faceSize(g) == 4) {
+                    bool touches = false;
+                    for (int e = 0; e < 4; ++e) {
+                        const int t = m.heTwin(m.faceOffset(g) + e);
+                        if (t >= 0 && m.heFace(t) == f) touches = true;
+                    }
+                    if (!touches) corner[i] = g;
+                }
+            }
+            if (corner[i] < 0) return false;
+        }
+        EpScheme s;
+        s.level = K0 + 1;
+        // Gather picks at level K (children of corner faces) and at K+1 (children of their corner
+        // children); both must have the same structure.
+        auto gatherLevel = [&](int level, const std::vector<int>& cornerFaces, std::vector<int>& points,
+                               std::vector<std::array<int, 16>>& picks,
+                               std::vector<std::array<double, 5>>& pu,
+                               std::vector<std::array<double, 5>>& pv, std::vector<int>& nextCorners) {
+            const Mesh& ml = refiner.mesh(level);
+            std::map<int, int> index;
+            for (int cf : cornerFaces) {
+                int first, count, kind;
+                children(level, cf, first, count, kind);
+                if (count != 4) return false;
+                nextCorners.push_back(first);
+                for (int k = 1; k <= 3; ++k) {
+                    Patch p;
+                    if (!gatherPatch(ml, first + k, false, p)) return false;
+                    std::array<int, 16> pick;
+                    for (int i = 0; i < 16; ++i) {
+                        if (p.points[i].size() != 1 || p.points[i][0].second != 1.0) return false;
+                        const int v = p.points[i][0].first;
+                        auto it = index.find(v);
+                        if (it == index.end()) {
+                            it = index.emplace(v, static_cast<int>(points.size())).first;
+                            points.push_back(v);
+                        }
+                        pick[i] = it->second;
+                    }
+                    picks.push_back(pick);
+                    std::array<double, 5> a, b;
+                    std::copy(p.intervalsU, p.intervalsU + 5, a.begin());
+                    std::copy(p.intervalsV, p.intervalsV + 5, b.begin());
+                    pu.push_back(a);
+                    pv.push_back(b);
+                }
+            }
+            return true;
+        };
+        std::vector<int> next1, next2, points2;
+        std::vector<std::array<int, 16>> picks2;
+        std::vector<std::array<double, 5>> pu2, pv2;
+        if (!gatherLevel(K0 + 1, corner, s.points, s.picks, s.pickU, s.pickV, next1)) return false;
+        if (!gatherLevel(K0 + 2, next1, points2, picks2, pu2, pv2, next2)) return false;
+        if (points2.size() != s.points.size() || picks2 != s.picks) return false;
+        for (size_t i = 0; i < pu2.size(); ++i)
+            for (int k = 0; k < 5; ++k)
+                if (std::abs(2 * pu2[i][k] - s.pickU[i][k]) > 1e-14 * (1 + s.pickU[i][k]) ||
+                    std::abs(2 * pv2[i][k] - s.pickV[i][k]) > 1e-14 * (1 + s.pickV[i][k]))
+                    return false;
+        const StencilTable<double>& t = refiner.levelTable(K0 + 2);
+        std::map<int, int> col;
+        for (size_t j = 0; j < s.points.size(); ++j) col[s.points[j]] = static_cast<int>(j);
+        const int G = static_cast<int>(s.points.size());
+        s.A = Eigen::MatrixXd::Zero(G, G);
+        for (int i = 0; i < G; ++i) {
+            const int row = points2[i];
+            for (int k = 0; k < t.sizes[row]; ++k) {
+                auto it = col.find(t.indices[t.offsets[row] + k]);
+                if (it == col.end()) return false;  // not closed: neighbourhood not clean yet
+                s.A(i, it->second) += t.weights[t.offsets[row] + k];
+            }
+        }
+        // Spectral projectors for eigenvalues 1 and 1/2 (Lemma 1).
+        Eigen::EigenSolver<Eigen::MatrixXd> es(s.A);
+        const Eigen::MatrixXcd V = es.eigenvectors();
+        const Eigen::MatrixXcd W = V.inverse();
+        Eigen::MatrixXcd P1 = Eigen::MatrixXcd::Zero(G, G), Ph = Eigen::MatrixXcd::Zero(G, G);
+        int ones = 0, halves = 0;
+        for (int i = 0; i < G; ++i) {
+            const std::complex<double> l = es.eigenvalues()[i];
+            if (std::abs(l - 1.0) < 1e-8) {
+                P1 += V.col(i) * W.row(i);
+                ++ones;
+            } else if (std::abs(l - 0.5) < 1e-8) {
+                Ph += V.col(i) * W.row(i);
+                ++halves;
+            }
+        }
+        if (ones != 1 || halves != 2)
+            throw Error("zero face " + std::to_string(f) + " at level " + std::to_string(K0) +
+                        ": the local subdivision matrix does not have the spectrum of Lemma 1");
+        s.projectorOne = P1.real();
+        s.projectorHalf = Ph.real();
+        const int id = static_cast<int>(schemes.size());
+        for (int i = 0; i < n; ++i) {
+            schemeOfCornerFace[corner[i]] = id;
+            sectorOfCornerFace[corner[i]] = i;
+        }
+        schemes.push_back(std::move(s));
+    }
+    k0 = K0;
+    return true;
+}
+
+void LimitStencilFactory::Impl::ensureSchemes(int sourceLevel) {
+    const int first = std::max(base + 1, sourceLevel);
+    if (k0 >= first) return;
+    for (int K0 = first; K0 <= first + 4; ++K0)
+        if (buildSchemes(K0)) return;
+    throw Error("extraordinary points are too close to each other or to the boundary for exact "
+                "limit evaluation within 4 extra levels");
+}
+
+// Evaluation inside a corner face of level k0 (corner 0 = the n-gon corner).
+void LimitStencilFactory::Impl::evaluateAtScheme(int face, double u, double v, Frame fr,
+                                                 int sourceLevel,
+                                                 std::array<Sparse, kQuantities>& q) {
+    const EpScheme& s = schemes[schemeOfCornerFace.at(face)];
+    const int sector = sectorOfCornerFace.at(face);
+    const int G = static_cast<int>(s.points.size());
+    // Row vectors over G(K + depth) for each quantity; then multiplied by A^depth.
+    std::array<Eigen::RowVectorXd, kQuantities> r;
+    for (auto& x : r) x = Eigen::RowVectorXd::Zero(G);
+    int depth = 0;
+    const int kMaxDepth = 60;  // 2^-60: closer than that, the EP's own limit (below rounding)
+    while (std::max(u, v) < 0.5 && depth < kMaxDepth) {
+        u *= 2, v *= 2;
+        fr.descend(2, 0, 0, 2);
+        ++depth;
+    }
+    auto addPatch = [&](int child, double cu, double cv, int only, double scale,
+                        Eigen::RowVectorXd* target) {
+        const int pickIndex = sector * 3 + (child - 1);
+        Patch p;
+        std::copy(s.pickU[pickIndex].begin(), s.pickU[pickIndex].end(), p.intervalsU);
+        std::copy(s.pickV[pickIndex].begin(), s.pickV[pickIndex].end(), p.intervalsV);
+        const auto w = patchWeights(p, cu, cv);
+        for (int i = 0; i < 16; ++i) target[0](s.picks[pickIndex][i]) += scale * w[only][i];
+    };
+    if (std::max(u, v) >= 0.5) {
+        const int child = childContaining(4, 0, u, v);
+        double cu = u, cv = v;
+        intoChild(4, 0, child, cu, cv, fr);
+        for (int qq = 0; qq < kQuantities; ++qq) addPatch(child, cu, cv, qq, 1.0, &r[qq]);
+        for (int d = 0; d < depth; ++d)
+            for (auto& x : r) x = x * s.A;
+    } else {
+        // The EP itself: position from the dominant eigenvector; du along the edge v = 0 (child 1
+        // at its local (0, 1), d/du = -2 d/dv1) and dv along u = 0 (child 3 at (1, 0),
+        // d/dv = -2 d/du3), both projected on the 1/2-eigenspace; second derivatives are not
+        // defined there and are taken at depth 60 on the diagonal.
+        Eigen::RowVectorXd a = Eigen::RowVectorXd::Zero(G), b = Eigen::RowVectorXd::Zero(G),
+                           c = Eigen::RowVectorXd::Zero(G);
+        addPatch(1, 0.0, 1.0, kPos, 1.0, &a);
+        addPatch(1, 0.0, 1.0, kDv, -2.0, &b);
+        addPatch(3, 1.0, 0.0, kDu, -2.0, &c);
+        r[kPos] = a * s.projectorOne;
+        // Derivatives in the corner face's frame at depth 0 scale as 2^depth * A^depth -> P_half.
+        r[kDu] = b * s.projectorHalf;
+        r[kDv] = c * s.projectorHalf;
+        // fr already includes the 2^depth factors; undo them for the projected first derivatives.
+        const double undo = std::ldexp(1.0, -depth);
+        r[kDu] *= undo;
+        r[kDv] *= undo;
+        Frame f2 = fr;
+        double cu = 1.0, cv = 1.0;
+        intoChild(4, 0, 2, cu, cv, f2);  // child 2 local (0, 0) is the corner face's centre
+        Eigen::RowVectorXd h[3];
+        for (auto& x : h) x = Eigen::RowVectorXd::Zero(G);
+        addPatch(2, 0.0, 0.0, kDuu, 1.0, &h[0]);
+        addPatch(2, 0.0, 0.0, kDuv, 1.0, &h[1]);
+        addPatch(2, 0.0, 0.0, kDvv, 1.0, &h[2]);
+        for (int d = 0; d < depth; ++d)
+            for (auto& x : h) x = x * s.A;
+        r[kDuu] = h[0], r[kDuv] = h[1], r[kDvv] = h[2];
+        // Frames: first derivatives use fr (control <- corner face at depth), second use f2.
+        std::array<Sparse, kQuantities> qq;
+        for (int k = 0; k < kQuantities; ++k) {
+            Sparse sp;
+            for (int j = 0; j < G; ++j)
+                if (r[k](j) != 0.0) sp.push_back({s.points[j], r[k](j)});
+            qq[k] = expand(sp, s.level, false, sourceLevel);
+        }
+        std::array<Sparse, kQuantities> first = qq, second = qq;
+        toControlFrame(fr, first);
+        toControlFrame(f2, second);
+        q[kPos] = qq[kPos];
+        q[kDu] = first[kDu], q[kDv] = first[kDv];
+        q[kDuu] = second[kDuu], q[kDuv] = second[kDuv], q[kDvv] = second[kDvv];
+        return;
+    }
+    for (int k = 0; k < kQuantities; ++k) {
+        Sparse sp;
+        for (int j = 0; j < G; ++j)
+            if (r[k](j) != 0.0) sp.push_back({s.points[j], r[k](j)});
+        q[k] = expand(sp, s.level, false, sourceLevel);
+    }
+    toControlFrame(fr, q);
+}
+
+void LimitStencilFactory::Impl::evaluate(int locFace, double u, double v, int sourceLevel,
+                                         std::array<Sparse, kQuantities>& q) {
+    Frame fr;
+    int level = base, face = locationBaseFace[locFace];
+    bool hybrid = false;
+    if (face < 0) {  // control quad of a mesh that had a NURSS step: its 4 children at level 1
+        const int k = childContaining(4, 0, u, v);
+        intoChild(4, 0, k, u, v, fr);
+        face = locationCornerOffset[locFace] + k;
+    }
+    for (int guard = 0; guard < 64; ++guard) {
+        const Mesh& m = hybrid ? refiner.hybridMesh() : refiner.mesh(level);
+        const bool deepEnough = hybrid ? base >= sourceLevel : level >= sourceLevel;
+        Patch p;
+        if (deepEnough && gatherPatch(m, face, !hybrid && level <= base, p)) {
+            const auto w = patchWeights(p, u, v);
+            for (int k = 0; k < kQuantities; ++k) {
+                Sparse sp;
+                for (int i = 0; i < 16; ++i)
+                    for (const auto& [vv, c] : p.points[i]) sp.push_back({vv, c * w[k][i]});
+                compress(sp);
+                q[k] = expand(std::move(sp), level, hybrid, sourceLevel);
+            }
+            toControlFrame(fr, q);
+            return;
+        }
+        if (!hybrid && level == base) {
+            hybrid = true;  // same face index: control faces come first in the hybrid mesh
+            continue;
+        }
+        const int childLevel = hybrid ? base + 1 : level + 1;
+        if (k0 >= 0 && !hybrid && level == k0 && schemeOfCornerFace.count(face)) {
+            evaluateAtScheme(face, u, v, fr, sourceLevel, q);
+            return;
+        }
+        if (!hybrid && level >= k0 && k0 >= 0)
+            throw Error("internal: face " + std::to_string(face) + " of level " + std::to_string(level) +
+                        " is neither regular nor next to an extraordinary zero face");
+        refiner.refineTo(childLevel);
+        int first, count, kind;
+        children(childLevel, face, first, count, kind);
+        const int k = childContaining(count, kind, u, v);
+        intoChild(count, kind, k, u, v, fr);
+        face = first + k;
+        level = childLevel;
+        hybrid = false;
+    }
+    throw Error("internal: limit evaluation did not reach a regular patch");
+}
+
+LimitStencilFactory::LimitStencilFactory(const Mesh& control, RefineOptions options)
+    : impl_(new Impl(control, options)) {}
+
+LimitStencilFactory::~LimitStencilFactory() { delete impl_; }
+
+int LimitStencilFactory::numFaces() const { return static_cast<int>(impl_->locationBaseFace.size()); }
+
+const Refiner& LimitStencilFactory::refiner() const { return impl_->refiner; }
+
+LimitStencilTable<double> LimitStencilFactory::create(const std::vector<LimitLocation>& locations,
+                                                      const LimitOptions& options) {
+    if (options.sourceLevel < 0 || options.sourceLevel > Refiner::kMaxLevel)
+        throw Error("source level " + std::to_string(options.sourceLevel) + " out of range");
+    for (size_t i = 0; i < locations.size(); ++i) {
+        const LimitLocation& l = locations[i];
+        if (l.face < 0 || l.face >= numFaces())
+            throw Error("location " + std::to_string(i) + ": face " + std::to_string(l.face) +
+                        " out of range (" + std::to_string(numFaces()) + " faces)");
+        if (!(l.u >= 0.0 && l.u <= 1.0) || !(l.v >= 0.0 && l.v <= 1.0))
+            throw Error("location " + std::to_string(i) + ": (u, v) = (" + std::to_string(l.u) + ", " +
+                        std::to_string(l.v) + ") is not in [0, 1]^2");
+    }
+    impl_->refiner.refineTo(std::max(1, options.sourceLevel));
+    impl_->ensureSchemes(options.sourceLevel);
+    LimitStencilTable<double> t;
+    t.numSources = impl_->refiner.mesh(options.sourceLevel).numVertices();
+    const bool second = options.secondDerivatives;
+    for (const LimitLocation& l : locations) {
+        std::array<Sparse, kQuantities> q;
+        impl_->evaluate(l.face, l.u, l.v, options.sourceLevel, q);
+        // One index list for all quantities: the union of their sources.
+        std::map<int, std::array<double, kQuantities>> merged;
+        for (int k = 0; k < (second ? kQuantities : 3); ++k)
+            for (const auto& [v, w] : q[k]) merged[v][k] += w;
+        t.offsets.push_back(static_cast<int64_t>(t.indices.size()));
+        t.sizes.push_back(static_cast<int>(merged.size()));
+        for (const auto& [v, w] : merged) {
+            t.indices.push_back(v);
+            t.weights.push_back(w[kPos]);
+            t.duWeights.push_back(w[kDu]);
+            t.dvWeights.push_back(w[kDv]);
+            if (second) {
+                t.duuWeights.push_back(w[kDuu]);
+                t.duvWeights.push_back(w[kDuv]);
+                t.dvvWeights.push_back(w[kDvv]);
+            }
+        }
+    }
+    return t;
+}
+
+LimitStencilTable<double> LimitStencilFactory::createForVertices(int level, const LimitOptions& options) {
+    impl_->refiner.refineTo(std::max(level, 1));
+    const Refiner& r = impl_->refiner;
+    const Mesh& m = r.mesh(level);
+    const int base = impl_->base;
+    std::vector<LimitLocation> locations(m.numVertices());
+    static const double cornerUV[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    // Parent faces per level, for walking a face up to the evaluation domain.
+    auto parentsOf = [&](int l) {
+        const auto& off = r.childFaceOffsets(l);
+        std::vector<int> parent(off.back());
+        for (int f = 0; f + 1 < static_cast<int>(off.size()); ++f)
+            for (int k = off[f]; k < off[f + 1]; ++k) parent[k] = f;
+        return parent;
+    };
+    std::vector<std::vector<int>> parent(level + 1);
+    for (int l = base + 1; l <= level; ++l) parent[l] = parentsOf(l);
+    const Mesh& base0 = r.mesh(0);
+    const std::vector<int> parentOfLevel1 = base == 1 ? parentsOf(1) : std::vector<int>();
+    std::vector<int> locationOfBaseFace(base == 1 ? r.mesh(1).numFaces() : 0, -1);
+    for (int i = 0; i < numFaces(); ++i)
+        if (impl_->locationBaseFace[i] >= 0 && base == 1) locationOfBaseFace[impl_->locationBaseFace[i]] = i;
+    for (int vtx = 0; vtx < m.numVertices(); ++vtx) {
+        bool found = false;
+        if (level < base) {  // control vertex of a mesh with non-quad faces
+            for (int s = 0; s < m.vertexFaceCount(vtx) && !found; ++s) {
+                const int f = m.vertexFace(vtx, s);
+                int corner = 0;
+                while (m.faceVertex(f, corner) != vtx) ++corner;
+                if (m.faceSize(f) == 4) {
+                    locations[vtx] = {impl_->quadOfControl[f], cornerUV[corner][0], cornerUV[corner][1]};
+                } else {  // child `corner` of the NURSS split has this vertex at its (0, 0)
+                    locations[vtx] = {locationOfBaseFace[r.childFaceOffsets(1)[f] + corner], 0.0, 0.0};
+                }
+                found = true;
+            }
+            continue;
+        }
+        for (int s = 0; s < m.vertexFaceCount(vtx) && !found; ++s) {
+            int f = m.vertexFace(vtx, s);
+            if (m.faceSize(f) != 4) continue;
+            int corner = 0;
+            while (m.faceVertex(f, corner) != vtx) ++corner;
+            double u = cornerUV[corner][0], v = cornerUV[corner][1];
+            int l = level;
+            bool ok = true;
+            while (l > base) {
+                const int p = parent[l][f];
+                const Mesh& pm = l == base + 1 ? r.hybridMesh() : r.mesh(l - 1);
+                const auto& off = r.childFaceOffsets(l);
+                const int count = off[p + 1] - off[p];
+                const int kind = (count == 2 && pm.edgeInterval(pm.faceEdge(p, 0)) == 0.0) ? 1 : 0;
+                outOfChild(count, kind, f - off[p], u, v);
+                f = p;
+                --l;
+                if (l == base && f >= r.mesh(base).numFaces()) ok = false;  // strip or zero face
+                if (!ok) break;
+            }
+            if (!ok) continue;
+            // f is now a face of level `base`.
+            int loc = -1;
+            if (base == 0) {
+                loc = f;
+            } else {
+                const int cp = parentOfLevel1[f];
+                if (base0.faceSize(cp) == 4) {
+                    outOfChild(4, 0, f - r.childFaceOffsets(1)[cp], u, v);
+                    loc = impl_->quadOfControl[cp];
+                } else {
+                    loc = locationOfBaseFace[f];
+                }
+            }
+            locations[vtx] = {loc, std::clamp(u, 0.0, 1.0), std::clamp(v, 0.0, 1.0)};
+            found = true;
+        }
+        if (!found) throw Error("vertex " + std::to_string(vtx) + " of level " + std::to_string(level) +
+                                " lies on no face of the evaluation domain");
+    }
+    return create(locations, options);
+}
+
+template <class Real>
+LimitStencilTable<Real> convertLimitTable(const LimitStencilTable<double>& t) {
+    LimitStencilTable<Real> r;
+    static_cast<StencilTable<Real>&>(r) = convertTable<Real>(t);
+    auto conv = [](const std::vector<double>& v) { return std::vector<Real>(v.begin(), v.end()); };
+    r.duWeights = conv(t.duWeights);
+    r.dvWeights = conv(t.dvWeights);
+    r.duuWeights = conv(t.duuWeights);
+    r.duvWeights = conv(t.duvWeights);
+    r.dvvWeights = conv(t.dvvWeights);
+    return r;
+}
+template LimitStencilTable<float> convertLimitTable<float>(const LimitStencilTable<double>&);
+template LimitStencilTable<double> convertLimitTable<double>(const LimitStencilTable<double>&);
+
+LimitPoints applyLimitTable(const LimitStencilTable<double>& t, const std::vector<double>& points,
+                            int stride) {
+    if (stride <= 0 || points.size() != static_cast<size_t>(t.numSources) * stride)
+        throw Error("applyLimitTable: " + std::to_string(points.size()) + " values for " +
+                    std::to_string(t.numSources) + " vertices of stride " + std::to_string(stride));
+    LimitPoints out;
+    const size_t n = static_cast<size_t>(t.numStencils()) * stride;
+    out.position.assign(n, 0.0);
+    out.du.assign(n, 0.0);
+    out.dv.assign(n, 0.0);
+    for (int s = 0; s < t.numStencils(); ++s)
+        for (int k = 0; k < t.sizes[s]; ++k) {
+            const int64_t e = t.offsets[s] + k;
+            const double* p = &points[static_cast<size_t>(t.indices[e]) * stride];
+            for (int c = 0; c < stride; ++c) {
+                out.position[static_cast<size_t>(s) * stride + c] += t.weights[e] * p[c];
+                out.du[static_cast<size_t>(s) * stride + c] += t.duWeights[e] * p[c];
+                out.dv[static_cast<size_t>(s) * stride + c] += t.dvWeights[e] * p[c];
+            }
+        }
+    return out;
+}
+
+}  // namespace hnuss::far
