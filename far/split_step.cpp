@@ -88,7 +88,17 @@ SplitResult splitStep(const Mesh& m, const RefineOptions& options) {
     }
 
     StencilBuilder rows(nv, static_cast<int>(origins.size()));
-    auto beyondM = [&m](int w, int e) { return m.intervalBeyond(w, e); };
+    // Interval beyond each end of each edge, looked up once per level (the rules ask ~20 times
+    // per new vertex).
+    std::vector<double> beyondEnd(2 * static_cast<size_t>(m.numEdges()));
+    for (int e = 0; e < m.numEdges(); ++e) {
+        const auto ends = m.edgeVertices(e);
+        beyondEnd[2 * e] = m.intervalBeyond(ends[0], e);
+        beyondEnd[2 * e + 1] = m.intervalBeyond(ends[1], e);
+    }
+    auto beyondM = [&](int w, int e) {
+        return beyondEnd[2 * static_cast<size_t>(e) + (m.heVertex(m.edgeHalfEdge(e)) == w ? 0 : 1)];
+    };
 
     // Vertex points.
     for (int v = 0; v < nv; ++v) {
@@ -96,7 +106,7 @@ SplitResult splitStep(const Mesh& m, const RefineOptions& options) {
         auto d = [&](int k) { return m.edgeInterval(m.vertexEdge(v, k % val)); };
         auto beyond = [&](int k) {
             k %= val;
-            return m.intervalBeyond(m.vertexNeighbor(v, k), m.vertexEdge(v, k));
+            return beyondM(m.vertexNeighbor(v, k), m.vertexEdge(v, k));
         };
         if (ngonOf[v] >= 0) {
             const int f = ngonOf[v], n = m.faceSize(f), j = cornerIndex[v];
@@ -131,7 +141,7 @@ SplitResult splitStep(const Mesh& m, const RefineOptions& options) {
         if (edgePoint[e] < 0) continue;
         const int h = m.edgeHalfEdge(e);
         const int a = m.heVertex(h), b = m.heTip(h);
-        const double dA = m.intervalBeyond(a, e), dB = m.intervalBeyond(b, e);
+        const double dA = beyondM(a, e), dB = beyondM(b, e);
         if (!edgePointDefined(dA, m.edgeInterval(e), dB)) multiplicity4("edge " + std::to_string(e));
         const auto we = edgePointWeights(dA, m.edgeInterval(e), dB);  // a, b
         const int t = m.heTwin(h);
@@ -146,7 +156,7 @@ SplitResult splitStep(const Mesh& m, const RefineOptions& options) {
             const int p = m.heTip(tp), q = m.heTip(tq);
             const int eY = m.heEdge(m.heNext(hy)), eP = m.heEdge(tp);
             const double dY = m.edgeInterval(eY), dP = m.edgeInterval(eP);
-            const double bY = m.intervalBeyond(y, eY), bP = m.intervalBeyond(p, eP);
+            const double bY = beyondM(y, eY), bP = beyondM(p, eP);
             if (!vertexPointDefined(bY, dY, dP, bP)) multiplicity4("edge " + std::to_string(e));
             const auto wt = vertexPointWeights(bY, dY, dP, bP);  // y-row, a-row, p-row
             rows.add(y, wt[0] * we[0]);

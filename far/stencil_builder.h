@@ -1,7 +1,6 @@
 #pragma once
 // Accumulates one stencil row at a time (a rule adds weighted source vertices; repeated sources,
 // which happen on small closed meshes, are merged) and appends rows to a CSR table.
-#include <algorithm>
 #include <utility>
 #include <vector>
 
@@ -23,22 +22,32 @@ public:
         if (weight != 0.0) row_.emplace_back(source, weight);
     }
 
-    // Ends the current row (merging duplicates) and returns its index.
+    // Ends the current row (merging repeated sources, which rules only produce on tiny closed
+    // meshes) and returns its index. Rows are short (<= 16), so a quadratic merge beats sorting.
     int finishRow() {
-        std::sort(row_.begin(), row_.end(),
-                  [](const auto& a, const auto& b) { return a.first < b.first; });
         table_.offsets.push_back(static_cast<int64_t>(table_.indices.size()));
-        int size = 0;
-        for (size_t k = 0; k < row_.size();) {
-            const int src = row_[k].first;
-            double w = 0.0;
-            for (; k < row_.size() && row_[k].first == src; ++k) w += row_[k].second;
-            if (w == 0.0) continue;
-            table_.indices.push_back(src);
-            table_.weights.push_back(w);
-            ++size;
+        const size_t start = table_.indices.size();
+        for (const auto& [src, w] : row_) {
+            size_t k = start;
+            while (k < table_.indices.size() && table_.indices[k] != src) ++k;
+            if (k < table_.indices.size()) {
+                table_.weights[k] += w;
+            } else {
+                table_.indices.push_back(src);
+                table_.weights.push_back(w);
+            }
         }
-        table_.sizes.push_back(size);
+        // Drop entries that cancelled to exactly zero.
+        size_t out = start;
+        for (size_t k = start; k < table_.indices.size(); ++k)
+            if (table_.weights[k] != 0.0) {
+                table_.indices[out] = table_.indices[k];
+                table_.weights[out] = table_.weights[k];
+                ++out;
+            }
+        table_.indices.resize(out);
+        table_.weights.resize(out);
+        table_.sizes.push_back(static_cast<int>(out - start));
         row_.clear();
         return static_cast<int>(table_.sizes.size()) - 1;
     }
