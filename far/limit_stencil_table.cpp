@@ -178,16 +178,22 @@ bool gatherPatch(const Mesh& m, int f, bool strictEps, Patch& out) {
         compress(r);
         return r;
     };
-    for (int pass = 0; pass < 2; ++pass)
+    // A column (row) beyond the face is phantom when the line ends at the boundary there: both
+    // its cells next to the face are missing. Columns first, then rows (whose corner cells then
+    // reflect phantom column cells: bilinear extrapolation).
+    auto missing = [&](int a, int b) { return at(a, b).empty(); };
+    for (int a : {-1, 2}) {
+        if (!missing(a, 0) || !missing(a, 1)) continue;
+        const int in0 = a == -1 ? 0 : 1, in1 = a == -1 ? 1 : 0;
+        for (int b = -1; b <= 2; ++b)
+            if (missing(a, b) && !missing(in0, b) && !missing(in1, b)) at(a, b) = reflect(at(in0, b), at(in1, b));
+    }
+    for (int b : {-1, 2}) {
+        if (!missing(0, b) || !missing(1, b)) continue;
+        const int in0 = b == -1 ? 0 : 1, in1 = b == -1 ? 1 : 0;
         for (int a = -1; a <= 2; ++a)
-            for (int b = -1; b <= 2; ++b) {
-                if (!at(a, b).empty()) continue;
-                if ((a == -1 || a == 2) && !at(a == -1 ? 0 : 1, b).empty() && !at(a == -1 ? 1 : 0, b).empty())
-                    at(a, b) = reflect(at(a == -1 ? 0 : 1, b), at(a == -1 ? 1 : 0, b));
-                else if ((b == -1 || b == 2) && !at(a, b == -1 ? 0 : 1).empty() &&
-                         !at(a, b == -1 ? 1 : 0).empty())
-                    at(a, b) = reflect(at(a, b == -1 ? 0 : 1), at(a, b == -1 ? 1 : 0));
-            }
+            if (missing(a, b) && !missing(a, in0) && !missing(a, in1)) at(a, b) = reflect(at(a, in0), at(a, in1));
+    }
     for (const Sparse& p : P)
         if (p.empty()) return false;
 
@@ -260,7 +266,8 @@ struct LimitStencilFactory::Impl {
         Eigen::MatrixXd A;              // G(K+1) = A G(K), stationary
         std::vector<std::array<int, 16>> picks;  // per (sector, child 1..3): indices into G
         std::vector<std::array<double, 5>> pickU, pickV;
-        Eigen::MatrixXd projectorOne, projectorHalf;  // spectral projectors of A
+        Eigen::MatrixXd projectorHalf;  // spectral projector of A on its 1/2-eigenspace
+        Eigen::RowVectorXd leftOne;     // left eigenvector of 1, summing to 1 (the limit point)
     };
     int k0 = -1;  // level of the corner faces handled by EpScheme
     std::map<int, int> schemeOfCornerFace;  // face at level k0 -> index into schemes
@@ -425,27 +432,30 @@ bool LimitStencilFactory::Impl::buildSchemes(int K0) {
                 s.A(i, it->second) += t.weights[t.offsets[row] + k];
             }
         }
-        // Spectral projectors for eigenvalues 1 and 1/2 (Lemma 1).
-        Eigen::EigenSolver<Eigen::MatrixXd> es(s.A);
-        const Eigen::MatrixXcd V = es.eigenvectors();
-        const Eigen::MatrixXcd W = V.inverse();
-        Eigen::MatrixXcd P1 = Eigen::MatrixXcd::Zero(G, G), Ph = Eigen::MatrixXcd::Zero(G, G);
+        // Spectrum (Lemma 1) and the spectral projector on the 1/2-eigenspace, from its right and
+        // left null spaces (real and better conditioned than inverting the eigenvector matrix).
+        Eigen::EigenSolver<Eigen::MatrixXd> es(s.A, false);
         int ones = 0, halves = 0;
         for (int i = 0; i < G; ++i) {
             const std::complex<double> l = es.eigenvalues()[i];
-            if (std::abs(l - 1.0) < 1e-8) {
-                P1 += V.col(i) * W.row(i);
-                ++ones;
-            } else if (std::abs(l - 0.5) < 1e-8) {
-                Ph += V.col(i) * W.row(i);
-                ++halves;
-            }
+            ones += std::abs(l - 1.0) < 1e-8;
+            halves += std::abs(l - 0.5) < 1e-8;
         }
-        if (ones != 1 || halves != 2)
+        const Eigen::MatrixXd shifted = s.A - 0.5 * Eigen::MatrixXd::Identity(G, G);
+        Eigen::FullPivLU<Eigen::MatrixXd> right(shifted), left(shifted.transpose());
+        right.setThreshold(1e-10);
+        left.setThreshold(1e-10);
+        if (ones != 1 || halves != 2 || right.dimensionOfKernel() != 2 || left.dimensionOfKernel() != 2)
             throw Error("zero face " + std::to_string(f) + " at level " + std::to_string(K0) +
                         ": the local subdivision matrix does not have the spectrum of Lemma 1");
-        s.projectorOne = P1.real();
-        s.projectorHalf = Ph.real();
+        const Eigen::MatrixXd R = right.kernel(), L = left.kernel().transpose();
+        s.projectorHalf = R * (L * R).inverse() * L;
+        Eigen::FullPivLU<Eigen::MatrixXd> one((s.A - Eigen::MatrixXd::Identity(G, G)).transpose());
+        one.setThreshold(1e-10);
+        if (one.dimensionOfKernel() != 1)
+            throw Error("zero face " + std::to_string(f) + ": eigenvalue 1 is not simple");
+        s.leftOne = one.kernel().col(0).transpose();
+        s.leftOne /= s.leftOne.sum();
         const int id = static_cast<int>(schemes.size());
         for (int i = 0; i < n; ++i) {
             schemeOfCornerFace[corner[i]] = id;
@@ -497,10 +507,16 @@ void LimitStencilFactory::Impl::evaluateAtScheme(int face, double u, double v, F
         double cu = u, cv = v;
         intoChild(4, 0, child, cu, cv, fr);
         for (int qq = 0; qq < kQuantities; ++qq) addPatch(child, cu, cv, qq, 1.0, &r[qq]);
+        // Derivative rows sum to zero exactly (A 1 = 1); rounding would leave a component along the
+        // limit point that the 2^depth of the chain rule amplifies, so it is removed each step.
         for (int d = 0; d < depth; ++d)
-            for (auto& x : r) x = x * s.A;
+            for (int k = 0; k < kQuantities; ++k) {
+                r[k] = r[k] * s.A;
+                if (k != kPos) r[k] -= r[k].sum() * s.leftOne;
+            }
     } else {
-        // The EP itself: position from the dominant eigenvector; du along the edge v = 0 (child 1
+        // The EP itself: position as the limit of A^depth (depth 60: within 2^-60 of the dominant
+        // eigenvector's limit); du along the edge v = 0 (child 1
         // at its local (0, 1), d/du = -2 d/dv1) and dv along u = 0 (child 3 at (1, 0),
         // d/dv = -2 d/du3), both projected on the 1/2-eigenspace; second derivatives are not
         // defined there and are taken at depth 60 on the diagonal.
@@ -509,7 +525,8 @@ void LimitStencilFactory::Impl::evaluateAtScheme(int face, double u, double v, F
         addPatch(1, 0.0, 1.0, kPos, 1.0, &a);
         addPatch(1, 0.0, 1.0, kDv, -2.0, &b);
         addPatch(3, 1.0, 0.0, kDu, -2.0, &c);
-        r[kPos] = a * s.projectorOne;
+        r[kPos] = a;  // times A^depth below: converges to the dominant eigenvector like 2^-depth
+        for (int d = 0; d < depth; ++d) r[kPos] = r[kPos] * s.A;
         // Derivatives in the corner face's frame at depth 0 scale as 2^depth * A^depth -> P_half.
         r[kDu] = b * s.projectorHalf;
         r[kDv] = c * s.projectorHalf;
@@ -526,7 +543,10 @@ void LimitStencilFactory::Impl::evaluateAtScheme(int face, double u, double v, F
         addPatch(2, 0.0, 0.0, kDuv, 1.0, &h[1]);
         addPatch(2, 0.0, 0.0, kDvv, 1.0, &h[2]);
         for (int d = 0; d < depth; ++d)
-            for (auto& x : h) x = x * s.A;
+            for (auto& x : h) {
+                x = x * s.A;
+                x -= x.sum() * s.leftOne;
+            }
         r[kDuu] = h[0], r[kDuv] = h[1], r[kDvv] = h[2];
         // Frames: first derivatives use fr (control <- corner face at depth), second use f2.
         std::array<Sparse, kQuantities> qq;

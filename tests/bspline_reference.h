@@ -266,4 +266,57 @@ inline std::vector<double> refineGrid(const std::vector<double>& pts, int mu, in
     return out;
 }
 
+// Cubic B-spline basis and its first two derivatives by the Cox-de Boor recursion on a full
+// standard knot vector u_0..u_{nb} (nb degree-0 functions; basis N_j, j = 0..nb-4, has support
+// [u_j, u_{j+4}] and control point b(u_{j+1}, u_{j+2}, u_{j+3})). The degree-0 functions are the
+// indicator of the chosen span [u_span, u_{span+1}] (which must have positive length), not the
+// half-open rule, so that t = u_{span+1} is evaluated from the left piece: one-sided values at
+// multiple knots. Terms with a zero denominator are dropped (0/0 = 0). N, dN, ddN: nb-3 entries.
+// Derivatives: N'_{j,p} = p (N_{j,p-1} / (u_{j+p} - u_j) - N_{j+1,p-1} / (u_{j+p+1} - u_{j+1})).
+inline void cubicBasisOnSpan(const std::vector<double>& u, int span, double t, std::vector<double>* N,
+                             std::vector<double>* dN, std::vector<double>* ddN) {
+    const int nb = static_cast<int>(u.size()) - 1;
+    if (span < 0 || span >= nb || !(u[span + 1] > u[span]))
+        throw std::logic_error("cubicBasisOnSpan: span of zero length or out of range");
+    // B[p][q]: degree-p basis function q (q + p < nb), p = 0..3.
+    std::vector<std::vector<double>> B(4, std::vector<double>(static_cast<size_t>(nb), 0.0));
+    B[0][span] = 1.0;
+    for (int p = 1; p <= 3; ++p)
+        for (int q = 0; q + p < nb; ++q) {
+            double v = 0.0;
+            if (u[q + p] > u[q]) v += (t - u[q]) / (u[q + p] - u[q]) * B[p - 1][q];
+            if (u[q + p + 1] > u[q + 1])
+                v += (u[q + p + 1] - t) / (u[q + p + 1] - u[q + 1]) * B[p - 1][q + 1];
+            B[p][q] = v;
+        }
+    auto deriv = [&](const std::vector<double>& lower, int p, int q) {  // d/dt of N_{q,p} from degree p-1 values
+        double v = 0.0;
+        if (u[q + p] > u[q]) v += lower[q] / (u[q + p] - u[q]);
+        if (u[q + p + 1] > u[q + 1]) v -= lower[q + 1] / (u[q + p + 1] - u[q + 1]);
+        return p * v;
+    };
+    std::vector<double> d2(static_cast<size_t>(nb), 0.0);  // first derivatives of the quadratics
+    for (int q = 0; q + 2 < nb; ++q) d2[q] = deriv(B[1], 2, q);
+    const int n3 = nb - 3;
+    N->assign(static_cast<size_t>(n3), 0.0);
+    dN->assign(static_cast<size_t>(n3), 0.0);
+    ddN->assign(static_cast<size_t>(n3), 0.0);
+    for (int q = 0; q < n3; ++q) {
+        (*N)[q] = B[3][q];
+        (*dN)[q] = deriv(B[2], 3, q);
+        (*ddN)[q] = deriv(d2, 3, q);
+    }
+}
+
+// The standard knot vector of a Curve's knots K_0..K_{N+1} (X_j = b(K_j, K_{j+1}, K_{j+2})):
+// u_{q+1} = K_q plus one arbitrary knot at each end, as in evaluate(). The piece between X_k and
+// X_{k+1}, [K_{k+1}, K_{k+2}], is the span k + 2 of u.
+inline std::vector<double> standardKnots(const std::vector<double>& K) {
+    std::vector<double> u;
+    u.push_back(K.front() - 1.0);
+    u.insert(u.end(), K.begin(), K.end());
+    u.push_back(K.back() + 1.0);
+    return u;
+}
+
 }  // namespace bspline_ref
