@@ -15,8 +15,12 @@
 // non-uniform bicubic B-spline patch of those 16 points with their knot intervals (Cox–de Boor).
 // Elsewhere the face is subdivided (the same tables as refinement) until the location lies in a
 // regular patch; near an extraordinary n-gon the stationary local scheme of the Appendix is
-// iterated (a matrix read from the tables, checked closed), and the EP itself is the dominant
-// eigenvector limit with its tangents from the two 1/2-eigenvectors.
+// iterated (a matrix read from the tables, checked closed and stationary), and the EP itself is
+// the limit of that iteration with its tangents from the 1/2-eigenspace projector: du is the
+// one-sided derivative along the face's edge v = 0, dv along u = 0 (the face parameterization is
+// only C0 at an EP; the surface is G1, so du x dv is the normal). Locations closer to the EP than
+// 2^-60 in (u, v) are the EP (the difference is below rounding). Second derivatives do not exist
+// at an EP; there the table holds those at (2^-61, 2^-61), a documented stand-in.
 #include <vector>
 
 #include "mesh.h"
