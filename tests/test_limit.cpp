@@ -527,8 +527,8 @@ std::vector<double> perturbed(const std::vector<double>& pts, unsigned seed) {
     return out;
 }
 
-// (u, v) of the point at parameter s in [0, 1] along edge k of a quad (from corner k to k+1), and
-// the derivative d/ds as a combination (cu, cv) of du, dv.
+// (u, v) of the point at parameter s in [0, 1] along edge k of a quad (from corner k to k+1); and
+// (alongEdge) the derivative d/ds there from du, dv.
 LimitLocation edgeLocation(int face, int k, double s) {
     switch (k) {
         case 0: return {face, s, 0.0};
@@ -569,7 +569,11 @@ void checkContinuity(const TestMesh& tm, const std::vector<double>& pts, const s
     LimitStencilFactory factory(mesh);
     ASSERT_EQ(factory.numFaces(), mesh.numFaces()) << name;
 
-    const std::vector<double> params = {0.0, 1e-6, 0.125, 0.5, 0.8125, 1 - 1e-6, 1.0};
+    // Dyadic, so that 1 - s is exact and both faces name the same point; 3 * 2^-22 ~ 7e-7 and
+    // 3 * 2^-32 ~ 7e-10 from the end vertices, inside (not at the corner of) a sub-patch.
+    const double nearA = 3 * std::ldexp(1.0, -22), nearB = 3 * std::ldexp(1.0, -32);
+    const std::vector<double> params = {0.0,  nearB,        nearA,        0.125, 0.5,
+                                        0.8125, 1 - nearA, 1 - nearB, 1.0};
     struct Pair {
         int edge, kA, kB;
         double s;
