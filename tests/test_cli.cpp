@@ -1,17 +1,21 @@
 // End-to-end tests of the `hnuss` command-line tool: runs the built binary on the meshes of
 // examples/data and on bad inputs written to a temporary directory, and checks exit statuses
 // (0 ok, 1 input/computation error, 2 bad usage), one-line messages that name the problem, and
-// that `refine` output reloads.
+// that `refine` and `limit` output reloads; `eval` and `limit` are checked for line counts,
+// finite numbers, the rational quotient rule, and boundaries shared by two faces.
 //
 // The binary: HNUSS_CLI_PATH if defined, else HNUSS_CLI (tests/CMakeLists.txt defines it when
 // the tool is built), else "${HNUSS_SOURCE_DIR}/build/hnuss" (skipped if that does not exist).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <map>
 #include <random>
 #include <sstream>
 #include <string>
@@ -124,6 +128,80 @@ int countLines(const std::string& text, const std::string& prefix) {
     return n;
 }
 
+// Whitespace-separated numbers of each line (a token that is not a number reads as NaN).
+std::vector<std::vector<double>> numberLines(const std::string& text) {
+    std::vector<std::vector<double>> rows;
+    std::istringstream in(text);
+    std::string line;
+    while (std::getline(in, line)) {
+        std::istringstream ls(line);
+        std::vector<double> row;
+        std::string tok;
+        while (ls >> tok) {
+            char* end = nullptr;
+            row.push_back(std::strtod(tok.c_str(), &end));
+            if (*end != '\0') row.back() = std::nan("");
+        }
+        rows.push_back(row);
+    }
+    return rows;
+}
+
+bool allFinite(const std::vector<double>& row) {
+    for (double x : row)
+        if (!std::isfinite(x)) return false;
+    return true;
+}
+
+// The lines of an OBJ text that start with "KEYWORD ": their fields after the keyword.
+std::vector<std::vector<std::string>> objRecords(const std::string& text, const std::string& keyword) {
+    std::vector<std::vector<std::string>> out;
+    std::istringstream in(text);
+    std::string line;
+    while (std::getline(in, line)) {
+        if (line.compare(0, keyword.size() + 1, keyword + " ") != 0) continue;
+        std::istringstream ls(line.substr(keyword.size() + 1));
+        std::vector<std::string> row;
+        std::string tok;
+        while (ls >> tok) row.push_back(tok);
+        out.push_back(row);
+    }
+    return out;
+}
+
+std::vector<std::vector<double>> objNumbers(const std::string& text, const std::string& keyword) {
+    std::vector<std::vector<double>> out;
+    for (const auto& r : objRecords(text, keyword)) {
+        std::vector<double> row;
+        for (const auto& t : r) row.push_back(std::strtod(t.c_str(), nullptr));
+        out.push_back(row);
+    }
+    return out;
+}
+
+double dist(const std::vector<double>& a, const std::vector<double>& b) {
+    double s = 0;
+    for (size_t c = 0; c < 3; ++c) s += (a[c] - b[c]) * (a[c] - b[c]);
+    return std::sqrt(s);
+}
+
+// A copy of an OBJ text with a weight on every "v" line: 1 + 0.5 (i % 3) for vertex i.
+std::string withWeights(const std::string& obj) {
+    std::string out, line;
+    std::istringstream in(obj);
+    int v = 0;
+    while (std::getline(in, line)) {
+        if (line.compare(0, 2, "v ") == 0) {
+            std::ostringstream w;
+            w << line << " " << 1.0 + 0.5 * (v++ % 3) << "\n";
+            out += w.str();
+        } else {
+            out += line + "\n";
+        }
+    }
+    return out;
+}
+
 class Cli : public ::testing::Test {
 protected:
     fs::path dir;
@@ -213,6 +291,9 @@ TEST_F(Cli, CommandHelp) {
     EXPECT_TRUE(contains(expectSuccess("stencils --help").out, "--factorize"));
     EXPECT_TRUE(contains(expectSuccess("info -h").out, "--json"));
     EXPECT_TRUE(contains(expectSuccess("eval --help").out, "--derivs"));
+    EXPECT_TRUE(contains(expectSuccess("eval --help").out, "--at LOCS.txt"));
+    EXPECT_TRUE(contains(expectSuccess("limit --help").out, "--tess K"));
+    EXPECT_TRUE(contains(expectSuccess("help limit").out, "--first-level"));
 }
 
 // --- info -----------------------------------------------------------------------------------
@@ -335,6 +416,11 @@ TEST_F(Cli, SchemeFlagsAccepted) {
     expectSuccess("refine " + sh(dataMesh("square_val5.obj")) +
                   " --level 1 --alpha=corrected --first-level section3 -o " + sh(out));
     expectSuccess("info " + sh(dataMesh("cube.obj")) + " --alpha printed");
+    writeFile(tmp("locs.txt"), "0 0.5 0.5\n");
+    expectSuccess("eval " + sh(dataMesh("square_val5.obj")) + " --at " + sh(tmp("locs.txt")) +
+                  " --alpha printed --first-level=section3 -o " + sh(tmp("x.txt")));
+    expectSuccess("limit " + sh(dataMesh("square_val5.obj")) + " --tess 2 --alpha=printed -o " +
+                  sh(out));
 }
 
 // --- stencils -------------------------------------------------------------------------------
@@ -368,12 +454,420 @@ TEST_F(Cli, StencilsPerLevelAndFactorized) {
     EXPECT_EQ(f.out.find("{\"level\": 1"), std::string::npos);
 }
 
+// --- eval -----------------------------------------------------------------------------------
+
+// Locations on the torus (96 regular faces), with comments, blank lines and a CR LF line end.
+const char* const kTorusLocs =
+    "# face u v\n"
+    "0 0 0\n"
+    "\n"
+    "  5 0.5 0.25   # inside a face\n"
+    "95 1 1\r\n"
+    "17 0.125 1\n";
+
+TEST_F(Cli, EvalTorusPositions) {
+    const std::string locs = tmp("locs.txt"), out = tmp("out.txt");
+    writeFile(locs, kTorusLocs);
+    const std::string torus = sh(dataMesh("torus_nonuniform.obj"));
+    Result r = expectSuccess("eval " + torus + " --at " + sh(locs) + " -o " + sh(out));
+    EXPECT_TRUE(contains(r.out, "4 locations")) << r.out;
+    const std::string text = readFile(out);
+    const auto rows = numberLines(text);
+    ASSERT_EQ(rows.size(), 4u) << text;
+    for (const auto& row : rows) {
+        EXPECT_EQ(row.size(), 3u) << text;
+        EXPECT_TRUE(allFinite(row)) << text;
+        EXPECT_LT(dist(row, {0, 0, 0}), 100.0) << text;
+    }
+    // '-' writes the same text to standard output, without the summary line.
+    EXPECT_EQ(expectSuccess("eval " + torus + " --at " + sh(locs) + " -o -").out, text);
+}
+
+TEST_F(Cli, EvalDerivsHasNineNumbersPerLine) {
+    const std::string locs = tmp("locs.txt"), out = tmp("out.txt"), outD = tmp("outd.txt");
+    writeFile(locs, kTorusLocs);
+    const std::string torus = sh(dataMesh("torus_nonuniform.obj"));
+    expectSuccess("eval " + torus + " --at " + sh(locs) + " -o " + sh(out));
+    expectSuccess("eval " + torus + " --at " + sh(locs) + " --derivs -o " + sh(outD));
+    const auto p = numberLines(readFile(out)), d = numberLines(readFile(outD));
+    ASSERT_EQ(d.size(), 4u);
+    ASSERT_EQ(p.size(), 4u);
+    for (size_t i = 0; i < d.size(); ++i) {
+        ASSERT_EQ(d[i].size(), 9u) << "line " << i + 1;
+        EXPECT_TRUE(allFinite(d[i])) << "line " << i + 1;
+        for (int c = 0; c < 3; ++c) EXPECT_EQ(d[i][c], p[i][c]) << "line " << i + 1;
+        EXPECT_GT(dist({d[i][3], d[i][4], d[i][5]}, {0, 0, 0}), 1e-6) << "du, line " << i + 1;
+        EXPECT_GT(dist({d[i][6], d[i][7], d[i][8]}, {0, 0, 0}), 1e-6) << "dv, line " << i + 1;
+    }
+}
+
+TEST_F(Cli, EvalDerivativesMatchFiniteDifferences) {
+    // Central differences of the positions against the derivatives, on the torus and on the torus
+    // with varying weights (the quotient rule of the rational projection).
+    const std::string weighted = tmp("torus_w.obj");
+    writeFile(weighted, withWeights(readFile(dataMesh("torus_nonuniform.obj"))));
+    const double h = 1e-4;
+    const double at[][3] = {{0, 0.5, 0.5}, {13, 0.25, 0.75}, {60, 0.9, 0.1}};
+    std::string locs;
+    for (const auto& a : at) {
+        std::ostringstream s;
+        s.precision(17);
+        s << a[0] << " " << a[1] << " " << a[2] << "\n";
+        s << a[0] << " " << a[1] + h << " " << a[2] << "\n" << a[0] << " " << a[1] - h << " " << a[2] << "\n";
+        s << a[0] << " " << a[1] << " " << a[2] + h << "\n" << a[0] << " " << a[1] << " " << a[2] - h << "\n";
+        locs += s.str();
+    }
+    writeFile(tmp("fd.txt"), locs);
+    for (const std::string& mesh : {dataMesh("torus_nonuniform.obj"), weighted}) {
+        SCOPED_TRACE(mesh);
+        const std::string out = tmp("fd_out.txt");
+        expectSuccess("eval " + sh(mesh) + " --at " + sh(tmp("fd.txt")) + " --derivs -o " + sh(out));
+        const auto rows = numberLines(readFile(out));
+        ASSERT_EQ(rows.size(), 5 * std::size(at));
+        for (size_t k = 0; k < std::size(at); ++k) {
+            const auto& c = rows[5 * k];
+            ASSERT_EQ(c.size(), 9u);
+            for (int i = 0; i < 3; ++i) {
+                const double du = (rows[5 * k + 1][i] - rows[5 * k + 2][i]) / (2 * h);
+                const double dv = (rows[5 * k + 3][i] - rows[5 * k + 4][i]) / (2 * h);
+                EXPECT_NEAR(du, c[3 + i], 1e-6) << "location " << k << ", component " << i;
+                EXPECT_NEAR(dv, c[6 + i], 1e-6) << "location " << k << ", component " << i;
+            }
+        }
+    }
+    // Weighted and plain surfaces differ (the weights are not all equal).
+    const std::string a = tmp("a.txt"), b = tmp("b.txt");
+    expectSuccess("eval " + sh(dataMesh("torus_nonuniform.obj")) + " --at " + sh(tmp("fd.txt")) + " -o " + sh(a));
+    expectSuccess("eval " + sh(weighted) + " --at " + sh(tmp("fd.txt")) + " -o " + sh(b));
+    EXPECT_NE(readFile(a), readFile(b));
+}
+
+TEST_F(Cli, EvalConstantWeightsEqualPlain) {
+    std::string cube = readFile(dataMesh("cube.obj")), weighted, line;
+    std::istringstream in(cube);
+    while (std::getline(in, line)) weighted += line + (line.compare(0, 2, "v ") == 0 ? " 2\n" : "\n");
+    writeFile(tmp("cube_w.obj"), weighted);
+    writeFile(tmp("locs.txt"), "0 0 0\n1 0.5 0.5\n5 0.25 1\n3 0.75 0.125\n");
+    expectSuccess("eval " + sh(dataMesh("cube.obj")) + " --at " + sh(tmp("locs.txt")) +
+                  " --derivs -o " + sh(tmp("a.txt")));
+    Result r = expectSuccess("eval " + sh(tmp("cube_w.obj")) + " --at " + sh(tmp("locs.txt")) +
+                             " --derivs -o " + sh(tmp("b.txt")));
+    EXPECT_TRUE(contains(r.out, "rational")) << r.out;
+    const auto a = numberLines(readFile(tmp("a.txt"))), b = numberLines(readFile(tmp("b.txt")));
+    ASSERT_EQ(a.size(), 4u);
+    ASSERT_EQ(b.size(), 4u);
+    for (size_t i = 0; i < a.size(); ++i) {
+        ASSERT_EQ(a[i].size(), 9u);
+        ASSERT_EQ(b[i].size(), 9u);
+        // Not bit-equal: at an EP (line 1) the derivatives come from eigenvectors, good to ~1e-12.
+        for (size_t c = 0; c < 9; ++c) EXPECT_NEAR(a[i][c], b[i][c], 1e-10) << "line " << i + 1;
+    }
+}
+
+TEST_F(Cli, EvalBadLocationNamesLocsLine) {
+    const std::string cube = sh(dataMesh("cube.obj")), locs = tmp("bad.txt"), out = tmp("out.txt");
+    const std::vector<std::pair<std::string, std::vector<std::string>>> cases = {
+        {"0 0 0\n# ok\n0 0.5\n", {"bad.txt:3:", "face u v"}},
+        {"0 0 0\nzero 0 0\n", {"bad.txt:2:", "'zero'"}},
+        {"0 0 0 0\n", {"bad.txt:1:", "face u v"}},
+        {"0.5 0 0\n", {"bad.txt:1:", "'0.5'", "integer"}},
+        {"0 0.5 0.5\n\n6 0.5 0.5\n", {"bad.txt:3:", "'6'", "out of range"}},
+        {"-1 0 0\n", {"bad.txt:1:", "'-1'", "out of range"}},
+        {"99999999999999999999 0 0\n", {"bad.txt:1:"}},
+        {"0 1.5 0.5\n", {"bad.txt:1:", "u", "'1.5'"}},
+        {"0 0.5 -0.25\n", {"bad.txt:1:", "v", "'-0.25'"}},
+        {"0 nan 0\n", {"bad.txt:1:", "'nan'"}},
+        {"0 0 inf\n", {"bad.txt:1:", "'inf'"}},
+        {"0 0x1 0\n", {"bad.txt:1:", "'0x1'"}},
+        {"0 0 0\n1 1 1 \xff\n", {"bad.txt:2:"}},
+    };
+    for (const auto& [text, names] : cases) {
+        SCOPED_TRACE(text);
+        writeFile(locs, text);
+        expectFailure("eval " + cube + " --at " + sh(locs) + " -o " + sh(out), 1, names);
+        expectFailure("eval " + cube + " --at " + sh(locs) + " --derivs -o " + sh(out), 1, names);
+        EXPECT_FALSE(fs::exists(out)) << "a failed eval left its output behind";
+    }
+}
+
+TEST_F(Cli, EvalUsageAndFiles) {
+    const std::string cube = sh(dataMesh("cube.obj")), locs = tmp("locs.txt");
+    writeFile(locs, "0 0.5 0.5\n");
+    expectFailure("eval " + cube + " -o " + sh(tmp("x.txt")), 2, {"--at"});
+    expectFailure("eval " + cube + " --at " + sh(locs), 2, {"-o"});
+    expectFailure("eval " + cube + " --at " + sh(locs) + " --derivs=1 -o " + sh(tmp("x.txt")), 2, {"--derivs"});
+    expectFailure("eval --at " + sh(locs) + " -o " + sh(tmp("x.txt")), 2, {"MESH.obj"});
+    expectFailure("eval " + cube + " --at " + sh(tmp("none.txt")) + " -o " + sh(tmp("x.txt")), 1,
+                  {"none.txt", "cannot open"});
+    expectFailure("eval " + sh(tmp("none.obj")) + " --at " + sh(locs) + " -o " + sh(tmp("x.txt")), 1,
+                  {"none.obj"});
+    const std::string unwritable = (dir / "no_such_dir" / "out.txt").string();
+    expectFailure("eval " + cube + " --at " + sh(locs) + " -o " + sh(unwritable), 1, {unwritable});
+    EXPECT_FALSE(fs::exists(tmp("x.txt")));
+    // No locations (comments only): an empty output.
+    writeFile(locs, "# nothing here\n\n");
+    Result r = expectSuccess("eval " + cube + " --at " + sh(locs) + " -o " + sh(tmp("x.txt")));
+    EXPECT_TRUE(contains(r.out, "0 locations")) << r.out;
+    EXPECT_EQ(readFile(tmp("x.txt")), "");
+}
+
+// --- limit ----------------------------------------------------------------------------------
+
+TEST_F(Cli, LimitCubeTess4) {
+    const std::string out = tmp("cube_limit.obj");
+    Result r = expectSuccess("limit " + sh(dataMesh("cube.obj")) + " --tess 4 -o " + sh(out));
+    EXPECT_TRUE(contains(r.out, "150 vertices")) << r.out;
+    const std::string text = readFile(out);
+    EXPECT_EQ(text.compare(0, 1, "#"), 0);
+    const std::string header = text.substr(0, text.find("\nv "));
+    EXPECT_TRUE(contains(header, "cube.obj")) << header;
+    EXPECT_TRUE(contains(header, "tess 4")) << header;
+    EXPECT_TRUE(contains(header, "150 vertices")) << header;
+    EXPECT_TRUE(contains(header, "96 quads")) << header;
+    EXPECT_EQ(countLines(text, "t "), 0);
+
+    const auto v = objNumbers(text, "v"), n = objNumbers(text, "vn");
+    const auto f = objRecords(text, "f");
+    ASSERT_EQ(v.size(), 6u * 25);
+    ASSERT_EQ(n.size(), 6u * 25);
+    ASSERT_EQ(f.size(), 6u * 16);
+    for (size_t i = 0; i < n.size(); ++i) {
+        ASSERT_EQ(v[i].size(), 3u);
+        ASSERT_EQ(n[i].size(), 3u);
+        EXPECT_TRUE(allFinite(v[i]) && allFinite(n[i])) << "vertex " << i + 1;
+        EXPECT_NEAR(dist(n[i], {0, 0, 0}), 1.0, 1e-12) << "normal " << i + 1;
+        // The cube is centred at the origin with outward-facing faces: so are the normals.
+        EXPECT_GT(n[i][0] * v[i][0] + n[i][1] * v[i][1] + n[i][2] * v[i][2], 0) << "vertex " << i + 1;
+    }
+    for (size_t q = 0; q < f.size(); ++q) {
+        ASSERT_EQ(f[q].size(), 4u) << "quad " << q;
+        int idx[4];
+        for (int k = 0; k < 4; ++k) {
+            const std::string& c = f[q][k];
+            const size_t s = c.find("//");
+            ASSERT_NE(s, std::string::npos) << c;
+            EXPECT_EQ(c.substr(0, s), c.substr(s + 2)) << c;
+            idx[k] = std::stoi(c.substr(0, s)) - 1;
+            ASSERT_GE(idx[k], 0);
+            ASSERT_LT(idx[k], static_cast<int>(v.size()));
+        }
+        // Quad (i,j) of face f: corners (i,j) (i+1,j) (i+1,j+1) (i,j+1) of that face's grid.
+        const int face = static_cast<int>(q) / 16, i = static_cast<int>(q) % 16 % 4, j = static_cast<int>(q) % 16 / 4;
+        EXPECT_EQ(idx[0], face * 25 + j * 5 + i) << "quad " << q;
+        EXPECT_EQ(idx[1], idx[0] + 1);
+        EXPECT_EQ(idx[2], idx[0] + 6);
+        EXPECT_EQ(idx[3], idx[0] + 5);
+        // Oriented like the control faces (outward): diagonals' cross product along the normal.
+        const auto& a = v[idx[0]];
+        const auto& b = v[idx[1]];
+        const auto& c = v[idx[2]];
+        const auto& d = v[idx[3]];
+        const double e[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+        const double g[3] = {d[0] - b[0], d[1] - b[1], d[2] - b[2]};
+        const double x[3] = {e[1] * g[2] - e[2] * g[1], e[2] * g[0] - e[0] * g[2], e[0] * g[1] - e[1] * g[0]};
+        double dot = 0;
+        for (int k = 0; k < 4; ++k)
+            for (int m = 0; m < 3; ++m) dot += x[m] * n[idx[k]][m];
+        EXPECT_GT(dot, 0) << "quad " << q;
+    }
+
+    // The output has no interval tags and still loads.
+    Result j = expectSuccess("info " + sh(out) + " --json");
+    EXPECT_EQ(jsonValue(j.out, "vertices"), 150) << j.out;
+    EXPECT_EQ(jsonValue(j.out, "faces"), 96);
+    EXPECT_EQ(jsonValue(jsonObject(j.out, "faceSizes"), "4"), 96);
+}
+
+class CliLimit : public Cli {
+protected:
+    // Along an edge shared by faces A and B (corner k to k+1 in A, the other way in B), sample t
+    // of A's tessellation is sample K - t of B's (the control mesh must be all quads).
+    void expectSharedEdgesCoincide(const std::string& name);
+};
+
+TEST_F(CliLimit, SharedEdgesCoincide) {
+    for (const char* name : {"cube.obj", "cube_nonuniform.obj", "closed_ep56.obj",
+                             "torus_nonuniform.obj", "grid_open_6x5.obj"})
+        expectSharedEdgesCoincide(name);
+}
+
+TEST_F(CliLimit, SharedEdgesCoincideInOpenFans) {
+    // An interior EP (or none: valence 4) in a fan of 2 x 2-quad sectors with an open boundary,
+    // whose border vertices include valence-2 corners in the middle of a side.
+    for (const char* name : {"square_val3.obj", "square_val4.obj", "square_val5.obj",
+                             "square_val6.obj", "square_val7.obj", "square_val8.obj",
+                             "square_val5_nonuniform.obj", "square_val6_nonuniform.obj",
+                             "square_val7_nonuniform.obj"})
+        expectSharedEdgesCoincide(name);
+}
+
+void CliLimit::expectSharedEdgesCoincide(const std::string& name) {
+    SCOPED_TRACE(name);
+    const int K = 3, k1 = K + 1;
+    std::vector<std::vector<int>> faces;
+    for (const auto& r : objRecords(readFile(dataMesh(name)), "f")) {
+        faces.emplace_back();
+        for (const auto& c : r) faces.back().push_back(std::stoi(c) - 1);
+        ASSERT_EQ(faces.back().size(), 4u) << "a quad mesh is expected";
+    }
+    const std::string out = tmp("limit.obj");
+    expectSuccess("limit " + sh(dataMesh(name)) + " --tess " + std::to_string(K) + " -o " + sh(out));
+    const auto v = objNumbers(readFile(out), "v");
+    ASSERT_EQ(v.size(), faces.size() * k1 * k1);
+    auto sample = [&](size_t f, int k, int t) {  // t-th sample from corner k to corner k+1
+        const int i[4] = {t, K, K - t, 0}, j[4] = {0, t, K, K - t};
+        return v[f * k1 * k1 + j[k] * k1 + i[k]];
+    };
+    std::map<std::pair<int, int>, std::pair<size_t, int>> edges;  // directed edge -> (face, k)
+    for (size_t f = 0; f < faces.size(); ++f)
+        for (int k = 0; k < 4; ++k) edges[{faces[f][k], faces[f][(k + 1) % 4]}] = {f, k};
+    int shared = 0;
+    for (const auto& [e, fk] : edges) {
+        auto twin = edges.find({e.second, e.first});
+        if (twin == edges.end() || e.first > e.second) continue;
+        ++shared;
+        double worst = 0;
+        int worstT = 0;
+        for (int t = 0; t <= K; ++t) {
+            const double d = dist(sample(fk.first, fk.second, t),
+                                  sample(twin->second.first, twin->second.second, K - t));
+            if (d > worst) worst = d, worstT = t;
+        }
+        EXPECT_LT(worst, 1e-10) << "edge " << e.first << "-" << e.second << " of faces " << fk.first
+                                << " and " << twin->second.first << ": sample " << worstT << " of "
+                                << K;
+    }
+    EXPECT_GT(shared, 0);
+}
+
+TEST_F(Cli, LimitMatchesEval) {
+    // Vertex (i, j) of face f is the limit at (f, i/K, j/K); its normal is du x dv normalized.
+    const std::string cube = sh(dataMesh("cube_nonuniform.obj")), out = tmp("l.obj");
+    expectSuccess("limit " + cube + " --tess 2 -o " + sh(out));
+    const auto v = objNumbers(readFile(out), "v"), n = objNumbers(readFile(out), "vn");
+    ASSERT_EQ(v.size(), 54u);
+    const int at[][3] = {{0, 0, 0}, {1, 1, 1}, {2, 2, 0}, {3, 0, 2}, {5, 1, 2}};
+    std::string locs;
+    for (const auto& a : at)
+        locs += std::to_string(a[0]) + " " + std::to_string(a[1] / 2.0) + " " + std::to_string(a[2] / 2.0) + "\n";
+    writeFile(tmp("locs.txt"), locs);
+    expectSuccess("eval " + cube + " --at " + sh(tmp("locs.txt")) + " --derivs -o " + sh(tmp("e.txt")));
+    const auto e = numberLines(readFile(tmp("e.txt")));
+    ASSERT_EQ(e.size(), std::size(at));
+    for (size_t k = 0; k < std::size(at); ++k) {
+        const size_t idx = at[k][0] * 9 + at[k][2] * 3 + at[k][1];
+        ASSERT_EQ(e[k].size(), 9u);
+        for (int c = 0; c < 3; ++c) EXPECT_NEAR(v[idx][c], e[k][c], 1e-14) << "location " << k;
+        const double* du = &e[k][3];
+        const double* dv = &e[k][6];
+        std::vector<double> x = {du[1] * dv[2] - du[2] * dv[1], du[2] * dv[0] - du[0] * dv[2],
+                                 du[0] * dv[1] - du[1] * dv[0]};
+        const double len = dist(x, {0, 0, 0});
+        ASSERT_GT(len, 0);
+        for (int c = 0; c < 3; ++c) EXPECT_NEAR(n[idx][c], x[c] / len, 1e-12) << "location " << k;
+    }
+}
+
+TEST_F(Cli, LimitRationalAndStandardOutput) {
+    const std::string weighted = tmp("torus_w.obj");
+    writeFile(weighted, withWeights(readFile(dataMesh("torus_nonuniform.obj"))));
+    Result r = expectSuccess("limit " + sh(weighted) + " --tess 2 -o -");
+    EXPECT_EQ(countLines(r.out, "v "), 96 * 9);
+    EXPECT_EQ(countLines(r.out, "vn "), 96 * 9);
+    EXPECT_EQ(countLines(r.out, "f "), 96 * 4);
+    for (const auto& row : objNumbers(r.out, "v")) {
+        EXPECT_EQ(row.size(), 3u);  // projected: no weights in the output
+        EXPECT_TRUE(allFinite(row));
+    }
+}
+
+TEST_F(Cli, LimitPlanarMeshesHaveUpNormals) {
+    // Planar meshes (z = 0, counter-clockwise faces): the limit is in the plane and every normal
+    // is +z, the degenerate ones too (du parallel to dv at a valence-2 corner on a straight side,
+    // replaced by the fallback). nonquad.obj: 4 quads + pentagon (5 NURSS quads) + triangle (3).
+    for (const auto& [name, faces] : std::vector<std::pair<std::string, int>>{
+             {"nonquad.obj", 4 + 5 + 3}, {"square_val5.obj", 20}, {"grid_open_6x5.obj", 30}}) {
+        SCOPED_TRACE(name);
+        const std::string out = tmp("planar.obj");
+        Result r = expectSuccess("limit " + sh(dataMesh(name)) + " --tess 3 -o " + sh(out));
+        EXPECT_TRUE(contains(r.out, std::to_string(faces) + " faces")) << r.out;
+        const std::string text = readFile(out);
+        const auto v = objNumbers(text, "v"), n = objNumbers(text, "vn");
+        ASSERT_EQ(v.size(), static_cast<size_t>(faces) * 16);
+        ASSERT_EQ(n.size(), v.size());
+        EXPECT_EQ(countLines(text, "f "), faces * 9);
+        for (size_t i = 0; i < v.size(); ++i) {
+            EXPECT_TRUE(allFinite(v[i])) << "vertex " << i + 1;
+            EXPECT_NEAR(v[i][2], 0.0, 1e-12) << "vertex " << i + 1;
+            EXPECT_NEAR(dist(n[i], {0, 0, 1}), 0.0, 1e-9) << "normal " << i + 1;
+        }
+        expectSuccess("info " + sh(out));
+    }
+}
+
+TEST_F(Cli, LimitZeroIntervalFacesGetFallbackNormals) {
+    // A 4 x 3 planar grid whose third column of faces has knot interval 0 across: those faces
+    // are curves on the limit surface (du = 0), so their normals come from the fallback (+z, from
+    // the neighbouring faces' samples at the same points), and their samples lie on the
+    // neighbours' shared boundary.
+    std::ostringstream grid;
+    const int nx = 4, ny = 3;
+    for (int y = 0; y <= ny; ++y)
+        for (int x = 0; x <= nx; ++x) grid << "v " << x << " " << y << " 0\n";
+    for (int y = 0; y < ny; ++y)
+        for (int x = 0; x < nx; ++x) {
+            const int a = y * (nx + 1) + x + 1;
+            grid << "f " << a << " " << a + 1 << " " << a + nx + 2 << " " << a + nx + 1 << "\n";
+        }
+    grid << "t interval 2/1/0 2 3 0\n";
+    writeFile(tmp("zero.obj"), grid.str());
+    const std::string out = tmp("zero_limit.obj");
+    Result r = expectSuccess("limit " + sh(tmp("zero.obj")) + " --tess 4 -o " + sh(out));
+    EXPECT_TRUE(contains(r.out, "75 degenerate normals replaced")) << r.out;  // 3 faces x 25
+    const std::string text = readFile(out);
+    EXPECT_TRUE(contains(text, "75 from the fallback")) << text.substr(0, 400);
+    const auto v = objNumbers(text, "v"), n = objNumbers(text, "vn");
+    ASSERT_EQ(n.size(), 12u * 25);
+    for (size_t i = 0; i < n.size(); ++i)
+        EXPECT_NEAR(dist(n[i], {0, 0, 1}), 0.0, 1e-9) << "normal " << i + 1;
+    // Face 2 (zero width in u): sample (i, j) is at face 1's sample (4, j) and face 3's (0, j).
+    for (int j = 0; j <= 4; ++j)
+        for (int i = 0; i <= 4; ++i) {
+            EXPECT_LT(dist(v[2 * 25 + j * 5 + i], v[1 * 25 + j * 5 + 4]), 1e-10) << i << " " << j;
+            EXPECT_LT(dist(v[2 * 25 + j * 5 + i], v[3 * 25 + j * 5 + 0]), 1e-10) << i << " " << j;
+        }
+    expectSuccess("info " + sh(out));
+}
+
+TEST_F(Cli, LimitBadTess) {
+    const std::string cube = sh(dataMesh("cube.obj")), out = tmp("x.obj");
+    for (const char* bad : {"0", "-1", "257", "1.5", "abc", "''", "99999999999999999999"})
+        expectFailure("limit " + cube + " --tess " + bad + " -o " + sh(out), 2, {"--tess"});
+    expectFailure("limit " + cube + " -o " + sh(out), 2, {"--tess"});
+    expectFailure("limit " + cube + " --tess 2", 2, {"-o"});
+    const std::string unwritable = (dir / "no_such_dir" / "out.obj").string();
+    expectFailure("limit " + cube + " --tess 2 -o " + sh(unwritable), 1, {unwritable});
+    EXPECT_FALSE(fs::exists(out));
+
+    // Too many vertices in all: refused before anything is allocated or written.
+    std::ostringstream grid;
+    const int nx = 20, ny = 15;
+    for (int y = 0; y <= ny; ++y)
+        for (int x = 0; x <= nx; ++x) grid << "v " << x << " " << y << " 0\n";
+    for (int y = 0; y < ny; ++y)
+        for (int x = 0; x < nx; ++x) {
+            const int a = y * (nx + 1) + x + 1;
+            grid << "f " << a << " " << a + 1 << " " << a + nx + 2 << " " << a + nx + 1 << "\n";
+        }
+    writeFile(tmp("grid.obj"), grid.str());
+    expectFailure("limit " + sh(tmp("grid.obj")) + " --tess 256 -o " + sh(out), 1,
+                  {"grid.obj", "300 faces", "--tess"});
+    EXPECT_FALSE(fs::exists(out));
+}
+
 // --- not implemented yet --------------------------------------------------------------------
 
 TEST_F(Cli, PendingCommandsExit2) {
-    expectFailure("eval " + sh(dataMesh("cube.obj")), 2, {"'eval' is not implemented yet"});
-    expectFailure("limit " + sh(dataMesh("cube.obj")) + " --tess 4 -o x.obj", 2,
-                  {"'limit' is not implemented yet"});
     expectFailure("bench", 2, {"'bench' is not implemented yet"});
 }
 
@@ -441,6 +935,25 @@ TEST_F(Cli, UnwritableOutput) {
     expectFailure("refine " + sh(dataMesh("cube.obj")) + " --level 1 -o " + sh(out), 1, {out});
 }
 
+TEST_F(Cli, WriteFailureIsReportedAndDevicesAreKept) {
+    // A failed write is an error naming the file; what is removed afterwards is a half-written
+    // regular file, never a device (here a link to /dev/full, which fails every write).
+    if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+    const fs::path link = dir / "full";
+    std::error_code ec;
+    fs::create_symlink("/dev/full", link, ec);
+    if (ec) GTEST_SKIP() << "cannot create a symbolic link: " << ec.message();
+    writeFile(tmp("locs.txt"), "0 0.5 0.5\n");
+    const std::string cube = sh(dataMesh("cube.obj")), out = sh(link.string());
+    for (const std::string& cmd : {"limit " + cube + " --tess 8 -o " + out,
+                                   "eval " + cube + " --at " + sh(tmp("locs.txt")) + " -o " + out,
+                                   "refine " + cube + " --level 2 -o " + out}) {
+        SCOPED_TRACE(cmd);
+        checkFailure(run(cmd), 1, {link.string(), "write"});
+        EXPECT_TRUE(fs::is_symlink(link)) << "the output link was removed";
+    }
+}
+
 TEST_F(Cli, RefinementErrorNamesTheMesh) {
     // A boundary vertex of valence 4 (three quads fanned around it): not supported by the rules
     // (yet), so refine must fail cleanly, naming the file.
@@ -463,7 +976,11 @@ TEST_F(Cli, GarbageNeverCrashes) {
     writeFile(bin, bytes);
     for (const std::string& cmd : {"info " + sh(bin), "info " + sh(bin) + " --json",
                                    "refine " + sh(bin) + " --level 2 -o " + sh(tmp("g.obj")),
-                                   "stencils " + sh(bin) + " --level 1 --factorize"}) {
+                                   "stencils " + sh(bin) + " --level 1 --factorize",
+                                   "eval " + sh(bin) + " --at " + sh(bin) + " -o " + sh(tmp("g.txt")),
+                                   "eval " + sh(dataMesh("cube.obj")) + " --at " + sh(bin) + " -o " +
+                                       sh(tmp("g.txt")),
+                                   "limit " + sh(bin) + " --tess 2 -o " + sh(tmp("g.obj"))}) {
         Result r = run(cmd);
         EXPECT_EQ(r.status, 1) << cmd << ": " << r.err;
         EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;

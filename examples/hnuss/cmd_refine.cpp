@@ -13,6 +13,7 @@
 #include "far/error.h"
 #include "far/refiner.h"
 #include "json.h"
+#include "limit_eval.h"
 
 namespace hnuss::cli {
 
@@ -62,13 +63,22 @@ void writeFile(const std::string& path, const far::Mesh& mesh, const RefinedPoin
     }
     std::ofstream out(path, std::ios::binary | std::ios::trunc);
     if (!out) throw far::Error(path + ": cannot open for writing (" + std::strerror(errno) + ")");
+    const bool removable = isRegularFile(path);  // never remove /dev/null or a FIFO
+    auto discard = [&] {
+        out.close();
+        if (removable) std::remove(path.c_str());  // no half-written mesh left behind
+    };
     try {
         far::writeObj(out, mesh, p.positions, w);
         out.close();
         if (!out) throw far::Error(path + ": write failed");
+    } catch (const far::Error& e) {
+        const std::string what = e.what();
+        discard();
+        // writeObj's own messages do not name the file.
+        throw far::Error(what.compare(0, path.size() + 1, path + ":") == 0 ? what : path + ": " + what);
     } catch (...) {
-        out.close();
-        std::remove(path.c_str());  // no half-written mesh left behind
+        discard();
         throw;
     }
 }
