@@ -6,6 +6,7 @@
 #include <cmath>
 #include <complex>
 #include <map>
+#include <unordered_map>
 #include <memory>
 #include <string>
 #include <utility>
@@ -273,7 +274,27 @@ struct LimitStencilFactory::Impl {
     std::map<int, int> schemeOfCornerFace;  // face at level k0 -> index into schemes
     std::map<int, int> sectorOfCornerFace;  // face at level k0 -> sector index
     std::vector<EpScheme> schemes;
-    std::vector<std::vector<int>> parentFace;  // per level: parent face of each face
+    // Regular patches met so far, their 16 points already expanded to the source level: most
+    // locations share a face with others. Key: source level, level, hybrid flag, face.
+    struct CachedPatch {
+        bool regular = false;
+        Patch patch;  // points expanded to the source level
+    };
+    std::unordered_map<uint64_t, CachedPatch> patchCache;
+    const CachedPatch& cachedPatch(int sourceLevel, int level, bool hybrid, int face) {
+        const uint64_t key = (static_cast<uint64_t>(sourceLevel) << 56) |
+                             (static_cast<uint64_t>(level) << 40) | (static_cast<uint64_t>(hybrid) << 36) |
+                             static_cast<uint32_t>(face);
+        auto it = patchCache.find(key);
+        if (it != patchCache.end()) return it->second;
+        CachedPatch c;
+        const Mesh& m = hybrid ? refiner.hybridMesh() : refiner.mesh(level);
+        const bool deepEnough = hybrid ? base >= sourceLevel : level >= sourceLevel;
+        c.regular = deepEnough && gatherPatch(m, face, !hybrid && level <= base, c.patch);
+        if (c.regular)
+            for (Sparse& pt : c.patch.points) pt = expand(std::move(pt), level, hybrid, sourceLevel);
+        return patchCache.emplace(key, std::move(c)).first->second;
+    }
 
     Impl(const Mesh& control, RefineOptions options) : refiner(control, options) {
         base = needsNurssStep(control) ? 1 : 0;
@@ -584,17 +605,16 @@ void LimitStencilFactory::Impl::evaluate(int locFace, double u, double v, int so
         face = locationCornerOffset[locFace] + k;
     }
     for (int guard = 0; guard < 64; ++guard) {
-        const Mesh& m = hybrid ? refiner.hybridMesh() : refiner.mesh(level);
-        const bool deepEnough = hybrid ? base >= sourceLevel : level >= sourceLevel;
-        Patch p;
-        if (deepEnough && gatherPatch(m, face, !hybrid && level <= base, p)) {
-            const auto w = patchWeights(p, u, v);
+        const CachedPatch& cp = cachedPatch(sourceLevel, level, hybrid, face);
+        if (cp.regular) {
+            const auto w = patchWeights(cp.patch, u, v);
             for (int k = 0; k < kQuantities; ++k) {
                 Sparse sp;
+                sp.reserve(32);
                 for (int i = 0; i < 16; ++i)
-                    for (const auto& [vv, c] : p.points[i]) sp.push_back({vv, c * w[k][i]});
+                    for (const auto& [vv, c] : cp.patch.points[i]) sp.push_back({vv, c * w[k][i]});
                 compress(sp);
-                q[k] = expand(std::move(sp), level, hybrid, sourceLevel);
+                q[k] = std::move(sp);
             }
             toControlFrame(fr, q);
             return;
@@ -650,17 +670,30 @@ LimitStencilTable<double> LimitStencilFactory::create(const std::vector<LimitLoc
     LimitStencilTable<double> t;
     t.numSources = impl_->refiner.mesh(options.sourceLevel).numVertices();
     const bool second = options.secondDerivatives;
+    std::vector<int> slot(t.numSources, -1), touched;
+    std::vector<double> acc;
+    t.sizes.reserve(locations.size());
+    t.offsets.reserve(locations.size());
     for (const LimitLocation& l : locations) {
         std::array<Sparse, kQuantities> q;
         impl_->evaluate(l.face, l.u, l.v, options.sourceLevel, q);
-        // One index list for all quantities: the union of their sources.
-        std::map<int, std::array<double, kQuantities>> merged;
-        for (int k = 0; k < (second ? kQuantities : 3); ++k)
-            for (const auto& [v, w] : q[k]) merged[v][k] += w;
+        // One index list for all quantities: the union of their sources (dense scatter).
+        const int nq = second ? kQuantities : 3;
+        touched.clear();
+        for (int k = 0; k < nq; ++k)
+            for (const auto& [v, w] : q[k]) {
+                if (slot[v] < 0) {
+                    slot[v] = static_cast<int>(touched.size());
+                    touched.push_back(v);
+                    acc.insert(acc.end(), kQuantities, 0.0);
+                }
+                acc[static_cast<size_t>(slot[v]) * kQuantities + k] += w;
+            }
         t.offsets.push_back(static_cast<int64_t>(t.indices.size()));
-        t.sizes.push_back(static_cast<int>(merged.size()));
-        for (const auto& [v, w] : merged) {
-            t.indices.push_back(v);
+        t.sizes.push_back(static_cast<int>(touched.size()));
+        for (size_t i = 0; i < touched.size(); ++i) {
+            const double* w = &acc[i * kQuantities];
+            t.indices.push_back(touched[i]);
             t.weights.push_back(w[kPos]);
             t.duWeights.push_back(w[kDu]);
             t.dvWeights.push_back(w[kDv]);
@@ -669,7 +702,9 @@ LimitStencilTable<double> LimitStencilFactory::create(const std::vector<LimitLoc
                 t.duvWeights.push_back(w[kDuv]);
                 t.dvvWeights.push_back(w[kDvv]);
             }
+            slot[touched[i]] = -1;
         }
+        acc.clear();
     }
     return t;
 }
