@@ -250,6 +250,32 @@ void toControlFrame(const Frame& fr, std::array<Sparse, kQuantities>& q) {
     q[kDvv] = combine({{&duu, t[2] * t[2]}, {&duv, 2 * t[2] * t[3]}, {&dvv, t[3] * t[3]}});
 }
 
+// One limit stencil being assembled: the union of the sources of all quantities, scattered
+// densely (no sorting; each source's six weights side by side).
+struct RowAccumulator {
+    std::vector<int> slot;     // per source: index into touched, or -1
+    std::vector<int> touched;  // sources in first-touch order
+    std::vector<double> acc;   // kQuantities per touched source
+    explicit RowAccumulator(int numSources) : slot(numSources, -1) {}
+    double* at(int v) {
+        if (slot[v] < 0) {
+            slot[v] = static_cast<int>(touched.size());
+            touched.push_back(v);
+            acc.insert(acc.end(), kQuantities, 0.0);
+        }
+        return &acc[static_cast<size_t>(slot[v]) * kQuantities];
+    }
+    void add(const std::array<Sparse, kQuantities>& q) {
+        for (int k = 0; k < kQuantities; ++k)
+            for (const auto& [v, w] : q[k]) at(v)[k] += w;
+    }
+    void clear() {
+        for (int v : touched) slot[v] = -1;
+        touched.clear();
+        acc.clear();
+    }
+};
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -354,7 +380,7 @@ struct LimitStencilFactory::Impl {
     }
 
     bool buildSchemes(int K0);
-    void evaluate(int locFace, double u, double v, int sourceLevel, std::array<Sparse, kQuantities>& q);
+    void evaluate(int locFace, double u, double v, int sourceLevel, RowAccumulator& row);
     void evaluateAtScheme(int face, double u, double v, Frame fr, int sourceLevel,
                           std::array<Sparse, kQuantities>& q);
     void ensureSchemes(int sourceLevel);
@@ -595,7 +621,7 @@ void LimitStencilFactory::Impl::evaluateAtScheme(int face, double u, double v, F
 }
 
 void LimitStencilFactory::Impl::evaluate(int locFace, double u, double v, int sourceLevel,
-                                         std::array<Sparse, kQuantities>& q) {
+                                         RowAccumulator& row) {
     Frame fr;
     int level = base, face = locationBaseFace[locFace];
     bool hybrid = false;
@@ -607,16 +633,23 @@ void LimitStencilFactory::Impl::evaluate(int locFace, double u, double v, int so
     for (int guard = 0; guard < 64; ++guard) {
         const CachedPatch& cp = cachedPatch(sourceLevel, level, hybrid, face);
         if (cp.regular) {
+            // Leaf-frame weights per patch point, mapped to the control frame (g = T g_leaf,
+            // H = T H_leaf T^T), then scattered onto the point's sources.
             const auto w = patchWeights(cp.patch, u, v);
-            for (int k = 0; k < kQuantities; ++k) {
-                Sparse sp;
-                sp.reserve(32);
-                for (int i = 0; i < 16; ++i)
-                    for (const auto& [vv, c] : cp.patch.points[i]) sp.push_back({vv, c * w[k][i]});
-                compress(sp);
-                q[k] = std::move(sp);
+            const double* t = fr.t;
+            for (int i = 0; i < 16; ++i) {
+                const double du = w[kDu][i], dv = w[kDv][i];
+                const double duu = w[kDuu][i], duv = w[kDuv][i], dvv = w[kDvv][i];
+                const double c6[kQuantities] = {
+                    w[kPos][i], t[0] * du + t[1] * dv, t[2] * du + t[3] * dv,
+                    t[0] * t[0] * duu + 2 * t[0] * t[1] * duv + t[1] * t[1] * dvv,
+                    t[0] * t[2] * duu + (t[0] * t[3] + t[1] * t[2]) * duv + t[1] * t[3] * dvv,
+                    t[2] * t[2] * duu + 2 * t[2] * t[3] * duv + t[3] * t[3] * dvv};
+                for (const auto& [vv, c] : cp.patch.points[i]) {
+                    double* a = row.at(vv);
+                    for (int k = 0; k < kQuantities; ++k) a[k] += c * c6[k];
+                }
             }
-            toControlFrame(fr, q);
             return;
         }
         if (!hybrid && level == base) {
@@ -625,7 +658,9 @@ void LimitStencilFactory::Impl::evaluate(int locFace, double u, double v, int so
         }
         const int childLevel = hybrid ? base + 1 : level + 1;
         if (k0 >= 0 && !hybrid && level == k0 && schemeOfCornerFace.count(face)) {
+            std::array<Sparse, kQuantities> q;
             evaluateAtScheme(face, u, v, fr, sourceLevel, q);
+            row.add(q);
             return;
         }
         if (!hybrid && level >= k0 && k0 >= 0)
@@ -670,30 +705,16 @@ LimitStencilTable<double> LimitStencilFactory::create(const std::vector<LimitLoc
     LimitStencilTable<double> t;
     t.numSources = impl_->refiner.mesh(options.sourceLevel).numVertices();
     const bool second = options.secondDerivatives;
-    std::vector<int> slot(t.numSources, -1), touched;
-    std::vector<double> acc;
+    RowAccumulator row(t.numSources);
     t.sizes.reserve(locations.size());
     t.offsets.reserve(locations.size());
     for (const LimitLocation& l : locations) {
-        std::array<Sparse, kQuantities> q;
-        impl_->evaluate(l.face, l.u, l.v, options.sourceLevel, q);
-        // One index list for all quantities: the union of their sources (dense scatter).
-        const int nq = second ? kQuantities : 3;
-        touched.clear();
-        for (int k = 0; k < nq; ++k)
-            for (const auto& [v, w] : q[k]) {
-                if (slot[v] < 0) {
-                    slot[v] = static_cast<int>(touched.size());
-                    touched.push_back(v);
-                    acc.insert(acc.end(), kQuantities, 0.0);
-                }
-                acc[static_cast<size_t>(slot[v]) * kQuantities + k] += w;
-            }
+        impl_->evaluate(l.face, l.u, l.v, options.sourceLevel, row);
         t.offsets.push_back(static_cast<int64_t>(t.indices.size()));
-        t.sizes.push_back(static_cast<int>(touched.size()));
-        for (size_t i = 0; i < touched.size(); ++i) {
-            const double* w = &acc[i * kQuantities];
-            t.indices.push_back(touched[i]);
+        t.sizes.push_back(static_cast<int>(row.touched.size()));
+        for (size_t i = 0; i < row.touched.size(); ++i) {
+            const double* w = &row.acc[i * kQuantities];
+            t.indices.push_back(row.touched[i]);
             t.weights.push_back(w[kPos]);
             t.duWeights.push_back(w[kDu]);
             t.dvWeights.push_back(w[kDv]);
@@ -702,9 +723,8 @@ LimitStencilTable<double> LimitStencilFactory::create(const std::vector<LimitLoc
                 t.duvWeights.push_back(w[kDuv]);
                 t.dvvWeights.push_back(w[kDvv]);
             }
-            slot[touched[i]] = -1;
         }
-        acc.clear();
+        row.clear();
     }
     return t;
 }
