@@ -231,25 +231,6 @@ std::array<std::array<double, 16>, kQuantities> patchWeights(const Patch& p, dou
     return w;
 }
 
-// Maps leaf-frame derivatives to the control face's frame: g = T g_leaf, H = T H_leaf T^T.
-void toControlFrame(const Frame& fr, std::array<Sparse, kQuantities>& q) {
-    const double* t = fr.t;
-    auto combine = [](std::initializer_list<std::pair<const Sparse*, double>> parts) {
-        Sparse r;
-        for (const auto& [s, c] : parts)
-            if (c != 0.0)
-                for (const auto& [v, w] : *s) r.push_back({v, c * w});
-        compress(r);
-        return r;
-    };
-    const Sparse du = q[kDu], dv = q[kDv], duu = q[kDuu], duv = q[kDuv], dvv = q[kDvv];
-    q[kDu] = combine({{&du, t[0]}, {&dv, t[1]}});
-    q[kDv] = combine({{&du, t[2]}, {&dv, t[3]}});
-    q[kDuu] = combine({{&duu, t[0] * t[0]}, {&duv, 2 * t[0] * t[1]}, {&dvv, t[1] * t[1]}});
-    q[kDuv] = combine({{&duu, t[0] * t[2]}, {&duv, t[0] * t[3] + t[1] * t[2]}, {&dvv, t[1] * t[3]}});
-    q[kDvv] = combine({{&duu, t[2] * t[2]}, {&duv, 2 * t[2] * t[3]}, {&dvv, t[3] * t[3]}});
-}
-
 // One limit stencil being assembled: the union of the sources of all quantities, scattered
 // densely (no sorting; each source's six weights side by side).
 struct RowAccumulator {
@@ -264,10 +245,6 @@ struct RowAccumulator {
             acc.insert(acc.end(), kQuantities, 0.0);
         }
         return &acc[static_cast<size_t>(slot[v]) * kQuantities];
-    }
-    void add(const std::array<Sparse, kQuantities>& q) {
-        for (int k = 0; k < kQuantities; ++k)
-            for (const auto& [v, w] : q[k]) at(v)[k] += w;
     }
     void clear() {
         for (int v : touched) slot[v] = -1;
@@ -295,6 +272,7 @@ struct LimitStencilFactory::Impl {
         std::vector<std::array<double, 5>> pickU, pickV;
         Eigen::MatrixXd projectorHalf;  // spectral projector of A on its 1/2-eigenspace
         Eigen::RowVectorXd leftOne;     // left eigenvector of 1, summing to 1 (the limit point)
+        std::map<int, std::vector<Sparse>> sourceRows;  // per source level: each G point's stencil
     };
     int k0 = -1;  // level of the corner faces handled by EpScheme
     std::map<int, int> schemeOfCornerFace;  // face at level k0 -> index into schemes
@@ -381,10 +359,48 @@ struct LimitStencilFactory::Impl {
 
     bool buildSchemes(int K0);
     void evaluate(int locFace, double u, double v, int sourceLevel, RowAccumulator& row);
-    void evaluateAtScheme(int face, double u, double v, Frame fr, int sourceLevel,
-                          std::array<Sparse, kQuantities>& q);
+    void evaluateAtScheme(int face, double u, double v, Frame fr, int sourceLevel, RowAccumulator& row);
+    void scatterRows(const std::array<Eigen::RowVectorXd, kQuantities>& r, int sourceLevel, EpScheme& s,
+                     RowAccumulator& row);
     void ensureSchemes(int sourceLevel);
 };
+
+namespace {
+// Rows over G in the leaf frame -> the control frame (g = T g, H = T H T^T); first derivatives
+// with frame f1, second with f2.
+void rowsToControlFrame(const Frame& f1, const Frame& f2, std::array<Eigen::RowVectorXd, kQuantities>& r) {
+    const Eigen::RowVectorXd du = r[kDu], dv = r[kDv];
+    r[kDu] = f1.t[0] * du + f1.t[1] * dv;
+    r[kDv] = f1.t[2] * du + f1.t[3] * dv;
+    const double* t = f2.t;
+    const Eigen::RowVectorXd duu = r[kDuu], duv = r[kDuv], dvv = r[kDvv];
+    r[kDuu] = t[0] * t[0] * duu + 2 * t[0] * t[1] * duv + t[1] * t[1] * dvv;
+    r[kDuv] = t[0] * t[2] * duu + (t[0] * t[3] + t[1] * t[2]) * duv + t[1] * t[3] * dvv;
+    r[kDvv] = t[2] * t[2] * duu + 2 * t[2] * t[3] * duv + t[3] * t[3] * dvv;
+}
+}  // namespace
+
+// Weights over G -> the row, through each G point's stencil over the source level (cached).
+void LimitStencilFactory::Impl::scatterRows(const std::array<Eigen::RowVectorXd, kQuantities>& r,
+                                            int sourceLevel, EpScheme& s, RowAccumulator& row) {
+    auto it = s.sourceRows.find(sourceLevel);
+    if (it == s.sourceRows.end()) {
+        std::vector<Sparse> rows(s.points.size());
+        for (size_t j = 0; j < s.points.size(); ++j)
+            rows[j] = expand(Sparse{{s.points[j], 1.0}}, s.level, false, sourceLevel);
+        it = s.sourceRows.emplace(sourceLevel, std::move(rows)).first;
+    }
+    for (size_t j = 0; j < s.points.size(); ++j) {
+        double c[kQuantities];
+        bool any = false;
+        for (int k = 0; k < kQuantities; ++k) any |= (c[k] = r[k](static_cast<Eigen::Index>(j))) != 0.0;
+        if (!any) continue;
+        for (const auto& [v, w] : it->second[j]) {
+            double* a = row.at(v);
+            for (int k = 0; k < kQuantities; ++k) a[k] += w * c[k];
+        }
+    }
+}
 
 // Local schemes at corner faces of level K0: G = points of the three regular children of every
 // sector's corner face at level K0+1; A from the table of level K0+2 (checked closed on G and
@@ -525,9 +541,8 @@ void LimitStencilFactory::Impl::ensureSchemes(int sourceLevel) {
 
 // Evaluation inside a corner face of level k0 (corner 0 = the n-gon corner).
 void LimitStencilFactory::Impl::evaluateAtScheme(int face, double u, double v, Frame fr,
-                                                 int sourceLevel,
-                                                 std::array<Sparse, kQuantities>& q) {
-    const EpScheme& s = schemes[schemeOfCornerFace.at(face)];
+                                                 int sourceLevel, RowAccumulator& row) {
+    EpScheme& s = schemes[schemeOfCornerFace.at(face)];
     const int sector = sectorOfCornerFace.at(face);
     const int G = static_cast<int>(s.points.size());
     // Row vectors over G(K + depth) for each quantity; then multiplied by A^depth.
@@ -596,28 +611,12 @@ void LimitStencilFactory::Impl::evaluateAtScheme(int face, double u, double v, F
             }
         r[kDuu] = h[0], r[kDuv] = h[1], r[kDvv] = h[2];
         // Frames: first derivatives use fr (control <- corner face at depth), second use f2.
-        std::array<Sparse, kQuantities> qq;
-        for (int k = 0; k < kQuantities; ++k) {
-            Sparse sp;
-            for (int j = 0; j < G; ++j)
-                if (r[k](j) != 0.0) sp.push_back({s.points[j], r[k](j)});
-            qq[k] = expand(sp, s.level, false, sourceLevel);
-        }
-        std::array<Sparse, kQuantities> first = qq, second = qq;
-        toControlFrame(fr, first);
-        toControlFrame(f2, second);
-        q[kPos] = qq[kPos];
-        q[kDu] = first[kDu], q[kDv] = first[kDv];
-        q[kDuu] = second[kDuu], q[kDuv] = second[kDuv], q[kDvv] = second[kDvv];
+        rowsToControlFrame(fr, f2, r);
+        scatterRows(r, sourceLevel, s, row);
         return;
     }
-    for (int k = 0; k < kQuantities; ++k) {
-        Sparse sp;
-        for (int j = 0; j < G; ++j)
-            if (r[k](j) != 0.0) sp.push_back({s.points[j], r[k](j)});
-        q[k] = expand(sp, s.level, false, sourceLevel);
-    }
-    toControlFrame(fr, q);
+    rowsToControlFrame(fr, fr, r);
+    scatterRows(r, sourceLevel, s, row);
 }
 
 void LimitStencilFactory::Impl::evaluate(int locFace, double u, double v, int sourceLevel,
@@ -658,9 +657,7 @@ void LimitStencilFactory::Impl::evaluate(int locFace, double u, double v, int so
         }
         const int childLevel = hybrid ? base + 1 : level + 1;
         if (k0 >= 0 && !hybrid && level == k0 && schemeOfCornerFace.count(face)) {
-            std::array<Sparse, kQuantities> q;
-            evaluateAtScheme(face, u, v, fr, sourceLevel, q);
-            row.add(q);
+            evaluateAtScheme(face, u, v, fr, sourceLevel, row);
             return;
         }
         if (!hybrid && level >= k0 && k0 >= 0)
