@@ -533,6 +533,15 @@ bool LimitStencilFactory::Impl::buildSchemes(int K0) {
 void LimitStencilFactory::Impl::ensureSchemes(int sourceLevel) {
     const int first = std::max(base + 1, sourceLevel);
     if (k0 >= first) return;
+    // No extraordinary n-gon: every face becomes regular without local schemes, and refining the
+    // whole mesh to build them would be wasted.
+    const Mesh& h = refiner.hybridMesh();
+    bool anyNgon = false;
+    for (int f = 0; f < h.numFaces() && !anyNgon; ++f) anyNgon = h.faceSize(f) != 4;
+    if (!anyNgon) {
+        k0 = -1;
+        return;
+    }
     for (int K0 = first; K0 <= first + 4; ++K0)
         if (buildSchemes(K0)) return;
     throw Error("extraordinary points are too close to each other or to the boundary for exact "
