@@ -182,7 +182,9 @@ HnussBuilt buildHnuss(const Input& in, Mode mode) {
         for (int k = 1; k <= in.level; ++k) addTable(b.stats, b.refiner->levelTable(k));
     else
         addTable(b.stats, b.factorized);
-    b.stats.finestVertices = b.refiner->mesh(in.level).numVertices();
+    // The finest level's vertex count is its table's stencil count: asking for mesh(L) would
+    // build the half-edge mesh that the tables never need (Refiner builds it lazily).
+    b.stats.finestVertices = b.refiner->levelTable(in.level).numStencils();
     return b;
 }
 
