@@ -9,6 +9,7 @@
 #include <unordered_map>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <utility>
 
 #include "error.h"
@@ -273,6 +274,18 @@ struct LimitStencilFactory::Impl {
         Eigen::MatrixXd projectorHalf;  // spectral projector of A on its 1/2-eigenspace
         Eigen::RowVectorXd leftOne;     // left eigenvector of 1, summing to 1 (the limit point)
         std::map<int, std::vector<Sparse>> sourceRows;  // per source level: each G point's stencil
+        // Per source level: the distinct sources of G, and G's stencils as a dense G x S matrix.
+        struct Sources {
+            std::vector<int> vertices;
+            Eigen::MatrixXd fromG;
+        };
+        std::map<int, Sources> sources;
+        // Per (source level, patch, depth): the 16 patch points over the sources, for positions
+        // (A^depth) and for derivatives ((A P)^depth, P = I - 1 leftOne removing the limit point).
+        struct PatchAtDepth {
+            Eigen::MatrixXd pos, der;
+        };
+        std::map<std::tuple<int, int, int>, PatchAtDepth> patchAtDepth;
     };
     int k0 = -1;  // level of the corner faces handled by EpScheme
     std::map<int, int> schemeOfCornerFace;  // face at level k0 -> index into schemes
@@ -362,6 +375,7 @@ struct LimitStencilFactory::Impl {
     void evaluateAtScheme(int face, double u, double v, Frame fr, int sourceLevel, RowAccumulator& row);
     void scatterRows(const std::array<Eigen::RowVectorXd, kQuantities>& r, int sourceLevel, EpScheme& s,
                      RowAccumulator& row);
+    const EpScheme::PatchAtDepth& patchAtDepthOf(EpScheme& s, int sourceLevel, int pickIndex, int depth);
     void ensureSchemes(int sourceLevel);
 };
 
@@ -400,6 +414,42 @@ void LimitStencilFactory::Impl::scatterRows(const std::array<Eigen::RowVectorXd,
             for (int k = 0; k < kQuantities; ++k) a[k] += w * c[k];
         }
     }
+}
+
+// The 16 points of patch `pickIndex` at `depth` over the source vertices (cached per key).
+const LimitStencilFactory::Impl::EpScheme::PatchAtDepth& LimitStencilFactory::Impl::patchAtDepthOf(
+    EpScheme& s, int sourceLevel, int pickIndex, int depth) {
+    const auto key = std::make_tuple(sourceLevel, pickIndex, depth);
+    auto it = s.patchAtDepth.find(key);
+    if (it != s.patchAtDepth.end()) return it->second;
+    const int G = static_cast<int>(s.points.size());
+    auto srcIt = s.sources.find(sourceLevel);
+    if (srcIt == s.sources.end()) {
+        EpScheme::Sources src;
+        std::vector<Sparse> rows(s.points.size());
+        std::unordered_map<int, int> column;
+        for (int j = 0; j < G; ++j) {
+            rows[j] = expand(Sparse{{s.points[j], 1.0}}, s.level, false, sourceLevel);
+            for (const auto& [v, w] : rows[j])
+                if (column.emplace(v, static_cast<int>(src.vertices.size())).second) src.vertices.push_back(v);
+        }
+        src.fromG = Eigen::MatrixXd::Zero(G, static_cast<Eigen::Index>(src.vertices.size()));
+        for (int j = 0; j < G; ++j)
+            for (const auto& [v, w] : rows[j]) src.fromG(j, column.at(v)) += w;
+        srcIt = s.sources.emplace(sourceLevel, std::move(src)).first;
+    }
+    Eigen::MatrixXd pos = Eigen::MatrixXd::Zero(16, G);
+    for (int i = 0; i < 16; ++i) pos(i, s.picks[pickIndex][i]) = 1.0;
+    Eigen::MatrixXd der = pos;
+    // Derivative rows sum to zero exactly (A 1 = 1); rounding would leave a component along the
+    // limit point that the 2^depth of the chain rule amplifies, so it is removed each step.
+    for (int d = 0; d < depth; ++d) {
+        pos = pos * s.A;
+        der = der * s.A;
+        der -= der.rowwise().sum() * s.leftOne;
+    }
+    EpScheme::PatchAtDepth pd{pos * srcIt->second.fromG, der * srcIt->second.fromG};
+    return s.patchAtDepth.emplace(key, std::move(pd)).first->second;
 }
 
 // Local schemes at corner faces of level K0: G = points of the three regular children of every
@@ -577,14 +627,24 @@ void LimitStencilFactory::Impl::evaluateAtScheme(int face, double u, double v, F
         const int child = childContaining(4, 0, u, v);
         double cu = u, cv = v;
         intoChild(4, 0, child, cu, cv, fr);
-        for (int qq = 0; qq < kQuantities; ++qq) addPatch(child, cu, cv, qq, 1.0, &r[qq]);
-        // Derivative rows sum to zero exactly (A 1 = 1); rounding would leave a component along the
-        // limit point that the 2^depth of the chain rule amplifies, so it is removed each step.
-        for (int d = 0; d < depth; ++d)
-            for (int k = 0; k < kQuantities; ++k) {
-                r[k] = r[k] * s.A;
-                if (k != kPos) r[k] -= r[k].sum() * s.leftOne;
-            }
+        const int pickIndex = sector * 3 + (child - 1);
+        const EpScheme::PatchAtDepth& pd = patchAtDepthOf(s, sourceLevel, pickIndex, depth);
+        const EpScheme::Sources& src = s.sources.at(sourceLevel);
+        Patch p;
+        std::copy(s.pickU[pickIndex].begin(), s.pickU[pickIndex].end(), p.intervalsU);
+        std::copy(s.pickV[pickIndex].begin(), s.pickV[pickIndex].end(), p.intervalsV);
+        const auto w = patchWeights(p, cu, cv);
+        std::array<Eigen::RowVectorXd, kQuantities> y;
+        for (int k = 0; k < kQuantities; ++k) {
+            const Eigen::Map<const Eigen::RowVectorXd> wk(w[k].data(), 16);
+            y[k] = wk * (k == kPos ? pd.pos : pd.der);
+        }
+        rowsToControlFrame(fr, fr, y);
+        for (size_t j = 0; j < src.vertices.size(); ++j) {
+            double* a = row.at(src.vertices[j]);
+            for (int k = 0; k < kQuantities; ++k) a[k] += y[k](static_cast<Eigen::Index>(j));
+        }
+        return;
     } else {
         // The EP itself: position as the limit of A^depth (depth 60: within 2^-60 of the dominant
         // eigenvector's limit); du along the edge v = 0 (child 1
@@ -624,8 +684,6 @@ void LimitStencilFactory::Impl::evaluateAtScheme(int face, double u, double v, F
         scatterRows(r, sourceLevel, s, row);
         return;
     }
-    rowsToControlFrame(fr, fr, r);
-    scatterRows(r, sourceLevel, s, row);
 }
 
 void LimitStencilFactory::Impl::evaluate(int locFace, double u, double v, int sourceLevel,
