@@ -545,28 +545,14 @@ bool LimitStencilFactory::Impl::buildSchemes(int K0) {
                 s.A(i, it->second) += t.weights[t.offsets[row] + k];
             }
         }
-        // Spectrum (Lemma 1) and the spectral projector on the 1/2-eigenspace, from its right and
-        // left null spaces (real and better conditioned than inverting the eigenvector matrix).
-        Eigen::EigenSolver<Eigen::MatrixXd> es(s.A, false);
-        int ones = 0, halves = 0;
-        for (int i = 0; i < G; ++i) {
-            const std::complex<double> l = es.eigenvalues()[i];
-            ones += std::abs(l - 1.0) < 1e-8;
-            halves += std::abs(l - 0.5) < 1e-8;
-        }
-        const Eigen::MatrixXd shifted = s.A - 0.5 * Eigen::MatrixXd::Identity(G, G);
-        Eigen::FullPivLU<Eigen::MatrixXd> right(shifted), left(shifted.transpose());
-        right.setThreshold(1e-10);
-        left.setThreshold(1e-10);
-        if (ones != 1 || halves != 2 || right.dimensionOfKernel() != 2 || left.dimensionOfKernel() != 2)
-            throw Error("zero face " + std::to_string(f) + " at level " + std::to_string(K0) +
-                        ": the local subdivision matrix does not have the spectrum of Lemma 1");
-        const Eigen::MatrixXd R = right.kernel(), L = left.kernel().transpose();
-        s.projectorHalf = R * (L * R).inverse() * L;
+        // The limit point's left eigenvector (eigenvalue 1 must be simple). The projector on the
+        // 1/2-eigenspace is built on first use (only the EP itself needs it). Lemma 1's full
+        // spectrum is checked by the tests on the same matrices, not on every build.
         Eigen::FullPivLU<Eigen::MatrixXd> one((s.A - Eigen::MatrixXd::Identity(G, G)).transpose());
         one.setThreshold(1e-10);
         if (one.dimensionOfKernel() != 1)
-            throw Error("zero face " + std::to_string(f) + ": eigenvalue 1 is not simple");
+            throw Error("zero face " + std::to_string(f) + " at level " + std::to_string(K0) +
+                        ": eigenvalue 1 of the local subdivision matrix is not simple (Lemma 1)");
         s.leftOne = one.kernel().col(0).transpose();
         s.leftOne /= s.leftOne.sum();
         const int id = static_cast<int>(schemes.size());
@@ -659,6 +645,17 @@ void LimitStencilFactory::Impl::evaluateAtScheme(int face, double u, double v, F
         r[kPos] = a;  // times A^depth below: converges to the dominant eigenvector like 2^-depth
         for (int d = 0; d < depth; ++d) r[kPos] = r[kPos] * s.A;
         // Derivatives in the corner face's frame at depth 0 scale as 2^depth * A^depth -> P_half.
+        if (s.projectorHalf.size() == 0) {
+            const Eigen::MatrixXd shifted = s.A - 0.5 * Eigen::MatrixXd::Identity(G, G);
+            Eigen::FullPivLU<Eigen::MatrixXd> right(shifted), left(shifted.transpose());
+            right.setThreshold(1e-10);
+            left.setThreshold(1e-10);
+            if (right.dimensionOfKernel() != 2 || left.dimensionOfKernel() != 2)
+                throw Error("the local subdivision matrix of an EP has no two-dimensional "
+                            "1/2-eigenspace (Lemma 1)");
+            const Eigen::MatrixXd R = right.kernel(), L = left.kernel().transpose();
+            s.projectorHalf = R * (L * R).inverse() * L;
+        }
         r[kDu] = b * s.projectorHalf;
         r[kDv] = c * s.projectorHalf;
         // fr already includes the 2^depth factors; undo them for the projected first derivatives.
