@@ -13,6 +13,9 @@ enum class AlphaVariant { Corrected, Printed };
 struct RefineOptions {
     FirstLevelRule firstLevelRule = FirstLevelRule::Section3;
     AlphaVariant alpha = AlphaVariant::Corrected;
+    // A level with more vertices than this is refused before it is allocated (about 230 bytes
+    // per vertex of tables and topology were measured on a 256x256 grid at level 3).
+    long long maxVertices = 50'000'000;
 };
 
 }  // namespace hnuss::far

@@ -1,5 +1,6 @@
 #include "refiner.h"
 
+#include <climits>
 #include <string>
 
 #include "error.h"
@@ -30,8 +31,19 @@ void Refiner::refineTo(int level) {
         throw Error("refinement level " + std::to_string(level) + " exceeds the maximum " +
                     std::to_string(kMaxLevel));
     while (maxLevel() < level) {
+        // Each split adds at most one vertex per edge and per face: check before allocating.
+        auto checkBudget = [&](const Mesh& parent) {
+            const long long bound = static_cast<long long>(parent.numVertices()) + parent.numEdges() +
+                                    parent.numFaces();
+            if (bound > options_.maxVertices || bound >= INT32_MAX)
+                throw Error("refining to level " + std::to_string(maxLevel() + 1) +
+                            " would create up to " + std::to_string(bound) +
+                            " vertices, above the limit of " + std::to_string(options_.maxVertices) +
+                            " (RefineOptions::maxVertices)");
+        };
         if (maxLevel() == 0 && needsNurssStep(mesh(0))) {
             // Non-quad faces: level 1 is one NURSS step, HNUSS starts from its all-quad mesh.
+            checkBudget(mesh(0));
             levels_.push_back(makeLevel(nurssStep(mesh(0))));
             continue;
         }
@@ -44,7 +56,9 @@ void Refiner::refineTo(int level) {
             hybrid_->fromPrevious = std::move(h.table);
             hybridParents_ = std::move(h.parents);
         }
-        Level next = makeLevel(splitStep(first ? *hybrid_->mesh : mesh(maxLevel()), options_));
+        const Mesh& parent = first ? *hybrid_->mesh : mesh(maxLevel());
+        checkBudget(parent);
+        Level next = makeLevel(splitStep(parent, options_));
         if (first) next.fromPrevious = composeTables(next.fromPrevious, hybrid_->fromPrevious);
         levels_.push_back(std::move(next));
     }

@@ -196,3 +196,13 @@ TEST(Validation, LevelLimits) {
     expectError([&] { r.refineTo(far::Refiner::kMaxLevel + 1); }, {"exceeds the maximum"});
     expectError([&] { r.levelTable(1); }, {"level 1"});
 }
+
+TEST(Validation, RefusesALevelAboveTheVertexBudgetBeforeAllocating) {
+    TopologyDescriptor d = grid(64, 64);  // 4225 vertices; level 2 has 66049
+    far::RefineOptions options;
+    options.maxVertices = 20000;
+    far::Refiner r(Mesh::fromDescriptor(d), options);
+    EXPECT_NO_THROW(r.refineTo(1));  // 16641 vertices
+    expectError([&] { r.refineTo(2); }, {"level 2", "above the limit of 20000", "maxVertices"});
+    EXPECT_EQ(r.maxLevel(), 1);
+}
