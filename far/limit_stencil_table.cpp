@@ -772,9 +772,14 @@ LimitStencilTable<double> LimitStencilFactory::create(const std::vector<LimitLoc
     for (const LimitLocation& l : locations) {
         impl_->evaluate(l.face, l.u, l.v, options.sourceLevel, row);
         t.offsets.push_back(static_cast<int64_t>(t.indices.size()));
-        t.sizes.push_back(static_cast<int>(row.touched.size()));
+        int size = 0;
+        const int used = second ? kQuantities : 3;
         for (size_t i = 0; i < row.touched.size(); ++i) {
             const double* w = &row.acc[i * kQuantities];
+            bool any = false;  // basis functions vanish at knots: drop sources with no weight
+            for (int k = 0; k < used; ++k) any |= w[k] != 0.0;
+            if (!any) continue;
+            ++size;
             t.indices.push_back(row.touched[i]);
             t.weights.push_back(w[kPos]);
             t.duWeights.push_back(w[kDu]);
@@ -785,6 +790,7 @@ LimitStencilTable<double> LimitStencilFactory::create(const std::vector<LimitLoc
                 t.dvvWeights.push_back(w[kDvv]);
             }
         }
+        t.sizes.push_back(size);
         row.clear();
     }
     return t;

@@ -292,6 +292,7 @@ struct Stats {
     int64_t stencils = 0;   // built (OSD skips locations without a patch)
     int64_t weights = 0;    // entries (each has a position, du and dv weight)
     int64_t bytes = 0;      // sizes + offsets + indices + weights + du + dv
+    int64_t zeroWeights = 0;  // entries whose position, du and dv weights are all exactly 0
 };
 
 Stats hnussStats(const hf::LimitStencilTable<double>& t, int64_t locations) {
@@ -299,6 +300,8 @@ Stats hnussStats(const hf::LimitStencilTable<double>& t, int64_t locations) {
     s.locations = locations;
     s.stencils = t.numStencils();
     s.weights = t.numWeights();
+    for (size_t e = 0; e < t.weights.size(); ++e)
+        s.zeroWeights += t.weights[e] == 0.0 && t.duWeights[e] == 0.0 && t.dvWeights[e] == 0.0;
     s.bytes = t.byteSize() +
               static_cast<int64_t>((t.duWeights.size() + t.dvWeights.size() + t.duuWeights.size() +
                                     t.duvWeights.size() + t.dvvWeights.size()) *
@@ -313,6 +316,8 @@ Stats osdStats(const Far::LimitStencilTableReal<Real>* t, int64_t locations) {
     if (!t) return s;  // OSD returns null when no location found a patch
     s.stencils = t->GetNumStencils();
     s.weights = static_cast<int64_t>(t->GetWeights().size());
+    for (size_t e = 0; e < t->GetWeights().size(); ++e)
+        s.zeroWeights += t->GetWeights()[e] == 0 && t->GetDuWeights()[e] == 0 && t->GetDvWeights()[e] == 0;
     s.bytes = static_cast<int64_t>(
         t->GetSizes().size() * sizeof(int) + t->GetOffsets().size() * sizeof(Far::Index) +
         t->GetControlIndices().size() * sizeof(Far::Index) +
@@ -673,9 +678,10 @@ void printChecks() {
                 " B/loc = bytes per location\n(sizes + offsets + indices + position/du/dv weights); "
                 "missing = locations without a stencil;\npos_err = max |P - P_hnuss| / bbox diagonal, "
                 "du_err / dv_err = max |d - d_hnuss| / max |d_hnuss| (limit of the control points);\n"
-                "vs_top = max |P - P_osd| / bbox diagonal against OSD at the highest isolation level listed\n");
-    std::printf("%-28s %-14s %9s %8s %8s %8s %10s %10s %10s %10s %s\n", "case", "lib", "locations",
-                "missing", "w/loc", "B/loc", "pos_err", "du_err", "dv_err", "vs_top", "notes");
+                "vs_top = max |P - P_osd| / bbox diagonal against OSD at the highest isolation level listed;\n"
+                "zero/loc = entries per location whose position, du and dv weights are all exactly 0\n");
+    std::printf("%-28s %-14s %9s %8s %8s %8s %8s %10s %10s %10s %10s %s\n", "case", "lib", "locations",
+                "missing", "w/loc", "zero/loc", "B/loc", "pos_err", "du_err", "dv_err", "vs_top", "notes");
     for (const auto& cp : cases()) {
         for (const Lib& l : libs()) {
             auto it = g_checks.find(l.name() + "/" + cp->name);
@@ -704,10 +710,11 @@ void printChecks() {
                 notes += buf;
             }
             const bool osd = l.kind == Kind::Osd || l.kind == Kind::OsdWarm;
-            std::printf("%-28s %-14s %9lld %8lld %8.2f %8.1f %10s %10s %10s %10s %s\n", cp->name.c_str(),
-                        l.name().c_str(), static_cast<long long>(s.locations),
+            std::printf("%-28s %-14s %9lld %8lld %8.2f %8.2f %8.1f %10s %10s %10s %10s %s\n",
+                        cp->name.c_str(), l.name().c_str(), static_cast<long long>(s.locations),
                         static_cast<long long>(s.locations - s.stencils),
-                        static_cast<double>(s.weights) / st, static_cast<double>(s.bytes) / st,
+                        static_cast<double>(s.weights) / st, static_cast<double>(s.zeroWeights) / st,
+                        static_cast<double>(s.bytes) / st,
                         osd ? err(k.posErr).c_str() : "", osd ? err(k.duErr).c_str() : "",
                         osd ? err(k.dvErr).c_str() : "", osd ? err(k.selfErr).c_str() : "",
                         notes.c_str());
