@@ -769,6 +769,18 @@ LimitStencilTable<double> LimitStencilFactory::create(const std::vector<LimitLoc
     RowAccumulator row(t.numSources);
     t.sizes.reserve(locations.size());
     t.offsets.reserve(locations.size());
+    // About 16 sources per location (a bicubic patch): reserving avoids growing ~0.5 GB of
+    // output by doubling for a million locations (perf: half the warm time was page faults).
+    const size_t expected = locations.size() * 16;
+    t.indices.reserve(expected);
+    t.weights.reserve(expected);
+    t.duWeights.reserve(expected);
+    t.dvWeights.reserve(expected);
+    if (second) {
+        t.duuWeights.reserve(expected);
+        t.duvWeights.reserve(expected);
+        t.dvvWeights.reserve(expected);
+    }
     for (const LimitLocation& l : locations) {
         impl_->evaluate(l.face, l.u, l.v, options.sourceLevel, row);
         t.offsets.push_back(static_cast<int64_t>(t.indices.size()));
