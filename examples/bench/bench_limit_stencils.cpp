@@ -43,6 +43,7 @@
 //   --meshes=a,b          only these meshes (closed_ep56, cube, gridN, torus_nonuniform)
 //   --iters=N             fixed iterations per benchmark (default: google-benchmark picks)
 //   --data-dir=DIR        where the OBJ files are (default examples/data)
+#include "osd_descriptor.h"
 #include <unistd.h>
 
 #include <algorithm>
@@ -341,14 +342,7 @@ HnussBuilt buildHnuss(const Case& c) {
     return b;
 }
 
-Far::TopologyDescriptor osdDescriptor(const MeshInput& m) {
-    Far::TopologyDescriptor d;
-    d.numVertices = m.desc.numVertices;
-    d.numFaces = static_cast<int>(m.desc.faceVertexCounts.size());
-    d.numVertsPerFace = m.desc.faceVertexCounts.data();
-    d.vertIndicesPerFace = m.desc.faceVertexIndices.data();
-    return d;
-}
+Far::TopologyDescriptor osdDescriptor(const MeshInput& m) { return hnuss::bench::osdDescriptor(m.desc); }
 
 using RefinerFactory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
 

@@ -25,6 +25,7 @@
 //   --grid=N  --ep-level=L  --cube-level=L  --grid-level=L
 //                                 sizes of the inputs (defaults 256, 6, 6, 3)
 //   --data-dir=DIR                where closed_ep56.obj and cube.obj are (default examples/data)
+#include "osd_descriptor.h"
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -188,14 +189,7 @@ HnussBuilt buildHnuss(const Input& in, Mode mode) {
     return b;
 }
 
-Far::TopologyDescriptor osdDescriptor(const Input& in) {
-    Far::TopologyDescriptor d;
-    d.numVertices = in.desc.numVertices;
-    d.numFaces = static_cast<int>(in.desc.faceVertexCounts.size());
-    d.numVertsPerFace = in.desc.faceVertexCounts.data();
-    d.vertIndicesPerFace = in.desc.faceVertexIndices.data();
-    return d;
-}
+Far::TopologyDescriptor osdDescriptor(const Input& in) { return hnuss::bench::osdDescriptor(in.desc); }
 
 using RefinerFactory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
 
