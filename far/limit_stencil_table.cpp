@@ -1,6 +1,7 @@
 #include "limit_stencil_table.h"
 
 #include <Eigen/Dense>
+#include <Eigen/SparseCore>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -216,7 +217,9 @@ bool gatherPatch(const Mesh& m, int f, bool strictEps, Patch& out) {
 }
 
 // Weights of the 16 patch points for each quantity at (u, v) of the patch's face.
-std::array<std::array<double, 16>, kQuantities> patchWeights(const Patch& p, double u, double v) {
+// Without `second`, the second-derivative weights are left 0.
+std::array<std::array<double, 16>, kQuantities> patchWeights(const Patch& p, double u, double v,
+                                                            bool second = true) {
     const CubicBasis bu = cubicBasis(p.intervalsU, u), bv = cubicBasis(p.intervalsV, v);
     std::array<std::array<double, 16>, kQuantities> w{};
     for (int b = 0; b < 4; ++b)
@@ -225,27 +228,34 @@ std::array<std::array<double, 16>, kQuantities> patchWeights(const Patch& p, dou
             w[kPos][i] = bu.value[a] * bv.value[b];
             w[kDu][i] = bu.d1[a] * bv.value[b];
             w[kDv][i] = bu.value[a] * bv.d1[b];
-            w[kDuu][i] = bu.d2[a] * bv.value[b];
-            w[kDuv][i] = bu.d1[a] * bv.d1[b];
-            w[kDvv][i] = bu.value[a] * bv.d2[b];
         }
+    if (second)
+        for (int b = 0; b < 4; ++b)
+            for (int a = 0; a < 4; ++a) {
+                const int i = b * 4 + a;
+                w[kDuu][i] = bu.d2[a] * bv.value[b];
+                w[kDuv][i] = bu.d1[a] * bv.d1[b];
+                w[kDvv][i] = bu.value[a] * bv.d2[b];
+            }
     return w;
 }
 
 // One limit stencil being assembled: the union of the sources of all quantities, scattered
-// densely (no sorting; each source's six weights side by side).
+// densely (no sorting; each source's weights side by side). Only the quantities asked for are
+// accumulated: position, du, dv (3), or with the second derivatives (6).
 struct RowAccumulator {
     std::vector<int> slot;     // per source: index into touched, or -1
     std::vector<int> touched;  // sources in first-touch order
-    std::vector<double> acc;   // kQuantities per touched source
-    explicit RowAccumulator(int numSources) : slot(numSources, -1) {}
+    std::vector<double> acc;   // `quantities` per touched source
+    int quantities = 3;
+    RowAccumulator(int numSources, int quantities) : slot(numSources, -1), quantities(quantities) {}
     double* at(int v) {
         if (slot[v] < 0) {
             slot[v] = static_cast<int>(touched.size());
             touched.push_back(v);
-            acc.insert(acc.end(), kQuantities, 0.0);
+            acc.insert(acc.end(), quantities, 0.0);
         }
-        return &acc[static_cast<size_t>(slot[v]) * kQuantities];
+        return &acc[static_cast<size_t>(slot[v]) * quantities];
     }
     void clear() {
         for (int v : touched) slot[v] = -1;
@@ -265,27 +275,41 @@ struct LimitStencilFactory::Impl {
     std::vector<int> locationBaseFace;     // location face -> face of level `base`
     std::vector<int> locationCornerOffset; // for NURSS: control quad's 4 children, else -1
     // Local stationary schemes around extraordinary n-gons, keyed by corner face at level K0.
-    struct EpScheme {
-        int level = 0;                  // level K of the points G
-        std::vector<int> points;        // G: vertices of level K
+    // The stationary local matrix of one EP neighbourhood and what follows from it alone; EPs
+    // with identical matrices and patch structure (e.g. the 8 corners of a cube) share one.
+    struct LocalMatrix {
         Eigen::MatrixXd A;              // G(K+1) = A G(K), stationary
+        // A as a sparse matrix (each row is one subdivision stencil, about 8 of G entries): the
+        // products that step a patch one depth down use it.
+        Eigen::SparseMatrix<double, Eigen::RowMajor> sparseA;
         std::vector<std::array<int, 16>> picks;  // per (sector, child 1..3): indices into G
         std::vector<std::array<double, 5>> pickU, pickV;
         Eigen::MatrixXd projectorHalf;  // spectral projector of A on its 1/2-eigenspace
         Eigen::RowVectorXd leftOne;     // left eigenvector of 1, summing to 1 (the limit point)
-        std::map<int, std::vector<Sparse>> sourceRows;  // per source level: each G point's stencil
-        // Per source level: the distinct sources of G, and G's stencils as a dense G x S matrix.
-        struct Sources {
-            std::vector<int> vertices;
-            Eigen::MatrixXd fromG;
-        };
-        std::map<int, Sources> sources;
-        // Per (source level, patch, depth): the 16 patch points over the sources, for positions
-        // (A^depth) and for derivatives ((A P)^depth, P = I - 1 leftOne removing the limit point).
+        // Per (patch, depth): the 16 patch points over G, for positions (A^depth) and for
+        // derivatives ((A P)^depth, P = I - 1 leftOne removing the limit point); depth d is
+        // made from depth d - 1.
         struct PatchAtDepth {
             Eigen::MatrixXd pos, der;
         };
-        std::map<std::tuple<int, int, int>, PatchAtDepth> patchAtDepth;
+        std::map<std::pair<int, int>, PatchAtDepth> patchInG;
+        bool sameAs(const LocalMatrix& o) const {
+            return picks == o.picks && pickU == o.pickU && pickV == o.pickV && A.rows() == o.A.rows() &&
+                   A == o.A;
+        }
+    };
+    struct EpScheme {
+        int level = 0;                  // level K of the points G
+        std::vector<int> points;        // G: vertices of level K
+        std::shared_ptr<LocalMatrix> m;
+        // Per source level: the distinct sources of G, and G's stencils as a dense G x S matrix.
+        struct Sources {
+            std::vector<int> vertices;
+            Eigen::SparseMatrix<double, Eigen::RowMajor> fromG;  // G x S, row j = G point j's stencil
+        };
+        std::map<int, Sources> sources;
+        // Per (source level, patch, depth): LocalMatrix::patchInG over the sources.
+        std::map<std::tuple<int, int, int>, LocalMatrix::PatchAtDepth> patchAtDepth;
     };
     int k0 = -1;  // level of the corner faces handled by EpScheme
     std::map<int, int> schemeOfCornerFace;  // face at level k0 -> index into schemes
@@ -295,6 +319,9 @@ struct LimitStencilFactory::Impl {
     // locations share a face with others. Key: source level, level, hybrid flag, face.
     struct CachedPatch {
         bool regular = false;
+        // Every point is one distinct source with weight 1 (a regular face of the source level
+        // away from boundaries): the patch basis is the stencil, no accumulation needed.
+        bool direct = false;
         Patch patch;  // points expanded to the source level
     };
     std::unordered_map<uint64_t, CachedPatch> patchCache;
@@ -308,8 +335,15 @@ struct LimitStencilFactory::Impl {
         const Mesh& m = hybrid ? refiner.hybridMesh() : refiner.mesh(level);
         const bool deepEnough = hybrid ? base >= sourceLevel : level >= sourceLevel;
         c.regular = deepEnough && gatherPatch(m, face, !hybrid && level <= base, c.patch);
-        if (c.regular)
+        if (c.regular) {
             for (Sparse& pt : c.patch.points) pt = expand(std::move(pt), level, hybrid, sourceLevel);
+            c.direct = true;
+            for (int i = 0; i < 16 && c.direct; ++i) {
+                const Sparse& pt = c.patch.points[i];
+                c.direct = pt.size() == 1 && pt[0].second == 1.0;
+                for (int j = 0; j < i && c.direct; ++j) c.direct = c.patch.points[j][0].first != pt[0].first;
+            }
+        }
         return patchCache.emplace(key, std::move(c)).first->second;
     }
 
@@ -361,21 +395,39 @@ struct LimitStencilFactory::Impl {
         return w;
     }
 
-    static Sparse applyRows(const StencilTable<double>& t, const Sparse& w) {
+    // Dense scatter space for applyRows (no sorting): slot per source vertex, -1 if untouched.
+    std::vector<int> scatterSlot;
+    Sparse applyRows(const StencilTable<double>& t, const Sparse& w) {
+        if (scatterSlot.size() < static_cast<size_t>(t.numSources)) scatterSlot.resize(t.numSources, -1);
         Sparse r;
         for (const auto& [row, c] : w)
-            for (int k = 0; k < t.sizes[row]; ++k)
-                r.push_back({t.indices[t.offsets[row] + k], c * t.weights[t.offsets[row] + k]});
-        compress(r);
+            for (int k = 0; k < t.sizes[row]; ++k) {
+                const int v = t.indices[t.offsets[row] + k];
+                const double x = c * t.weights[t.offsets[row] + k];
+                if (scatterSlot[v] < 0) {
+                    scatterSlot[v] = static_cast<int>(r.size());
+                    r.push_back({v, x});
+                } else {
+                    r[scatterSlot[v]].second += x;
+                }
+            }
+        size_t out = 0;
+        for (const auto& e : r) {
+            scatterSlot[e.first] = -1;
+            if (e.second != 0.0) r[out++] = e;
+        }
+        r.resize(out);
         return r;
     }
 
     bool buildSchemes(int K0);
     void evaluate(int locFace, double u, double v, int sourceLevel, RowAccumulator& row);
     void evaluateAtScheme(int face, double u, double v, Frame fr, int sourceLevel, RowAccumulator& row);
+    const EpScheme::Sources& sourcesOf(EpScheme& s, int sourceLevel);
     void scatterRows(const std::array<Eigen::RowVectorXd, kQuantities>& r, int sourceLevel, EpScheme& s,
                      RowAccumulator& row);
-    const EpScheme::PatchAtDepth& patchAtDepthOf(EpScheme& s, int sourceLevel, int pickIndex, int depth);
+    const LocalMatrix::PatchAtDepth& patchAtDepthOf(EpScheme& s, int sourceLevel, int pickIndex, int depth);
+    static const LocalMatrix::PatchAtDepth& patchInG(LocalMatrix& lm, int pickIndex, int depth);
     void ensureSchemes(int sourceLevel);
 };
 
@@ -394,61 +446,82 @@ void rowsToControlFrame(const Frame& f1, const Frame& f2, std::array<Eigen::RowV
 }
 }  // namespace
 
-// Weights over G -> the row, through each G point's stencil over the source level (cached).
+// G's stencils over the source level as a dense G x S matrix (cached per source level).
+const LimitStencilFactory::Impl::EpScheme::Sources& LimitStencilFactory::Impl::sourcesOf(EpScheme& s,
+                                                                                   int sourceLevel) {
+    auto it = s.sources.find(sourceLevel);
+    if (it != s.sources.end()) return it->second;
+    const int G = static_cast<int>(s.points.size());
+    EpScheme::Sources src;
+    std::vector<Sparse> rows(s.points.size());
+    std::unordered_map<int, int> column;
+    for (int j = 0; j < G; ++j) {
+        rows[j] = expand(Sparse{{s.points[j], 1.0}}, s.level, false, sourceLevel);
+        for (const auto& [v, w] : rows[j])
+            if (column.emplace(v, static_cast<int>(src.vertices.size())).second) src.vertices.push_back(v);
+    }
+    std::vector<Eigen::Triplet<double>> entries;
+    for (int j = 0; j < G; ++j)
+        for (const auto& [v, w] : rows[j]) entries.emplace_back(j, column.at(v), w);
+    src.fromG.resize(G, static_cast<Eigen::Index>(src.vertices.size()));
+    src.fromG.setFromTriplets(entries.begin(), entries.end());
+    return s.sources.emplace(sourceLevel, std::move(src)).first->second;
+}
+
+// Weights over G -> the row, through G's stencils over the source level.
 void LimitStencilFactory::Impl::scatterRows(const std::array<Eigen::RowVectorXd, kQuantities>& r,
                                             int sourceLevel, EpScheme& s, RowAccumulator& row) {
-    auto it = s.sourceRows.find(sourceLevel);
-    if (it == s.sourceRows.end()) {
-        std::vector<Sparse> rows(s.points.size());
-        for (size_t j = 0; j < s.points.size(); ++j)
-            rows[j] = expand(Sparse{{s.points[j], 1.0}}, s.level, false, sourceLevel);
-        it = s.sourceRows.emplace(sourceLevel, std::move(rows)).first;
-    }
-    for (size_t j = 0; j < s.points.size(); ++j) {
-        double c[kQuantities];
-        bool any = false;
-        for (int k = 0; k < kQuantities; ++k) any |= (c[k] = r[k](static_cast<Eigen::Index>(j))) != 0.0;
-        if (!any) continue;
-        for (const auto& [v, w] : it->second[j]) {
-            double* a = row.at(v);
-            for (int k = 0; k < kQuantities; ++k) a[k] += w * c[k];
-        }
+    const EpScheme::Sources& src = sourcesOf(s, sourceLevel);
+    for (int k = 0; k < row.quantities; ++k) {
+        const Eigen::RowVectorXd y = r[k] * src.fromG;
+        for (size_t j = 0; j < src.vertices.size(); ++j) row.at(src.vertices[j])[k] += y(static_cast<Eigen::Index>(j));
     }
 }
 
-// The 16 points of patch `pickIndex` at `depth` over the source vertices (cached per key).
-const LimitStencilFactory::Impl::EpScheme::PatchAtDepth& LimitStencilFactory::Impl::patchAtDepthOf(
+// The 16 points of patch `pickIndex` at `depth` over G, from the deepest cached depth below.
+const LimitStencilFactory::Impl::LocalMatrix::PatchAtDepth& LimitStencilFactory::Impl::patchInG(
+    LocalMatrix& lm, int pickIndex, int depth) {
+    auto it = lm.patchInG.find({pickIndex, depth});
+    if (it != lm.patchInG.end()) return it->second;
+    LocalMatrix::PatchAtDepth p;
+    if (depth == 0) {
+        const int G = static_cast<int>(lm.A.rows());
+        p.pos = Eigen::MatrixXd::Zero(16, G);
+        for (int i = 0; i < 16; ++i) p.pos(i, lm.picks[pickIndex][i]) = 1.0;
+        p.der = p.pos;
+    } else {
+        const LocalMatrix::PatchAtDepth& above = patchInG(lm, pickIndex, depth - 1);
+        p.pos = above.pos * lm.sparseA;
+        p.der = above.der * lm.sparseA;
+        // Derivative rows sum to zero exactly (A 1 = 1); rounding would leave a component along
+        // the limit point that the 2^depth of the chain rule amplifies, so it is removed each step.
+        p.der -= p.der.rowwise().sum() * lm.leftOne;
+    }
+    return lm.patchInG.emplace(std::make_pair(pickIndex, depth), std::move(p)).first->second;
+}
+
+// The 16 points of patch `pickIndex` at `depth` over the source vertices (cached per key). Near
+// depth 0 the rows over G are sparse (depth 0 picks 16 points, each step spreads a row over one
+// subdivision stencil), so only their nonzeros are expanded.
+const LimitStencilFactory::Impl::LocalMatrix::PatchAtDepth& LimitStencilFactory::Impl::patchAtDepthOf(
     EpScheme& s, int sourceLevel, int pickIndex, int depth) {
     const auto key = std::make_tuple(sourceLevel, pickIndex, depth);
     auto it = s.patchAtDepth.find(key);
     if (it != s.patchAtDepth.end()) return it->second;
-    const int G = static_cast<int>(s.points.size());
-    auto srcIt = s.sources.find(sourceLevel);
-    if (srcIt == s.sources.end()) {
-        EpScheme::Sources src;
-        std::vector<Sparse> rows(s.points.size());
-        std::unordered_map<int, int> column;
-        for (int j = 0; j < G; ++j) {
-            rows[j] = expand(Sparse{{s.points[j], 1.0}}, s.level, false, sourceLevel);
-            for (const auto& [v, w] : rows[j])
-                if (column.emplace(v, static_cast<int>(src.vertices.size())).second) src.vertices.push_back(v);
-        }
-        src.fromG = Eigen::MatrixXd::Zero(G, static_cast<Eigen::Index>(src.vertices.size()));
-        for (int j = 0; j < G; ++j)
-            for (const auto& [v, w] : rows[j]) src.fromG(j, column.at(v)) += w;
-        srcIt = s.sources.emplace(sourceLevel, std::move(src)).first;
-    }
-    Eigen::MatrixXd pos = Eigen::MatrixXd::Zero(16, G);
-    for (int i = 0; i < 16; ++i) pos(i, s.picks[pickIndex][i]) = 1.0;
-    Eigen::MatrixXd der = pos;
-    // Derivative rows sum to zero exactly (A 1 = 1); rounding would leave a component along the
-    // limit point that the 2^depth of the chain rule amplifies, so it is removed each step.
-    for (int d = 0; d < depth; ++d) {
-        pos = pos * s.A;
-        der = der * s.A;
-        der -= der.rowwise().sum() * s.leftOne;
-    }
-    EpScheme::PatchAtDepth pd{pos * srcIt->second.fromG, der * srcIt->second.fromG};
+    const EpScheme::Sources& src = sourcesOf(s, sourceLevel);
+    const LocalMatrix::PatchAtDepth& inG = patchInG(*s.m, pickIndex, depth);
+    auto overSources = [&](const Eigen::MatrixXd& overG) {
+        Eigen::MatrixXd out = Eigen::MatrixXd::Zero(16, src.fromG.cols());
+        for (Eigen::Index g = 0; g < overG.cols(); ++g)
+            for (int i = 0; i < 16; ++i) {
+                const double x = overG(i, g);
+                if (x == 0.0) continue;
+                for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator e(src.fromG, g); e; ++e)
+                    out(i, e.col()) += x * e.value();
+            }
+        return out;
+    };
+    LocalMatrix::PatchAtDepth pd{overSources(inG.pos), overSources(inG.der)};
     return s.patchAtDepth.emplace(key, std::move(pd)).first->second;
 }
 
@@ -484,6 +557,7 @@ bool LimitStencilFactory::Impl::buildSchemes(int K0) {
         }
         EpScheme s;
         s.level = K0 + 1;
+        s.m = std::make_shared<LocalMatrix>();
         // Gather picks at level K (children of corner faces) and at K+1 (children of their corner
         // children); both must have the same structure.
         auto gatherLevel = [&](int level, const std::vector<int>& cornerFaces, std::vector<int>& points,
@@ -524,37 +598,58 @@ bool LimitStencilFactory::Impl::buildSchemes(int K0) {
         std::vector<int> next1, next2, points2;
         std::vector<std::array<int, 16>> picks2;
         std::vector<std::array<double, 5>> pu2, pv2;
-        if (!gatherLevel(K0 + 1, corner, s.points, s.picks, s.pickU, s.pickV, next1)) return false;
+        if (!gatherLevel(K0 + 1, corner, s.points, s.m->picks, s.m->pickU, s.m->pickV, next1)) return false;
         if (!gatherLevel(K0 + 2, next1, points2, picks2, pu2, pv2, next2)) return false;
-        if (points2.size() != s.points.size() || picks2 != s.picks) return false;
+        if (points2.size() != s.points.size() || picks2 != s.m->picks) return false;
         for (size_t i = 0; i < pu2.size(); ++i)
             for (int k = 0; k < 5; ++k)
-                if (std::abs(2 * pu2[i][k] - s.pickU[i][k]) > 1e-14 * (1 + s.pickU[i][k]) ||
-                    std::abs(2 * pv2[i][k] - s.pickV[i][k]) > 1e-14 * (1 + s.pickV[i][k]))
+                if (std::abs(2 * pu2[i][k] - s.m->pickU[i][k]) > 1e-14 * (1 + s.m->pickU[i][k]) ||
+                    std::abs(2 * pv2[i][k] - s.m->pickV[i][k]) > 1e-14 * (1 + s.m->pickV[i][k]))
                     return false;
         const StencilTable<double>& t = refiner.levelTable(K0 + 2);
         std::map<int, int> col;
         for (size_t j = 0; j < s.points.size(); ++j) col[s.points[j]] = static_cast<int>(j);
         const int G = static_cast<int>(s.points.size());
-        s.A = Eigen::MatrixXd::Zero(G, G);
+        s.m->A = Eigen::MatrixXd::Zero(G, G);
         for (int i = 0; i < G; ++i) {
             const int row = points2[i];
             for (int k = 0; k < t.sizes[row]; ++k) {
                 auto it = col.find(t.indices[t.offsets[row] + k]);
                 if (it == col.end()) return false;  // not closed: neighbourhood not clean yet
-                s.A(i, it->second) += t.weights[t.offsets[row] + k];
+                s.m->A(i, it->second) += t.weights[t.offsets[row] + k];
             }
         }
-        // The limit point's left eigenvector (eigenvalue 1 must be simple). The projector on the
-        // 1/2-eigenspace is built on first use (only the EP itself needs it). Lemma 1's full
-        // spectrum is checked by the tests on the same matrices, not on every build.
-        Eigen::FullPivLU<Eigen::MatrixXd> one((s.A - Eigen::MatrixXd::Identity(G, G)).transpose());
-        one.setThreshold(1e-10);
-        if (one.dimensionOfKernel() != 1)
-            throw Error("zero face " + std::to_string(f) + " at level " + std::to_string(K0) +
-                        ": eigenvalue 1 of the local subdivision matrix is not simple (Lemma 1)");
-        s.leftOne = one.kernel().col(0).transpose();
-        s.leftOne /= s.leftOne.sum();
+        // EPs with the same local matrix (same valence and intervals) share what follows from it.
+        for (const EpScheme& other : schemes)
+            if (other.m->sameAs(*s.m)) {
+                s.m = other.m;
+                break;
+            }
+        if (s.m->leftOne.size() == 0) {
+            // The limit point's left eigenvector l: l (A - I) = 0, l 1 = 1. The rows of (A - I)^T
+            // sum to zero (A 1 = 1), so replacing one by the normalization gives a regular system
+            // exactly when eigenvalue 1 is simple (Lemma 1); the residual says whether it was.
+            // The projector on the 1/2-eigenspace is built on first use (only the EP itself needs
+            // it). Lemma 1's full spectrum is checked by the tests on the same matrices.
+            Eigen::MatrixXd system = (s.m->A - Eigen::MatrixXd::Identity(G, G)).transpose();
+            system.row(G - 1).setOnes();
+            Eigen::VectorXd rhs = Eigen::VectorXd::Zero(G);
+            rhs(G - 1) = 1.0;
+            const Eigen::VectorXd l = system.partialPivLu().solve(rhs);
+            const double residual = (l.transpose() * s.m->A - l.transpose()).cwiseAbs().maxCoeff();
+            // A (near-)singular system shows as huge weights (limit-point weights are O(1)).
+            if (!l.allFinite() || !(l.cwiseAbs().maxCoeff() < 1e6) || !(residual < 1e-9) ||
+                !(std::abs(l.sum() - 1.0) < 1e-9))
+                throw Error("zero face " + std::to_string(f) + " at level " + std::to_string(K0) +
+                            ": eigenvalue 1 of the local subdivision matrix is not simple (Lemma 1)");
+            // l is supported near the EP; the LU solve leaves rounding noise (~1e-18) elsewhere,
+            // which would give every derivative stencil entries on all of G's sources.
+            Eigen::VectorXd clean = l;
+            for (Eigen::Index j = 0; j < G; ++j)
+                if (std::abs(clean(j)) < 1e-14) clean(j) = 0.0;
+            s.m->leftOne = (clean / clean.sum()).transpose();
+            s.m->sparseA = s.m->A.sparseView(0.0, 0.0);
+        }
         const int id = static_cast<int>(schemes.size());
         for (int i = 0; i < n; ++i) {
             schemeOfCornerFace[corner[i]] = id;
@@ -590,9 +685,6 @@ void LimitStencilFactory::Impl::evaluateAtScheme(int face, double u, double v, F
     EpScheme& s = schemes[schemeOfCornerFace.at(face)];
     const int sector = sectorOfCornerFace.at(face);
     const int G = static_cast<int>(s.points.size());
-    // Row vectors over G(K + depth) for each quantity; then multiplied by A^depth.
-    std::array<Eigen::RowVectorXd, kQuantities> r;
-    for (auto& x : r) x = Eigen::RowVectorXd::Zero(G);
     int depth = 0;
     const int kMaxDepth = 60;  // 2^-60: closer than that, the EP's own limit (below rounding)
     while (std::max(u, v) < 0.5 && depth < kMaxDepth) {
@@ -604,31 +696,46 @@ void LimitStencilFactory::Impl::evaluateAtScheme(int face, double u, double v, F
                         Eigen::RowVectorXd* target) {
         const int pickIndex = sector * 3 + (child - 1);
         Patch p;
-        std::copy(s.pickU[pickIndex].begin(), s.pickU[pickIndex].end(), p.intervalsU);
-        std::copy(s.pickV[pickIndex].begin(), s.pickV[pickIndex].end(), p.intervalsV);
+        std::copy(s.m->pickU[pickIndex].begin(), s.m->pickU[pickIndex].end(), p.intervalsU);
+        std::copy(s.m->pickV[pickIndex].begin(), s.m->pickV[pickIndex].end(), p.intervalsV);
         const auto w = patchWeights(p, cu, cv);
-        for (int i = 0; i < 16; ++i) target[0](s.picks[pickIndex][i]) += scale * w[only][i];
+        for (int i = 0; i < 16; ++i) target[0](s.m->picks[pickIndex][i]) += scale * w[only][i];
     };
     if (std::max(u, v) >= 0.5) {
         const int child = childContaining(4, 0, u, v);
         double cu = u, cv = v;
         intoChild(4, 0, child, cu, cv, fr);
         const int pickIndex = sector * 3 + (child - 1);
-        const EpScheme::PatchAtDepth& pd = patchAtDepthOf(s, sourceLevel, pickIndex, depth);
-        const EpScheme::Sources& src = s.sources.at(sourceLevel);
+        const LocalMatrix::PatchAtDepth& pd = patchAtDepthOf(s, sourceLevel, pickIndex, depth);
+        const EpScheme::Sources& src = sourcesOf(s, sourceLevel);
         Patch p;
-        std::copy(s.pickU[pickIndex].begin(), s.pickU[pickIndex].end(), p.intervalsU);
-        std::copy(s.pickV[pickIndex].begin(), s.pickV[pickIndex].end(), p.intervalsV);
-        const auto w = patchWeights(p, cu, cv);
-        std::array<Eigen::RowVectorXd, kQuantities> y;
-        for (int k = 0; k < kQuantities; ++k) {
-            const Eigen::Map<const Eigen::RowVectorXd> wk(w[k].data(), 16);
-            y[k] = wk * (k == kPos ? pd.pos : pd.der);
+        std::copy(s.m->pickU[pickIndex].begin(), s.m->pickU[pickIndex].end(), p.intervalsU);
+        std::copy(s.m->pickV[pickIndex].begin(), s.m->pickV[pickIndex].end(), p.intervalsV);
+        const auto w = patchWeights(p, cu, cv, row.quantities > 3);
+        // Leaf-frame weights of the 16 points -> control frame (as in evaluate), then through
+        // the points' stencils over the sources (16 x S, column-major).
+        double c[kQuantities][16];
+        const double* t = fr.t;
+        for (int i = 0; i < 16; ++i) {
+            const double du = w[kDu][i], dv = w[kDv][i], duu = w[kDuu][i], duv = w[kDuv][i],
+                         dvv = w[kDvv][i];
+            c[kPos][i] = w[kPos][i];
+            c[kDu][i] = t[0] * du + t[1] * dv;
+            c[kDv][i] = t[2] * du + t[3] * dv;
+            c[kDuu][i] = t[0] * t[0] * duu + 2 * t[0] * t[1] * duv + t[1] * t[1] * dvv;
+            c[kDuv][i] = t[0] * t[2] * duu + (t[0] * t[3] + t[1] * t[2]) * duv + t[1] * t[3] * dvv;
+            c[kDvv][i] = t[2] * t[2] * duu + 2 * t[2] * t[3] * duv + t[3] * t[3] * dvv;
         }
-        rowsToControlFrame(fr, fr, y);
         for (size_t j = 0; j < src.vertices.size(); ++j) {
+            const double* posColumn = pd.pos.data() + 16 * j;
+            const double* derColumn = pd.der.data() + 16 * j;
             double* a = row.at(src.vertices[j]);
-            for (int k = 0; k < kQuantities; ++k) a[k] += y[k](static_cast<Eigen::Index>(j));
+            for (int k = 0; k < row.quantities; ++k) {
+                const double* column = k == kPos ? posColumn : derColumn;
+                double sum = 0.0;
+                for (int i = 0; i < 16; ++i) sum += c[k][i] * column[i];
+                a[k] += sum;
+            }
         }
         return;
     } else {
@@ -637,16 +744,17 @@ void LimitStencilFactory::Impl::evaluateAtScheme(int face, double u, double v, F
         // at its local (0, 1), d/du = -2 d/dv1) and dv along u = 0 (child 3 at (1, 0),
         // d/dv = -2 d/du3), both projected on the 1/2-eigenspace; second derivatives are not
         // defined there and are taken at depth 60 on the diagonal.
+        std::array<Eigen::RowVectorXd, kQuantities> r;
         Eigen::RowVectorXd a = Eigen::RowVectorXd::Zero(G), b = Eigen::RowVectorXd::Zero(G),
                            c = Eigen::RowVectorXd::Zero(G);
         addPatch(1, 0.0, 1.0, kPos, 1.0, &a);
         addPatch(1, 0.0, 1.0, kDv, -2.0, &b);
         addPatch(3, 1.0, 0.0, kDu, -2.0, &c);
         r[kPos] = a;  // times A^depth below: converges to the dominant eigenvector like 2^-depth
-        for (int d = 0; d < depth; ++d) r[kPos] = r[kPos] * s.A;
+        for (int d = 0; d < depth; ++d) r[kPos] = r[kPos] * s.m->sparseA;
         // Derivatives in the corner face's frame at depth 0 scale as 2^depth * A^depth -> P_half.
-        if (s.projectorHalf.size() == 0) {
-            const Eigen::MatrixXd shifted = s.A - 0.5 * Eigen::MatrixXd::Identity(G, G);
+        if (s.m->projectorHalf.size() == 0) {
+            const Eigen::MatrixXd shifted = s.m->A - 0.5 * Eigen::MatrixXd::Identity(G, G);
             Eigen::FullPivLU<Eigen::MatrixXd> right(shifted), left(shifted.transpose());
             right.setThreshold(1e-10);
             left.setThreshold(1e-10);
@@ -654,10 +762,10 @@ void LimitStencilFactory::Impl::evaluateAtScheme(int face, double u, double v, F
                 throw Error("the local subdivision matrix of an EP has no two-dimensional "
                             "1/2-eigenspace (Lemma 1)");
             const Eigen::MatrixXd R = right.kernel(), L = left.kernel().transpose();
-            s.projectorHalf = R * (L * R).inverse() * L;
+            s.m->projectorHalf = R * (L * R).inverse() * L;
         }
-        r[kDu] = b * s.projectorHalf;
-        r[kDv] = c * s.projectorHalf;
+        r[kDu] = b * s.m->projectorHalf;
+        r[kDv] = c * s.m->projectorHalf;
         // fr already includes the 2^depth factors; undo them for the projected first derivatives.
         const double undo = std::ldexp(1.0, -depth);
         r[kDu] *= undo;
@@ -672,8 +780,8 @@ void LimitStencilFactory::Impl::evaluateAtScheme(int face, double u, double v, F
         addPatch(2, 0.0, 0.0, kDvv, 1.0, &h[2]);
         for (int d = 0; d < depth; ++d)
             for (auto& x : h) {
-                x = x * s.A;
-                x -= x.sum() * s.leftOne;
+                x = x * s.m->sparseA;
+                x -= x.sum() * s.m->leftOne;
             }
         r[kDuu] = h[0], r[kDuv] = h[1], r[kDvv] = h[2];
         // Frames: first derivatives use fr (control <- corner face at depth), second use f2.
@@ -698,7 +806,7 @@ void LimitStencilFactory::Impl::evaluate(int locFace, double u, double v, int so
         if (cp.regular) {
             // Leaf-frame weights per patch point, mapped to the control frame (g = T g_leaf,
             // H = T H_leaf T^T), then scattered onto the point's sources.
-            const auto w = patchWeights(cp.patch, u, v);
+            const auto w = patchWeights(cp.patch, u, v, row.quantities > 3);
             const double* t = fr.t;
             for (int i = 0; i < 16; ++i) {
                 const double du = w[kDu][i], dv = w[kDv][i];
@@ -710,7 +818,7 @@ void LimitStencilFactory::Impl::evaluate(int locFace, double u, double v, int so
                     t[2] * t[2] * duu + 2 * t[2] * t[3] * duv + t[3] * t[3] * dvv};
                 for (const auto& [vv, c] : cp.patch.points[i]) {
                     double* a = row.at(vv);
-                    for (int k = 0; k < kQuantities; ++k) a[k] += c * c6[k];
+                    for (int k = 0; k < row.quantities; ++k) a[k] += c * c6[k];
                 }
             }
             return;
@@ -766,7 +874,8 @@ LimitStencilTable<double> LimitStencilFactory::create(const std::vector<LimitLoc
     LimitStencilTable<double> t;
     t.numSources = impl_->refiner.mesh(options.sourceLevel).numVertices();
     const bool second = options.secondDerivatives;
-    RowAccumulator row(t.numSources);
+    RowAccumulator row(t.numSources, second ? kQuantities : 3);
+    const int used = row.quantities;
     t.sizes.reserve(locations.size());
     t.offsets.reserve(locations.size());
     // About 16 sources per location (a bicubic patch): reserving avoids growing ~0.5 GB of
@@ -781,13 +890,48 @@ LimitStencilTable<double> LimitStencilFactory::create(const std::vector<LimitLoc
         t.duvWeights.reserve(expected);
         t.dvvWeights.reserve(expected);
     }
+    // Locations usually come grouped by face: remember the last face's patch.
+    int lastFace = -1;
+    const Impl::CachedPatch* lastPatch = nullptr;
     for (const LimitLocation& l : locations) {
-        impl_->evaluate(l.face, l.u, l.v, options.sourceLevel, row);
         t.offsets.push_back(static_cast<int64_t>(t.indices.size()));
         int size = 0;
-        const int used = second ? kQuantities : 3;
+        const int baseFace = impl_->locationBaseFace[l.face];
+        if (l.face != lastFace && baseFace >= 0) {
+            lastFace = l.face;
+            lastPatch = &impl_->cachedPatch(options.sourceLevel, impl_->base, false, baseFace);
+        }
+        if (baseFace >= 0 && lastPatch->direct) {
+            // The tensor-product basis of the 16 points is the stencil (basis functions that
+            // vanish at knots are dropped, as below).
+            const Patch& p = lastPatch->patch;
+            const CubicBasis bu = cubicBasis(p.intervalsU, l.u), bv = cubicBasis(p.intervalsV, l.v);
+            for (int b = 0; b < 4; ++b)
+                for (int a = 0; a < 4; ++a) {
+                    const double w = bu.value[a] * bv.value[b], du = bu.d1[a] * bv.value[b],
+                                 dv = bu.value[a] * bv.d1[b];
+                    const double duu = second ? bu.d2[a] * bv.value[b] : 0.0,
+                                 duv = second ? bu.d1[a] * bv.d1[b] : 0.0,
+                                 dvv = second ? bu.value[a] * bv.d2[b] : 0.0;
+                    if (w == 0.0 && du == 0.0 && dv == 0.0 && duu == 0.0 && duv == 0.0 && dvv == 0.0)
+                        continue;
+                    ++size;
+                    t.indices.push_back(p.points[b * 4 + a][0].first);
+                    t.weights.push_back(w);
+                    t.duWeights.push_back(du);
+                    t.dvWeights.push_back(dv);
+                    if (second) {
+                        t.duuWeights.push_back(duu);
+                        t.duvWeights.push_back(duv);
+                        t.dvvWeights.push_back(dvv);
+                    }
+                }
+            t.sizes.push_back(size);
+            continue;
+        }
+        impl_->evaluate(l.face, l.u, l.v, options.sourceLevel, row);
         for (size_t i = 0; i < row.touched.size(); ++i) {
-            const double* w = &row.acc[i * kQuantities];
+            const double* w = &row.acc[i * used];
             bool any = false;  // basis functions vanish at knots: drop sources with no weight
             for (int k = 0; k < used; ++k) any |= w[k] != 0.0;
             if (!any) continue;

@@ -59,7 +59,9 @@ void Refiner::refineTo(int level) {
         const Mesh& parent = first ? *hybrid_->mesh : mesh(maxLevel());
         checkBudget(parent);
         Level next = makeLevel(splitStep(parent, options_));
-        if (first) next.fromPrevious = composeTables(next.fromPrevious, hybrid_->fromPrevious);
+        // Without EPs the hybrid step changes nothing and its table is the identity.
+        if (first && !isIdentity(hybrid_->fromPrevious))
+            next.fromPrevious = composeTables(next.fromPrevious, hybrid_->fromPrevious);
         levels_.push_back(std::move(next));
     }
 }

@@ -180,6 +180,13 @@ StencilTable<double> identityTable(int n) {
     return t;
 }
 
+bool isIdentity(const StencilTable<double>& t) {
+    if (t.numStencils() != t.numSources) return false;
+    for (int i = 0; i < t.numStencils(); ++i)
+        if (t.sizes[i] != 1 || t.indices[t.offsets[i]] != i || t.weights[t.offsets[i]] != 1.0) return false;
+    return true;
+}
+
 std::vector<double> applyTable(const StencilTable<double>& table, const std::vector<double>& points,
                                int stride) {
     if (stride <= 0) throw Error("applyTable: stride " + std::to_string(stride) + " must be > 0");

@@ -33,6 +33,8 @@ StencilTable<double> composeTables(const StencilTable<double>& outer,
 
 // Identity over n vertices (each stencil one weight 1).
 StencilTable<double> identityTable(int n);
+// True if stencil i is exactly vertex i with weight 1 for every i (composing with it is a copy).
+bool isIdentity(const StencilTable<double>& t);
 
 // Applies a table to interleaved points with `stride` doubles per vertex (reference, used by
 // refinement and tests; the evaluators of osd_kernels are the product path).
