@@ -108,17 +108,24 @@ bool isRegularVertex(const Mesh& m, int v) {
     return m.isBoundaryVertex(v) ? m.valence(v) <= 3 : m.valence(v) == 4;
 }
 
+// The vertices of the grid, vertex[(b + 1) * 4 + (a + 1)], -1 where an open boundary leaves a
+// cell empty, and the knot intervals (as in Patch).
+struct PatchGrid {
+    int vertex[16];
+    double intervalsU[5], intervalsV[5];
+};
+
 // Fills `out` if face f is regular: every corner regular with only quads around it, so that the
 // 3x3 faces around f are quads (no extraordinary n-gon). Before the hybrid level (strictEps) all
 // 16 points must also be regular: an EP in the block is replaced by a zero n-gon whose first-level
 // points do not follow knot insertion.
-bool gatherPatch(const Mesh& m, int f, bool strictEps, Patch& out) {
+
+bool gatherGrid(const Mesh& m, int f, bool strictEps, PatchGrid& out) {
     if (m.faceSize(f) != 4) return false;
-    int grid[4][4];
-    for (auto& row : grid)
-        for (int& x : row) x = -1;
+    int* grid = out.vertex;
+    for (int i = 0; i < 16; ++i) grid[i] = -1;
     auto put = [&](int a, int b, int vertex) {
-        int& cell = grid[a + 1][b + 1];
+        int& cell = grid[(b + 1) * 4 + (a + 1)];
         if (cell >= 0 && cell != vertex) return false;  // not a grid (e.g. a tiny closed mesh)
         cell = vertex;
         return true;
@@ -162,16 +169,38 @@ bool gatherPatch(const Mesh& m, int f, bool strictEps, Patch& out) {
         if (!put(px, py, c)) return false;
     }
     if (strictEps)
-        for (auto& row : grid)
-            for (int x : row)
-                if (x >= 0 && !isRegularVertex(m, x)) return false;
+        for (int x : out.vertex)
+            if (x >= 0 && !isRegularVertex(m, x)) return false;
+    // Knot intervals along corner 0's two edges (opposite edges of quads are equal). Where the
+    // line ends at the boundary the phantom carries the first edge's interval and beyond it the
+    // second's (README, "Open boundaries").
+    auto line = [&](int edge, int from, int to, double* e) {
+        e[2] = m.edgeInterval(edge);
+        const int before = m.continuationEdge(from, edge), after = m.continuationEdge(to, edge);
+        e[1] = before >= 0 ? m.edgeInterval(before) : e[2];
+        e[3] = after >= 0 ? m.edgeInterval(after) : e[2];
+        e[0] = before >= 0 ? m.intervalBeyond(m.otherVertex(before, from), before) : e[3];
+        e[4] = after >= 0 ? m.intervalBeyond(m.otherVertex(after, to), after) : e[1];
+    };
+    line(m.faceEdge(f, 0), m.faceVertex(f, 0), m.faceVertex(f, 1), out.intervalsU);
+    line(m.faceEdge(f, 3), m.faceVertex(f, 0), m.faceVertex(f, 3), out.intervalsV);
+    return true;
+}
+
+// gatherGrid, with the mirrored phantoms beyond open boundaries as combinations of grid points.
+bool gatherPatch(const Mesh& m, int f, bool strictEps, Patch& out) {
+    PatchGrid grid;
+    if (!gatherGrid(m, f, strictEps, grid)) return false;
+    std::copy(grid.intervalsU, grid.intervalsU + 5, out.intervalsU);
+    std::copy(grid.intervalsV, grid.intervalsV + 5, out.intervalsV);
     // Phantoms beyond open boundaries (two passes: edges first, then the corners of the grid).
     std::array<Sparse, 16>& P = out.points;
     for (int a = -1; a <= 2; ++a)
         for (int b = -1; b <= 2; ++b) {
             Sparse& cell = P[(b + 1) * 4 + (a + 1)];
             cell.clear();
-            if (grid[a + 1][b + 1] >= 0) cell.push_back({grid[a + 1][b + 1], 1.0});
+            const int vertex = grid.vertex[(b + 1) * 4 + (a + 1)];
+            if (vertex >= 0) cell.push_back({vertex, 1.0});
         }
     auto at = [&](int a, int b) -> Sparse& { return P[(b + 1) * 4 + (a + 1)]; };
     auto reflect = [](const Sparse& p0, const Sparse& p1) {
@@ -199,20 +228,6 @@ bool gatherPatch(const Mesh& m, int f, bool strictEps, Patch& out) {
     }
     for (const Sparse& p : P)
         if (p.empty()) return false;
-
-    // Knot intervals along corner 0's two edges (opposite edges of quads are equal). Where the
-    // line ends at the boundary the phantom carries the first edge's interval and beyond it the
-    // second's (README, "Open boundaries").
-    auto line = [&](int edge, int from, int to, double* e) {
-        e[2] = m.edgeInterval(edge);
-        const int before = m.continuationEdge(from, edge), after = m.continuationEdge(to, edge);
-        e[1] = before >= 0 ? m.edgeInterval(before) : e[2];
-        e[3] = after >= 0 ? m.edgeInterval(after) : e[2];
-        e[0] = before >= 0 ? m.intervalBeyond(m.otherVertex(before, from), before) : e[3];
-        e[4] = after >= 0 ? m.intervalBeyond(m.otherVertex(after, to), after) : e[1];
-    };
-    line(m.faceEdge(f, 0), m.faceVertex(f, 0), m.faceVertex(f, 1), out.intervalsU);
-    line(m.faceEdge(f, 3), m.faceVertex(f, 0), m.faceVertex(f, 3), out.intervalsV);
     return true;
 }
 
@@ -286,13 +301,6 @@ struct LimitStencilFactory::Impl {
         std::vector<std::array<double, 5>> pickU, pickV;
         Eigen::MatrixXd projectorHalf;  // spectral projector of A on its 1/2-eigenspace
         Eigen::RowVectorXd leftOne;     // left eigenvector of 1, summing to 1 (the limit point)
-        // Per (patch, depth): the 16 patch points over G, for positions (A^depth) and for
-        // derivatives ((A P)^depth, P = I - 1 leftOne removing the limit point); depth d is
-        // made from depth d - 1.
-        struct PatchAtDepth {
-            Eigen::MatrixXd pos, der;
-        };
-        std::map<std::pair<int, int>, PatchAtDepth> patchInG;
         bool sameAs(const LocalMatrix& o) const {
             return picks == o.picks && pickU == o.pickU && pickV == o.pickV && A.rows() == o.A.rows() &&
                    A == o.A;
@@ -306,10 +314,14 @@ struct LimitStencilFactory::Impl {
         struct Sources {
             std::vector<int> vertices;
             Eigen::SparseMatrix<double, Eigen::RowMajor> fromG;  // G x S, row j = G point j's stencil
+            // Per depth d (made from d - 1, one sparse product each): G(K + d) over the sources,
+            // A^d fromG for positions, and (A - 1 l)^d fromG for derivatives, where the limit
+            // point's part (which derivative weights, summing to 0, cancel) is removed at every
+            // step: left in, its rounding would be amplified by the 2^d of the chain rule.
+            using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+            std::vector<RowMajorMatrix> pos, der;
         };
         std::map<int, Sources> sources;
-        // Per (source level, patch, depth): LocalMatrix::patchInG over the sources.
-        std::map<std::tuple<int, int, int>, LocalMatrix::PatchAtDepth> patchAtDepth;
     };
     int k0 = -1;  // level of the corner faces handled by EpScheme
     std::map<int, int> schemeOfCornerFace;  // face at level k0 -> index into schemes
@@ -423,11 +435,11 @@ struct LimitStencilFactory::Impl {
     bool buildSchemes(int K0);
     void evaluate(int locFace, double u, double v, int sourceLevel, RowAccumulator& row);
     void evaluateAtScheme(int face, double u, double v, Frame fr, int sourceLevel, RowAccumulator& row);
-    const EpScheme::Sources& sourcesOf(EpScheme& s, int sourceLevel);
+    EpScheme::Sources& sourcesOf(EpScheme& s, int sourceLevel);
     void scatterRows(const std::array<Eigen::RowVectorXd, kQuantities>& r, int sourceLevel, EpScheme& s,
                      RowAccumulator& row);
-    const LocalMatrix::PatchAtDepth& patchAtDepthOf(EpScheme& s, int sourceLevel, int pickIndex, int depth);
-    static const LocalMatrix::PatchAtDepth& patchInG(LocalMatrix& lm, int pickIndex, int depth);
+    const EpScheme::Sources& sourcesAtDepth(EpScheme& s, int sourceLevel, int depth);
+    std::vector<double> sumScratch;  // evaluateAtScheme: one row per quantity over the sources
     void ensureSchemes(int sourceLevel);
 };
 
@@ -447,7 +459,7 @@ void rowsToControlFrame(const Frame& f1, const Frame& f2, std::array<Eigen::RowV
 }  // namespace
 
 // G's stencils over the source level as a dense G x S matrix (cached per source level).
-const LimitStencilFactory::Impl::EpScheme::Sources& LimitStencilFactory::Impl::sourcesOf(EpScheme& s,
+LimitStencilFactory::Impl::EpScheme::Sources& LimitStencilFactory::Impl::sourcesOf(EpScheme& s,
                                                                                    int sourceLevel) {
     auto it = s.sources.find(sourceLevel);
     if (it != s.sources.end()) return it->second;
@@ -478,51 +490,22 @@ void LimitStencilFactory::Impl::scatterRows(const std::array<Eigen::RowVectorXd,
     }
 }
 
-// The 16 points of patch `pickIndex` at `depth` over G, from the deepest cached depth below.
-const LimitStencilFactory::Impl::LocalMatrix::PatchAtDepth& LimitStencilFactory::Impl::patchInG(
-    LocalMatrix& lm, int pickIndex, int depth) {
-    auto it = lm.patchInG.find({pickIndex, depth});
-    if (it != lm.patchInG.end()) return it->second;
-    LocalMatrix::PatchAtDepth p;
-    if (depth == 0) {
-        const int G = static_cast<int>(lm.A.rows());
-        p.pos = Eigen::MatrixXd::Zero(16, G);
-        for (int i = 0; i < 16; ++i) p.pos(i, lm.picks[pickIndex][i]) = 1.0;
-        p.der = p.pos;
-    } else {
-        const LocalMatrix::PatchAtDepth& above = patchInG(lm, pickIndex, depth - 1);
-        p.pos = above.pos * lm.sparseA;
-        p.der = above.der * lm.sparseA;
-        // Derivative rows sum to zero exactly (A 1 = 1); rounding would leave a component along
-        // the limit point that the 2^depth of the chain rule amplifies, so it is removed each step.
-        p.der -= p.der.rowwise().sum() * lm.leftOne;
+// sourcesOf with the matrices of depths 0..depth made.
+const LimitStencilFactory::Impl::EpScheme::Sources& LimitStencilFactory::Impl::sourcesAtDepth(
+    EpScheme& s, int sourceLevel, int depth) {
+    EpScheme::Sources& src = sourcesOf(s, sourceLevel);
+    if (src.pos.empty()) {
+        src.pos.emplace_back(src.fromG);
+        src.der.push_back(src.pos.back());
     }
-    return lm.patchInG.emplace(std::make_pair(pickIndex, depth), std::move(p)).first->second;
-}
-
-// The 16 points of patch `pickIndex` at `depth` over the source vertices (cached per key). Near
-// depth 0 the rows over G are sparse (depth 0 picks 16 points, each step spreads a row over one
-// subdivision stencil), so only their nonzeros are expanded.
-const LimitStencilFactory::Impl::LocalMatrix::PatchAtDepth& LimitStencilFactory::Impl::patchAtDepthOf(
-    EpScheme& s, int sourceLevel, int pickIndex, int depth) {
-    const auto key = std::make_tuple(sourceLevel, pickIndex, depth);
-    auto it = s.patchAtDepth.find(key);
-    if (it != s.patchAtDepth.end()) return it->second;
-    const EpScheme::Sources& src = sourcesOf(s, sourceLevel);
-    const LocalMatrix::PatchAtDepth& inG = patchInG(*s.m, pickIndex, depth);
-    auto overSources = [&](const Eigen::MatrixXd& overG) {
-        Eigen::MatrixXd out = Eigen::MatrixXd::Zero(16, src.fromG.cols());
-        for (Eigen::Index g = 0; g < overG.cols(); ++g)
-            for (int i = 0; i < 16; ++i) {
-                const double x = overG(i, g);
-                if (x == 0.0) continue;
-                for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator e(src.fromG, g); e; ++e)
-                    out(i, e.col()) += x * e.value();
-            }
-        return out;
-    };
-    LocalMatrix::PatchAtDepth pd{overSources(inG.pos), overSources(inG.der)};
-    return s.patchAtDepth.emplace(key, std::move(pd)).first->second;
+    while (static_cast<int>(src.pos.size()) <= depth) {
+        EpScheme::Sources::RowMajorMatrix pos = s.m->sparseA * src.pos.back();
+        EpScheme::Sources::RowMajorMatrix der = s.m->sparseA * src.der.back();
+        der -= Eigen::VectorXd::Ones(der.rows()) * (s.m->leftOne * der);
+        src.pos.push_back(std::move(pos));
+        src.der.push_back(std::move(der));
+    }
+    return src;
 }
 
 // Local schemes at corner faces of level K0: G = points of the three regular children of every
@@ -565,19 +548,19 @@ bool LimitStencilFactory::Impl::buildSchemes(int K0) {
                                std::vector<std::array<double, 5>>& pu,
                                std::vector<std::array<double, 5>>& pv, std::vector<int>& nextCorners) {
             const Mesh& ml = refiner.mesh(level);
-            std::map<int, int> index;
+            std::unordered_map<int, int> index;
             for (int cf : cornerFaces) {
                 int first, count, kind;
                 children(level, cf, first, count, kind);
                 if (count != 4) return false;
                 nextCorners.push_back(first);
                 for (int k = 1; k <= 3; ++k) {
-                    Patch p;
-                    if (!gatherPatch(ml, first + k, false, p)) return false;
+                    PatchGrid p;
+                    if (!gatherGrid(ml, first + k, false, p)) return false;
                     std::array<int, 16> pick;
                     for (int i = 0; i < 16; ++i) {
-                        if (p.points[i].size() != 1 || p.points[i][0].second != 1.0) return false;
-                        const int v = p.points[i][0].first;
+                        const int v = p.vertex[i];
+                        if (v < 0) return false;  // a phantom: the boundary is too close
                         auto it = index.find(v);
                         if (it == index.end()) {
                             it = index.emplace(v, static_cast<int>(points.size())).first;
@@ -626,29 +609,36 @@ bool LimitStencilFactory::Impl::buildSchemes(int K0) {
                 break;
             }
         if (s.m->leftOne.size() == 0) {
-            // The limit point's left eigenvector l: l (A - I) = 0, l 1 = 1. The rows of (A - I)^T
-            // sum to zero (A 1 = 1), so replacing one by the normalization gives a regular system
-            // exactly when eigenvalue 1 is simple (Lemma 1); the residual says whether it was.
-            // The projector on the 1/2-eigenspace is built on first use (only the EP itself needs
-            // it). Lemma 1's full spectrum is checked by the tests on the same matrices.
-            Eigen::MatrixXd system = (s.m->A - Eigen::MatrixXd::Identity(G, G)).transpose();
-            system.row(G - 1).setOnes();
-            Eigen::VectorXd rhs = Eigen::VectorXd::Zero(G);
-            rhs(G - 1) = 1.0;
-            const Eigen::VectorXd l = system.partialPivLu().solve(rhs);
+            s.m->sparseA = s.m->A.sparseView(0.0, 0.0);
+            // The limit point's left eigenvector l: l A = l, l 1 = 1. Power iteration converges
+            // like |lambda_2|^k = 2^-k (Lemma 1) at a sparse product per step, and preserves
+            // l 1 = 1 (A 1 = 1). If it has not converged (Lemma 1 failing), solve: the rows of
+            // (A - I)^T sum to zero, so replacing one by the normalization gives a regular
+            // system exactly when eigenvalue 1 is simple. The projector on the 1/2-eigenspace is
+            // built on first use (only the EP itself needs it); Lemma 1's full spectrum is
+            // checked by the tests on the same matrices.
+            Eigen::RowVectorXd power = Eigen::RowVectorXd::Constant(G, 1.0 / G);
+            for (int k = 0; k < 64; ++k) power = power * s.m->sparseA;
+            Eigen::VectorXd l = power.transpose();
+            if (!((power * s.m->sparseA - power).cwiseAbs().maxCoeff() < 1e-14)) {
+                Eigen::MatrixXd system = (s.m->A - Eigen::MatrixXd::Identity(G, G)).transpose();
+                system.row(G - 1).setOnes();
+                Eigen::VectorXd rhs = Eigen::VectorXd::Zero(G);
+                rhs(G - 1) = 1.0;
+                l = system.partialPivLu().solve(rhs);
+            }
             const double residual = (l.transpose() * s.m->A - l.transpose()).cwiseAbs().maxCoeff();
             // A (near-)singular system shows as huge weights (limit-point weights are O(1)).
             if (!l.allFinite() || !(l.cwiseAbs().maxCoeff() < 1e6) || !(residual < 1e-9) ||
                 !(std::abs(l.sum() - 1.0) < 1e-9))
                 throw Error("zero face " + std::to_string(f) + " at level " + std::to_string(K0) +
                             ": eigenvalue 1 of the local subdivision matrix is not simple (Lemma 1)");
-            // l is supported near the EP; the LU solve leaves rounding noise (~1e-18) elsewhere,
+            // l is supported near the EP; both methods leave rounding noise (~1e-18) elsewhere,
             // which would give every derivative stencil entries on all of G's sources.
             Eigen::VectorXd clean = l;
             for (Eigen::Index j = 0; j < G; ++j)
                 if (std::abs(clean(j)) < 1e-14) clean(j) = 0.0;
             s.m->leftOne = (clean / clean.sum()).transpose();
-            s.m->sparseA = s.m->A.sparseView(0.0, 0.0);
         }
         const int id = static_cast<int>(schemes.size());
         for (int i = 0; i < n; ++i) {
@@ -706,14 +696,13 @@ void LimitStencilFactory::Impl::evaluateAtScheme(int face, double u, double v, F
         double cu = u, cv = v;
         intoChild(4, 0, child, cu, cv, fr);
         const int pickIndex = sector * 3 + (child - 1);
-        const LocalMatrix::PatchAtDepth& pd = patchAtDepthOf(s, sourceLevel, pickIndex, depth);
-        const EpScheme::Sources& src = sourcesOf(s, sourceLevel);
+        const EpScheme::Sources& src = sourcesAtDepth(s, sourceLevel, depth);
         Patch p;
         std::copy(s.m->pickU[pickIndex].begin(), s.m->pickU[pickIndex].end(), p.intervalsU);
         std::copy(s.m->pickV[pickIndex].begin(), s.m->pickV[pickIndex].end(), p.intervalsV);
         const auto w = patchWeights(p, cu, cv, row.quantities > 3);
         // Leaf-frame weights of the 16 points -> control frame (as in evaluate), then through
-        // the points' stencils over the sources (16 x S, column-major).
+        // the points' rows of G(K + depth) over the sources.
         double c[kQuantities][16];
         const double* t = fr.t;
         for (int i = 0; i < 16; ++i) {
@@ -726,16 +715,20 @@ void LimitStencilFactory::Impl::evaluateAtScheme(int face, double u, double v, F
             c[kDuv][i] = t[0] * t[2] * duu + (t[0] * t[3] + t[1] * t[2]) * duv + t[1] * t[3] * dvv;
             c[kDvv][i] = t[2] * t[2] * duu + 2 * t[2] * t[3] * duv + t[3] * t[3] * dvv;
         }
-        for (size_t j = 0; j < src.vertices.size(); ++j) {
-            const double* posColumn = pd.pos.data() + 16 * j;
-            const double* derColumn = pd.der.data() + 16 * j;
-            double* a = row.at(src.vertices[j]);
+        const size_t S = src.vertices.size();
+        sumScratch.assign(static_cast<size_t>(row.quantities) * S, 0.0);
+        for (int i = 0; i < 16; ++i) {
+            const Eigen::Index g = s.m->picks[pickIndex][i];
             for (int k = 0; k < row.quantities; ++k) {
-                const double* column = k == kPos ? posColumn : derColumn;
-                double sum = 0.0;
-                for (int i = 0; i < 16; ++i) sum += c[k][i] * column[i];
-                a[k] += sum;
+                const double ck = c[k][i];
+                if (ck == 0.0) continue;
+                const auto& m = k == kPos ? src.pos[depth] : src.der[depth];
+                Eigen::Map<Eigen::RowVectorXd>(&sumScratch[k * S], static_cast<Eigen::Index>(S)) += ck * m.row(g);
             }
+        }
+        for (size_t j = 0; j < S; ++j) {
+            double* a = row.at(src.vertices[j]);
+            for (int k = 0; k < row.quantities; ++k) a[k] += sumScratch[k * S + j];
         }
         return;
     } else {

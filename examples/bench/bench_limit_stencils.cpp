@@ -29,6 +29,8 @@
 //   --phases=CASE         the stages of both libraries for one case, timed by hand, once
 //   --list-cases          the case names
 //   --grid=N              size of the open regular grid (default 64)
+//   --sphere=N            quad sphere: a cube with N x N quads per side on the unit sphere, 8
+//                         valence-3 EPs among 6 N^2 faces (a large mesh with few EPs; default 32)
 //   --k=4,16              K x K uniform samples per face, one location set per K
 //   --random=N            N random locations per face (sorted by face; 0: none; default 16)
 //   --seed=S              seed of the random locations (default 1)
@@ -40,13 +42,14 @@
 //                         EDGE_AND_CORNER gives the same surface)
 //   --uniform-knots       drop the OBJ interval tags (hnuss then evaluates uniform Catmull-Clark
 //                         knots everywhere, the surface OpenSubdiv evaluates)
-//   --meshes=a,b          only these meshes (closed_ep56, cube, gridN, torus_nonuniform)
+//   --meshes=a,b          only these meshes (closed_ep56, cube, gridN, torus_nonuniform, sphereN)
 //   --iters=N             fixed iterations per benchmark (default: google-benchmark picks)
 //   --data-dir=DIR        where the OBJ files are (default examples/data)
 #include "osd_descriptor.h"
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -108,6 +111,7 @@ std::vector<std::string> parseNames(const std::string& s) {
 
 struct Settings {
     int grid = 64;
+    int sphere = 32;
     std::vector<int> ks = {4, 16};
     int randomPerFace = 16;
     uint64_t seed = 1;
@@ -146,6 +150,40 @@ MeshInput makeGrid(int n) {
             m.positions.insert(m.positions.end(),
                                {static_cast<double>(i), static_cast<double>(j),
                                 0.5 * std::sin(0.7 * i) * std::cos(0.45 * j) + 0.1 * ((i * 7 + j * 3) % 5)});
+    return m;
+}
+
+// Cube with n x n quads per side, projected to the unit sphere: 8 valence-3 EPs, 6 n^2 faces.
+MeshInput makeQuadSphere(int n) {
+    MeshInput m;
+    m.name = "sphere" + std::to_string(n);
+    std::map<std::array<int, 3>, int> index;  // lattice point (coordinates times n) -> vertex
+    auto vertex = [&](std::array<int, 3> p) {
+        auto it = index.find(p);
+        if (it != index.end()) return it->second;
+        const double x = p[0], y = p[1], z = p[2], l = std::sqrt(x * x + y * y + z * z);
+        m.positions.insert(m.positions.end(), {x / l, y / l, z / l});
+        return index.emplace(p, static_cast<int>(index.size())).first->second;
+    };
+    hf::TopologyDescriptor& d = m.desc;
+    for (int axis = 0; axis < 3; ++axis)
+        for (int side : {-1, 1})
+            for (int i = 0; i < n; ++i)
+                for (int j = 0; j < n; ++j) {
+                    int quad[4];
+                    static const int corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+                    for (int k = 0; k < 4; ++k) {
+                        std::array<int, 3> p;
+                        p[axis] = -n + 2 * (i + corner[k][0]);
+                        p[(axis + 1) % 3] = -n + 2 * (j + corner[k][1]);
+                        p[(axis + 2) % 3] = side * n;
+                        quad[k] = vertex(p);
+                    }
+                    if (side < 0) std::swap(quad[1], quad[3]);  // outward orientation
+                    d.faceVertexCounts.push_back(4);
+                    d.faceVertexIndices.insert(d.faceVertexIndices.end(), quad, quad + 4);
+                }
+    d.numVertices = static_cast<int>(index.size());
     return m;
 }
 
@@ -262,6 +300,8 @@ void buildInputs() {
         ms.push_back(std::make_unique<MeshInput>(makeGrid(g_settings.grid)));
     if (meshWanted("torus_nonuniform"))
         ms.push_back(std::make_unique<MeshInput>(readMesh("torus_nonuniform")));
+    if (meshWanted("sphere" + std::to_string(g_settings.sphere)))
+        ms.push_back(std::make_unique<MeshInput>(makeQuadSphere(g_settings.sphere)));
     for (const auto& m : ms) {
         const int faces = static_cast<int>(m->desc.faceVertexCounts.size());
         auto add = [&](const std::string& suffix, std::vector<hf::LimitLocation> locs) {
@@ -944,6 +984,8 @@ int main(int argc, char** argv) {
         for (int i = 1; i < argc; ++i) {
             const char* a = argv[i];
             if (takeFlag(a, "--phases", phases)) {
+            } else if (takeFlag(a, "--sphere", value)) {
+                g_settings.sphere = std::atoi(value.c_str());
             } else if (takeFlag(a, "--grid", value)) {
                 g_settings.grid = std::max(1, std::stoi(value));
             } else if (takeFlag(a, "--k", value)) {
