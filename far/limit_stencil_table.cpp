@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "error.h"
+#include "local_submesh.h"
 #include "nurss_step.h"
 #include "patch_basis.h"
 
@@ -359,9 +360,17 @@ struct LimitStencilFactory::Impl {
         return patchCache.emplace(key, std::move(c)).first->second;
     }
 
-    Impl(const Mesh& control, RefineOptions options) : refiner(control, options) {
+    // Local refinement: locations on the faces flagged in `delegated` (not regular at level 0)
+    // are evaluated by `local`, a factory on the submesh around them, whose sources are mapped
+    // back through `localControlVertex`.
+    std::unique_ptr<LimitStencilFactory> local;
+    std::vector<char> delegated;
+    std::vector<int> localFace, localControlVertex;
+    void setUpLocalRefinement(const RefineOptions& options);
+
+    Impl(const Mesh& control, RefineOptions options, bool localRefinement) : refiner(control, options) {
         base = needsNurssStep(control) ? 1 : 0;
-        refiner.refineTo(base + 1);  // the hybrid step exists from here on
+        refiner.refineTo(base + 1);  // the hybrid step exists from here on (and has validated)
         const Mesh& m0 = refiner.mesh(0);
         quadOfControl.assign(m0.numFaces(), -1);
         if (base == 0) {
@@ -385,6 +394,7 @@ struct LimitStencilFactory::Impl {
                         locationCornerOffset.push_back(-1);
                     }
         }
+        if (localRefinement && base == 0) setUpLocalRefinement(options);
     }
 
     // Children of face f of the mesh one step above `level` (the hybrid mesh for level base+1).
@@ -669,6 +679,42 @@ void LimitStencilFactory::Impl::ensureSchemes(int sourceLevel) {
                 "limit evaluation within 4 extra levels");
 }
 
+void LimitStencilFactory::Impl::setUpLocalRefinement(const RefineOptions& options) {
+    // The submesh reaches this many vertex rings beyond the irregular faces, so that its cut
+    // (with its own boundary rules) is far from them: the level-1 rules around an EP read
+    // intervals two edges away, and each later level halves the distances. Two rings already
+    // give bit-identical tables in tests/test_limit.cpp (LimitLocal; one ring does not, with
+    // non-uniform intervals); the third is a margin.
+    constexpr int kRings = 3;
+    const Mesh& m = refiner.mesh(0);
+    std::vector<char> seed(m.numFaces(), 0);
+    bool any = false;
+    for (int f = 0; f < m.numFaces(); ++f) {
+        PatchGrid grid;
+        bool regular = gatherGrid(m, f, true, grid);
+        if (regular)
+            for (int x : grid.vertex)
+                if (x < 0) {  // at an open boundary: regular if the phantoms can be made
+                    Patch p;
+                    regular = gatherPatch(m, f, true, p);
+                    break;
+                }
+        seed[f] = !regular;
+        any |= !regular;
+    }
+    if (!any) return;
+    std::optional<LocalSubmesh> sub = makeLocalSubmesh(m, seed, kRings, 0.5);
+    if (!sub) return;  // irregular faces everywhere: refine the whole mesh
+    try {
+        local = std::make_unique<LimitStencilFactory>(sub->mesh, options, false);
+    } catch (const Error&) {
+        return;  // the cut made a configuration the rules refuse: refine the whole mesh
+    }
+    delegated = std::move(seed);
+    localFace = std::move(sub->localFace);
+    localControlVertex = std::move(sub->controlVertex);
+}
+
 // Evaluation inside a corner face of level k0 (corner 0 = the n-gon corner).
 void LimitStencilFactory::Impl::evaluateAtScheme(int face, double u, double v, Frame fr,
                                                  int sourceLevel, RowAccumulator& row) {
@@ -840,14 +886,16 @@ void LimitStencilFactory::Impl::evaluate(int locFace, double u, double v, int so
     throw Error("internal: limit evaluation did not reach a regular patch");
 }
 
-LimitStencilFactory::LimitStencilFactory(const Mesh& control, RefineOptions options)
-    : impl_(new Impl(control, options)) {}
+LimitStencilFactory::LimitStencilFactory(const Mesh& control, RefineOptions options, bool localRefinement)
+    : impl_(new Impl(control, options, localRefinement)) {}
 
 LimitStencilFactory::~LimitStencilFactory() { delete impl_; }
 
 int LimitStencilFactory::numFaces() const { return static_cast<int>(impl_->locationBaseFace.size()); }
 
 const Refiner& LimitStencilFactory::refiner() const { return impl_->refiner; }
+
+bool LimitStencilFactory::usesLocalRefinement() const { return impl_->local != nullptr; }
 
 LimitStencilTable<double> LimitStencilFactory::create(const std::vector<LimitLocation>& locations,
                                                       const LimitOptions& options) {
@@ -863,7 +911,19 @@ LimitStencilTable<double> LimitStencilFactory::create(const std::vector<LimitLoc
                         std::to_string(l.v) + ") is not in [0, 1]^2");
     }
     impl_->refiner.refineTo(std::max(1, options.sourceLevel));
-    impl_->ensureSchemes(options.sourceLevel);
+    // Locations on irregular faces go to the submesh factory first (one call for all of them);
+    // their rows are copied in order below with the sources mapped back.
+    const bool useLocal = impl_->local && options.sourceLevel == 0;
+    LimitStencilTable<double> delegatedRows;
+    if (useLocal) {
+        std::vector<LimitLocation> onSubmesh;
+        for (const LimitLocation& l : locations)
+            if (impl_->delegated[l.face]) onSubmesh.push_back({impl_->localFace[l.face], l.u, l.v});
+        if (!onSubmesh.empty()) delegatedRows = impl_->local->create(onSubmesh, options);
+    } else {
+        impl_->ensureSchemes(options.sourceLevel);
+    }
+    size_t nextDelegated = 0;
     LimitStencilTable<double> t;
     t.numSources = impl_->refiner.mesh(options.sourceLevel).numVertices();
     const bool second = options.secondDerivatives;
@@ -889,6 +949,23 @@ LimitStencilTable<double> LimitStencilFactory::create(const std::vector<LimitLoc
     for (const LimitLocation& l : locations) {
         t.offsets.push_back(static_cast<int64_t>(t.indices.size()));
         int size = 0;
+        if (useLocal && impl_->delegated[l.face]) {
+            const LimitStencilTable<double>& d = delegatedRows;
+            const size_t r = nextDelegated++;
+            for (int64_t e = d.offsets[r]; e < d.offsets[r] + d.sizes[r]; ++e) {
+                t.indices.push_back(impl_->localControlVertex[d.indices[e]]);
+                t.weights.push_back(d.weights[e]);
+                t.duWeights.push_back(d.duWeights[e]);
+                t.dvWeights.push_back(d.dvWeights[e]);
+                if (second) {
+                    t.duuWeights.push_back(d.duuWeights[e]);
+                    t.duvWeights.push_back(d.duvWeights[e]);
+                    t.dvvWeights.push_back(d.dvvWeights[e]);
+                }
+            }
+            t.sizes.push_back(d.sizes[r]);
+            continue;
+        }
         const int baseFace = impl_->locationBaseFace[l.face];
         if (l.face != lastFace && baseFace >= 0) {
             lastFace = l.face;

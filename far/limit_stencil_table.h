@@ -53,7 +53,13 @@ struct LimitOptions {
 // Builds and owns the refinement it needs; create() may be called many times.
 class LimitStencilFactory {
 public:
-    explicit LimitStencilFactory(const Mesh& control, RefineOptions options = {});
+    // With localRefinement (the default), locations on faces whose 4x4 block is not a regular
+    // grid of the control mesh (near EPs) are evaluated on a submesh around those faces
+    // (local_submesh.h) instead of refining the whole mesh; the tables are the same (tests
+    // compare both). Stencils over a refined level (LimitOptions::sourceLevel > 0) always use
+    // the whole mesh.
+    explicit LimitStencilFactory(const Mesh& control, RefineOptions options = {},
+                                 bool localRefinement = true);
     ~LimitStencilFactory();
     LimitStencilFactory(const LimitStencilFactory&) = delete;
     LimitStencilFactory& operator=(const LimitStencilFactory&) = delete;
@@ -71,6 +77,9 @@ public:
     LimitStencilTable<double> createForVertices(int level, const LimitOptions& options = {});
 
     const Refiner& refiner() const;
+    // Whether irregular faces are evaluated on a submesh (false: the submesh would be most of the
+    // mesh, localRefinement was off, or the mesh has no irregular face).
+    bool usesLocalRefinement() const;
 
 private:
     struct Impl;

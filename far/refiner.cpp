@@ -60,8 +60,7 @@ void Refiner::refineTo(int level) {
         checkBudget(parent);
         Level next = makeLevel(splitStep(parent, options_));
         // Without EPs the hybrid step changes nothing and its table is the identity.
-        if (first && !isIdentity(hybrid_->fromPrevious))
-            next.fromPrevious = composeTables(next.fromPrevious, hybrid_->fromPrevious);
+        if (first && !isIdentity(hybrid_->fromPrevious)) next.composeWithHybrid = true;
         levels_.push_back(std::move(next));
     }
 }
@@ -87,7 +86,12 @@ const std::vector<int>& Refiner::childFaceOffsets(int level) const {
 const StencilTable<double>& Refiner::levelTable(int level) const {
     if (level < 1 || level > maxLevel())
         throw Error("no stencil table for level " + std::to_string(level));
-    return levels_[level].fromPrevious;
+    const Level& l = levels_[level];
+    if (l.composeWithHybrid) {
+        l.fromPrevious = composeTables(l.fromPrevious, hybrid_->fromPrevious);
+        l.composeWithHybrid = false;
+    }
+    return l.fromPrevious;
 }
 
 StencilTable<double> Refiner::factorizedTable(int level) const {

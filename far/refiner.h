@@ -58,7 +58,10 @@ private:
     struct Level {
         mutable std::unique_ptr<Mesh> mesh;  // built from `faces` on first use
         mutable FaceList faces;
-        StencilTable<double> fromPrevious;
+        // For the first split: made on first use from the split's own table and the hybrid
+        // table (a limit factory that refines only submeshes never needs it).
+        mutable StencilTable<double> fromPrevious;
+        mutable bool composeWithHybrid = false;
         std::vector<ChildOrigin> origins;
         std::vector<int> childFaceOffsets;  // in the parent mesh's faces (hybrid for the first split)
     };

@@ -1,6 +1,8 @@
 #pragma once
 // Control meshes built in the tests (independent of the bundled OBJ files).
+#include <array>
 #include <cmath>
+#include <map>
 #include <random>
 #include <vector>
 
@@ -65,6 +67,53 @@ inline std::vector<std::vector<double>> randomSpokeIntervals(int n, int k, doubl
     for (auto& s : d)
         for (double& x : s) x = std::exp(u(rng));
     return d;
+}
+
+
+// Quad sphere: a cube with n x n quads per side, on the unit sphere (8 valence-3 EPs, 6 n^2
+// faces). With `ratio` > 1, the belts that cross the +z side get random intervals (log-uniform in
+// [1, ratio]), one tag per belt on that side; the belts around the z axis keep 1.
+inline Fan makeQuadSphere(int n, double ratio, unsigned seed) {
+    Fan out;
+    far::TopologyDescriptor& d = out.topology;
+    std::map<std::array<int, 3>, int> index;  // lattice point (cube coordinates times n)
+    auto vertex = [&](const std::array<int, 3>& p) {
+        auto it = index.find(p);
+        if (it != index.end()) return it->second;
+        const double x = p[0], y = p[1], z = p[2], l = std::sqrt(x * x + y * y + z * z);
+        out.positions.insert(out.positions.end(), {x / l, y / l, z / l});
+        return index.emplace(p, static_cast<int>(index.size())).first->second;
+    };
+    static const int corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    for (int axis = 0; axis < 3; ++axis)
+        for (int side : {-1, 1})
+            for (int i = 0; i < n; ++i)
+                for (int j = 0; j < n; ++j) {
+                    int quad[4];
+                    for (int k = 0; k < 4; ++k) {
+                        std::array<int, 3> p;
+                        p[axis] = -n + 2 * (i + corner[k][0]);
+                        p[(axis + 1) % 3] = -n + 2 * (j + corner[k][1]);
+                        p[(axis + 2) % 3] = side * n;
+                        quad[k] = vertex(p);
+                    }
+                    if (side < 0) std::swap(quad[1], quad[3]);  // outward orientation
+                    d.faceVertexCounts.push_back(4);
+                    d.faceVertexIndices.insert(d.faceVertexIndices.end(), quad, quad + 4);
+                }
+    d.numVertices = static_cast<int>(index.size());
+    if (ratio > 1) {
+        std::mt19937 rng(seed);
+        std::uniform_real_distribution<double> logValue(0.0, std::log(ratio));
+        // On the +z side (z = n), lattice lines x = const and y = const.
+        for (int i = 0; i < n; ++i) {
+            d.intervals.push_back({vertex({-n + 2 * i, -n, n}), vertex({-n + 2 * i + 2, -n, n}),
+                                   std::exp(logValue(rng))});
+            d.intervals.push_back({vertex({-n, -n + 2 * i, n}), vertex({-n, -n + 2 * i + 2, n}),
+                                   std::exp(logValue(rng))});
+        }
+    }
+    return out;
 }
 
 }  // namespace hnuss::test

@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 #include <random>
 #include <regex>
 #include <string>
@@ -24,6 +25,7 @@
 #include <vector>
 
 #include "bspline_reference.h"
+#include "mesh_generators.h"
 #include "far/error.h"
 #include "far/limit_stencil_table.h"
 #include "far/mesh.h"
@@ -1047,6 +1049,73 @@ TEST(LimitNested, CreateForVerticesOfLevelOneOnARegularMesh) {
 
 // ---------------------------------------------------------------------------------------------
 // Bad locations.
+
+// ---------------------------------------------------------------------------------------------
+// Local refinement: irregular faces evaluated on a submesh give the tables of whole-mesh
+// refinement.
+
+// Max over locations and sources of |a - b| per quantity, relative to the largest weight of that
+// quantity in the row.
+double maxRowDifference(const LimitStencilTable<double>& a, const LimitStencilTable<double>& b) {
+    double worst = 0;
+    for (int s = 0; s < a.numStencils(); ++s) {
+        std::map<int, std::array<double, 3>> diff;
+        double scale[3] = {0, 0, 0};
+        auto add = [&](const LimitStencilTable<double>& t, double sign) {
+            for (int64_t e = t.offsets[s]; e < t.offsets[s] + t.sizes[s]; ++e) {
+                const double w[3] = {t.weights[e], t.duWeights[e], t.dvWeights[e]};
+                for (int q = 0; q < 3; ++q) {
+                    diff[t.indices[e]][q] += sign * w[q];
+                    scale[q] = std::max(scale[q], std::abs(w[q]));
+                }
+            }
+        };
+        add(a, 1.0);
+        add(b, -1.0);
+        for (const auto& [v, d] : diff)
+            for (int q = 0; q < 3; ++q) worst = std::max(worst, std::abs(d[q]) / std::max(scale[q], 1e-300));
+    }
+    return worst;
+}
+
+TEST(LimitLocal, SubmeshEvaluationEqualsWholeMeshRefinement) {
+    struct Input {
+        std::string name;
+        TopologyDescriptor desc;
+    };
+    std::vector<Input> inputs;
+    inputs.push_back({"quad sphere 16, uniform", hnuss::test::makeQuadSphere(16, 1.0, 0).topology});
+    inputs.push_back({"quad sphere 16, intervals up to 10:1", hnuss::test::makeQuadSphere(16, 10.0, 3).topology});
+    inputs.push_back({"quad sphere 20, intervals up to 100:1", hnuss::test::makeQuadSphere(20, 100.0, 4).topology});
+    std::mt19937 rng(77);
+    for (int n : {3, 5, 6, 8})
+        inputs.push_back({"open fan n = " + std::to_string(n) + " of 8x8 sectors, intervals up to 10:1",
+                          hnuss::test::makeFan(n, 8, hnuss::test::randomSpokeIntervals(n, 8, 10.0, rng)).topology});
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    for (const Input& in : inputs) {
+        const Mesh mesh = Mesh::fromDescriptor(in.desc);
+        LimitStencilFactory local(mesh), whole(mesh, {}, false);
+        EXPECT_TRUE(local.usesLocalRefinement()) << in.name;
+        EXPECT_FALSE(whole.usesLocalRefinement()) << in.name;
+        // Every face: its corners, random points, and points 2^-20 from each corner.
+        std::vector<LimitLocation> locs;
+        for (int f = 0; f < mesh.numFaces(); ++f) {
+            for (int k = 0; k < 4; ++k) {
+                locs.push_back(cornerLocation(f, k));
+                const LimitLocation c = cornerLocation(f, k);
+                const double e = std::ldexp(1.0, -20);
+                locs.push_back({f, c.u == 0 ? e : 1 - e, c.v == 0 ? e : 1 - e});
+            }
+            for (int r = 0; r < 4; ++r) locs.push_back({f, unit(rng), unit(rng)});
+        }
+        const LimitStencilTable<double> a = local.create(locs), b = whole.create(locs);
+        ASSERT_EQ(a.numStencils(), b.numStencils());
+        const double d = maxRowDifference(a, b);
+        EXPECT_LE(d, 1e-12) << in.name;
+        std::printf("  %-56s %zu locations, max relative weight difference %.2e\n", in.name.c_str(),
+                    locs.size(), d);
+    }
+}
 
 TEST(LimitErrors, BadLocationsNameTheirIndex) {
     const Mesh mesh = Mesh::fromDescriptor(far::readObj(dataPath("cube.obj")).topology);
