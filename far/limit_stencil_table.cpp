@@ -236,7 +236,7 @@ bool gatherPatch(const Mesh& m, int f, bool strictEps, Patch& out) {
 // Without `second`, the second-derivative weights are left 0.
 std::array<std::array<double, 16>, kQuantities> patchWeights(const Patch& p, double u, double v,
                                                             bool second = true) {
-    const CubicBasis bu = cubicBasis(p.intervalsU, u), bv = cubicBasis(p.intervalsV, v);
+    const CubicBasis bu = cubicBasis(p.intervalsU, u, second), bv = cubicBasis(p.intervalsV, v, second);
     std::array<std::array<double, 16>, kQuantities> w{};
     for (int b = 0; b < 4; ++b)
         for (int a = 0; a < 4; ++a) {
@@ -687,6 +687,11 @@ void LimitStencilFactory::Impl::setUpLocalRefinement(const RefineOptions& option
     // non-uniform intervals); the third is a margin.
     constexpr int kRings = 3;
     const Mesh& m = refiner.mesh(0);
+    // Without an irregular vertex only tiny meshes (not a grid around some face) have faces to
+    // delegate, and refining them whole costs nothing.
+    bool irregular = false;
+    for (int v = 0; v < m.numVertices() && !irregular; ++v) irregular = !isRegularVertex(m, v);
+    if (!irregular) return;
     std::vector<char> seed(m.numFaces(), 0);
     bool any = false;
     for (int f = 0; f < m.numFaces(); ++f) {
@@ -975,7 +980,8 @@ LimitStencilTable<double> LimitStencilFactory::create(const std::vector<LimitLoc
             // The tensor-product basis of the 16 points is the stencil (basis functions that
             // vanish at knots are dropped, as below).
             const Patch& p = lastPatch->patch;
-            const CubicBasis bu = cubicBasis(p.intervalsU, l.u), bv = cubicBasis(p.intervalsV, l.v);
+            const CubicBasis bu = cubicBasis(p.intervalsU, l.u, second),
+                             bv = cubicBasis(p.intervalsV, l.v, second);
             for (int b = 0; b < 4; ++b)
                 for (int a = 0; a < 4; ++a) {
                     const double w = bu.value[a] * bv.value[b], du = bu.d1[a] * bv.value[b],

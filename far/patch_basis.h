@@ -13,11 +13,14 @@ struct CubicBasis {
     double d2[4];
 };
 
-// Cox–de Boor with derivatives (Piegl & Tiller, The NURBS Book, A2.3) on the local knots
-// t1..t6 = 0, e0, e0+e1, .., with the segment [t3, t4]. A zero-length segment is the double
-// knot t3 = t4: the curve there is the blossom b(t3, t3, t3) = (e3 P1 + e1 P2) / (e1 + e3), and
-// its s-derivatives vanish (the segment has no extent).
-inline CubicBasis cubicBasis(const double intervals[5], double s) {
+// Cox–de Boor (Piegl & Tiller, The NURBS Book, A2.2) on the local knots t1..t6 = 0, e0, e0+e1,
+// .., with the segment [t3, t4]; derivatives from the lower-degree functions of the same table
+// (their Eq 2.9: N'_{i,p} = p (N_{i,p-1} / (t_{i+p} - t_i) - N_{i+1,p-1} / (t_{i+p+1} - t_{i+1}))),
+// whose denominators all contain the segment, so they are positive. Without `second` the
+// second derivatives are left 0. A zero-length segment is the double knot t3 = t4: the curve
+// there is the blossom b(t3, t3, t3) = (e3 P1 + e1 P2) / (e1 + e3), and its s-derivatives vanish
+// (the segment has no extent).
+inline CubicBasis cubicBasis(const double intervals[5], double s, bool second = true) {
     CubicBasis b{};
     const double d = intervals[2];
     if (!(d > 0.0)) {
@@ -27,13 +30,13 @@ inline CubicBasis cubicBasis(const double intervals[5], double s) {
         b.value[2] = 1.0 - wl;
         return b;
     }
-    double U[8];
+    double U[7];
     U[0] = 0.0;  // unused: the recursion below reads U[1..6]
     U[1] = 0.0;
     for (int k = 0; k < 5; ++k) U[k + 2] = U[k + 1] + intervals[k];
-    U[7] = U[6];
     const int p = 3, span = 3;
     const double x = U[3] + s * d;
+    // ndu[r][j] (r <= j): N_{span-j+r, j}(x); ndu[j][r] (r < j): t_{span+r+1} - t_{span+1-j+r}.
     double ndu[4][4], left[4], right[4];
     ndu[0][0] = 1.0;
     for (int j = 1; j <= p; ++j) {
@@ -41,43 +44,29 @@ inline CubicBasis cubicBasis(const double intervals[5], double s) {
         right[j] = U[span + j] - x;
         double saved = 0.0;
         for (int r = 0; r < j; ++r) {
-            ndu[j][r] = right[r + 1] + left[j - r];  // lower triangle: knot differences
+            ndu[j][r] = right[r + 1] + left[j - r];
             const double temp = ndu[r][j - 1] / ndu[j][r];
             ndu[r][j] = saved + right[r + 1] * temp;
             saved = left[j - r] * temp;
         }
         ndu[j][j] = saved;
     }
-    double ders[3][4];
-    for (int j = 0; j <= p; ++j) ders[0][j] = ndu[j][p];
-    for (int r = 0; r <= p; ++r) {
-        double a[2][4] = {{1.0, 0, 0, 0}, {0, 0, 0, 0}};
-        int s1 = 0, s2 = 1;
-        for (int k = 1; k <= 2; ++k) {
-            double dk = 0.0;
-            const int rk = r - k, pk = p - k;
-            if (r >= k) {
-                a[s2][0] = a[s1][0] / ndu[pk + 1][rk];
-                dk = a[s2][0] * ndu[rk][pk];
-            }
-            const int j1 = rk >= -1 ? 1 : -rk;
-            const int j2 = (r - 1 <= pk) ? k - 1 : p - r;
-            for (int j = j1; j <= j2; ++j) {
-                a[s2][j] = (a[s1][j] - a[s1][j - 1]) / ndu[pk + 1][rk + j];
-                dk += a[s2][j] * ndu[rk + j][pk];
-            }
-            if (r <= pk) {
-                a[s2][k] = -a[s1][k - 1] / ndu[pk + 1][r];
-                dk += a[s2][k] * ndu[r][pk];
-            }
-            ders[k][r] = dk;
-            std::swap(s1, s2);
-        }
+    // q[r] = N_{r+1,2} / (t_{r+4} - t_{r+1}): N'_{r,3} = 3 (q[r-1] - q[r]), q[-1] = q[3] = 0.
+    double q[3];
+    for (int r = 0; r < 3; ++r) q[r] = ndu[r][2] / ndu[3][r];
+    for (int r = 0; r < 4; ++r) {
+        b.value[r] = ndu[r][3];
+        b.d1[r] = 3.0 * d * ((r > 0 ? q[r - 1] : 0.0) - (r < 3 ? q[r] : 0.0));
     }
-    for (int j = 0; j < 4; ++j) {
-        b.value[j] = ders[0][j];
-        b.d1[j] = ders[1][j] * 3.0 * d;
-        b.d2[j] = ders[2][j] * 6.0 * d * d;
+    if (second) {
+        // h[m] = N_{m+2,1} / (t_{m+4} - t_{m+2}): N'_{i,2} = 2 (h[i-2] - h[i-1]) for i = 1..3
+        // (h[-1] = h[2] = 0); g[r] = N'_{r+1,2} / (t_{r+4} - t_{r+1}): N''_{r,3} = 3 (g[r-1] - g[r]).
+        const double h[2] = {ndu[0][1] / ndu[2][0], ndu[1][1] / ndu[2][1]};
+        const double dN2[3] = {-2.0 * h[0], 2.0 * (h[0] - h[1]), 2.0 * h[1]};
+        double g[3];
+        for (int r = 0; r < 3; ++r) g[r] = dN2[r] / ndu[3][r];
+        for (int r = 0; r < 4; ++r)
+            b.d2[r] = 3.0 * d * d * ((r > 0 ? g[r - 1] : 0.0) - (r < 3 ? g[r] : 0.0));
     }
     return b;
 }
