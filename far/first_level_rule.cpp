@@ -3,6 +3,7 @@
 #include <cstddef>
 
 #include "knot_insertion.h"
+#include "section42_rule.h"
 
 namespace hnuss::far {
 
@@ -25,9 +26,16 @@ EpCornerWeights section3EpCornerWeights(const std::vector<double>& d, const std:
     return w;
 }
 
-EpCornerWeights epCornerWeights(FirstLevelRule rule, const std::vector<double>& d,
-                                const std::vector<double>& a) {
+EpCornerWeights epCornerWeights(FirstLevelRule rule, AlphaVariant alpha, const std::vector<double>& d,
+                                const std::vector<double>& a, std::string* fallback) {
+    if (fallback) fallback->clear();
     switch (rule) {
+        case FirstLevelRule::Section42: {
+            if (d.size() == 4) break;  // not an EP: the tensor rule keeps NURBS reproduction
+            EpCornerWeights w;
+            if (section42EpCornerWeights(d, a, alpha, w, fallback)) return w;
+            break;
+        }
         case FirstLevelRule::Section3:
             break;
     }

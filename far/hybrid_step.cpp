@@ -108,6 +108,7 @@ HybridResult hybridStep(const Mesh& m, const RefineOptions& options) {
 
     // Geometry: one stencil per wedge, in wedge order.
     StencilBuilder rows(m.numVertices(), static_cast<int>(parents.size()));
+    std::vector<FirstLevelFallback> fallbacks;
     auto fail = [](int v, const std::string& what) {
         throw Error("vertex " + std::to_string(v) + ": " + what + " (a knot of multiplicity 4)");
     };
@@ -137,7 +138,10 @@ HybridResult hybridStep(const Mesh& m, const RefineOptions& options) {
                 dd[k] = d(k);
                 aa[k] = beyond(k);
             }
-            const EpCornerWeights w = epCornerWeights(options.firstLevelRule, dd, aa);
+            std::string fallback;
+            const EpCornerWeights w =
+                epCornerWeights(options.firstLevelRule, options.alpha, dd, aa, &fallback);
+            if (!fallback.empty()) fallbacks.push_back({v, fallback});
             const int cols = 2 * n + 1;
             for (int i = 0; i < n; ++i) {  // wedge i is face i (all n slots are virtual)
                 const double* row = &w[static_cast<size_t>(i) * cols];
@@ -210,7 +214,7 @@ HybridResult hybridStep(const Mesh& m, const RefineOptions& options) {
 
     HybridResult result{Mesh::fromFacesAndIntervals(static_cast<int>(parents.size()), counts, indices,
                                                     intervals),
-                        rows.take(), std::move(parents)};
+                        rows.take(), std::move(parents), std::move(fallbacks)};
     return result;
 }
 

@@ -6,6 +6,7 @@
 // strip of zero width; all other edges keep their intervals.
 #include <vector>
 
+#include "first_level_rule.h"
 #include "mesh.h"
 #include "refine_options.h"
 #include "stencil_table.h"
@@ -16,6 +17,7 @@ struct HybridResult {
     Mesh mesh;
     StencilTable<double> table;  // hybrid vertices from control vertices
     std::vector<int> parents;    // control vertex of each hybrid vertex
+    std::vector<FirstLevelFallback> fallbacks;  // EPs where the selected rule fell back to Section 3
 };
 
 // Checks what the rules need (all faces quads, no EP on the boundary, positive spoke intervals at

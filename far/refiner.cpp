@@ -55,6 +55,7 @@ void Refiner::refineTo(int level) {
             hybrid_->mesh = std::make_unique<Mesh>(std::move(h.mesh));
             hybrid_->fromPrevious = std::move(h.table);
             hybridParents_ = std::move(h.parents);
+            firstLevelFallbacks_ = std::move(h.fallbacks);
         }
         const Mesh& parent = first ? *hybrid_->mesh : mesh(maxLevel());
         checkBudget(parent);

@@ -11,6 +11,7 @@
 #include <memory>
 #include <vector>
 
+#include "first_level_rule.h"
 #include "mesh.h"
 #include "refine_options.h"
 #include "split_step.h"
@@ -51,6 +52,10 @@ public:
     const std::vector<int>& hybridParents() const;
     // The level the hybrid step was applied to: 0, or 1 after a NURSS pre-step.
     int hybridBaseLevel() const { return hybridBaseLevel_; }
+    // EPs at which the selected first-level rule could not be applied (RefineOptions::
+    // firstLevelRule = Section42 only) and the Section 3 rule was used, with the reason; vertices
+    // of level hybridBaseLevel(). Empty before level 1 exists.
+    const std::vector<FirstLevelFallback>& firstLevelFallbacks() const { return firstLevelFallbacks_; }
 
     const RefineOptions& options() const { return options_; }
 
@@ -67,6 +72,7 @@ private:
     std::vector<Level> levels_;
     std::unique_ptr<Level> hybrid_;
     std::vector<int> hybridParents_;
+    std::vector<FirstLevelFallback> firstLevelFallbacks_;
     int hybridBaseLevel_ = 0;
 };
 

@@ -1,6 +1,8 @@
 #include "zero_face_rule.h"
 
+#include <Eigen/Dense>
 #include <cmath>
+#include <complex>
 
 namespace hnuss::far {
 
@@ -46,6 +48,29 @@ std::vector<double> zeroFaceCornerWeights(const std::vector<double>& d, AlphaVar
             w[static_cast<size_t>(j) * n + i] = v;
         }
     return w;
+}
+
+bool zeroFaceLimitWeights(const std::vector<double>& d, AlphaVariant variant, std::vector<double>& l) {
+    const int n = static_cast<int>(d.size());
+    const std::vector<double> w = zeroFaceCornerWeights(d, variant);
+    const Eigen::MatrixXd Q = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic,
+                                                            Eigen::RowMajor>>(w.data(), n, n);
+    // Eigenvalue 1 simple and every other one inside the unit circle, else l · P is no limit.
+    const Eigen::VectorXcd mu = Eigen::EigenSolver<Eigen::MatrixXd>(Q, false).eigenvalues();
+    int atOne = 0;
+    for (int k = 0; k < n; ++k) {
+        if (std::abs(mu[k] - 1.0) < 1e-9) ++atOne;
+        else if (!(std::abs(mu[k]) < 1)) return false;
+    }
+    if (atOne != 1) return false;
+    Eigen::MatrixXd system(n + 1, n);
+    system.topRows(n) = (Q - Eigen::MatrixXd::Identity(n, n)).transpose();
+    system.row(n).setOnes();
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n + 1);
+    rhs[n] = 1;
+    const Eigen::VectorXd x = system.colPivHouseholderQr().solve(rhs);
+    l.assign(x.data(), x.data() + n);
+    return true;
 }
 
 }  // namespace hnuss::far

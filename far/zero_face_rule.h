@@ -19,4 +19,10 @@ std::vector<double> zeroFaceAlpha(const std::vector<double>& d, AlphaVariant var
 // Row-major n x n weights of P̄^{0,0}_j over P^{0,0}_0..n-1 (Q_n of Eq 17). Requires d_j > 0.
 std::vector<double> zeroFaceCornerWeights(const std::vector<double>& d, AlphaVariant variant);
 
+// l with l · P^{0,0} the limit point of the n-gon: the left eigenvector of eigenvalue 1 of Q_n,
+// summing to 1 (the P^{0,0} block of the dominant left eigenvector of the Appendix's S_n, which is
+// block triangular; math.md §5). It is not Eq 4's β for n >= 5 and non-uniform intervals. Returns
+// false (l untouched) if eigenvalue 1 is not simple. Requires d_j > 0.
+bool zeroFaceLimitWeights(const std::vector<double>& d, AlphaVariant variant, std::vector<double>& l);
+
 }  // namespace hnuss::far

@@ -276,7 +276,7 @@ TEST_F(Cli, HelpListsCommandsAndSchemeFlags) {
     for (const char* form : {"--help", "help", "-h"}) {
         Result r = expectSuccess(form);
         for (const char* word : {"info", "refine", "eval", "limit", "stencils", "bench", "--alpha",
-                                 "corrected", "printed", "--first-level", "section3", "default"})
+                                 "corrected", "printed", "--first-level", "section42", "section3", "default"})
             EXPECT_TRUE(contains(r.out, word)) << form << ": '" << word << "' missing";
     }
 }
@@ -421,6 +421,26 @@ TEST_F(Cli, SchemeFlagsAccepted) {
                   " --alpha printed --first-level=section3 -o " + sh(tmp("x.txt")));
     expectSuccess("limit " + sh(dataMesh("square_val5.obj")) + " --tess 2 --alpha=printed -o " +
                   sh(out));
+}
+
+TEST_F(Cli, FirstLevelFallbackIsAWarning) {
+    // Spokes 0 and 2 of the valence-5 EP at 10, the others 1: the eigen-polyhedron scheme is
+    // unstable there, so section42 falls back to section3 at vertex 0 and says so on stderr.
+    const std::string mesh = tmp("unstable.obj");
+    writeFile(mesh, readFile(dataMesh("square_val5_nonuniform.obj")) + "t interval 2/1/0 0 5 10\n");
+    const std::string out = tmp("x.obj");
+    for (const std::string& cmd : {"refine " + sh(mesh) + " --level 1 -o " + sh(out),
+                                   "stencils " + sh(mesh) + " --level 1",
+                                   "limit " + sh(mesh) + " --tess 2 -o " + sh(out)}) {
+        SCOPED_TRACE(cmd);
+        Result r = run(cmd);
+        EXPECT_EQ(r.status, 0) << r.err;
+        EXPECT_TRUE(contains(r.err, "warning")) << r.err;
+        EXPECT_TRUE(contains(r.err, "vertex 0")) << r.err;
+        EXPECT_TRUE(contains(r.err, "unstable")) << r.err;
+        EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "one line per EP: " << r.err;
+    }
+    expectSuccess("refine " + sh(mesh) + " --level 1 --first-level section3 -o " + sh(out));
 }
 
 // --- stencils -------------------------------------------------------------------------------

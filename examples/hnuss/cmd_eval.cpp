@@ -168,6 +168,7 @@ int runEval(const ParsedArgs& args) {
     } catch (const far::Error& e) {
         rethrowWithMesh(path, e);
     }
+    warnFirstLevelFallbacks(path, factory->refiner());
     const Locations locs = readLocations(locsPath, numFaces);
     const std::string locsName = locsPath == "-" ? std::string("<stdin>") : locsPath;
 

@@ -180,10 +180,22 @@ LoadedMesh loadMesh(const std::string& path) {
     return LoadedMesh{std::move(obj), std::move(mesh)};
 }
 
-void rethrowWithMesh(const std::string& path, const far::Error& e) {
+namespace {
+std::string meshName(const std::string& path) {
     std::string name = std::filesystem::path(path).filename().string();
-    if (name.empty()) name = path;
-    throw far::Error(name + ": " + e.what());
+    return name.empty() ? path : name;
+}
+}  // namespace
+
+void rethrowWithMesh(const std::string& path, const far::Error& e) {
+    throw far::Error(meshName(path) + ": " + e.what());
+}
+
+void warnFirstLevelFallbacks(const std::string& path, const far::Refiner& refiner) {
+    for (const far::FirstLevelFallback& f : refiner.firstLevelFallbacks())
+        std::cerr << "hnuss: warning: " << meshName(path) << ": vertex " << f.vertex
+                  << ": first-level rule section42 not applicable (" << f.reason
+                  << "); section3 used there\n";
 }
 
 const Command& infoCommand() {

@@ -304,6 +304,7 @@ int runLimit(const ParsedArgs& args) {
     } catch (const far::Error& e) {
         rethrowWithMesh(path, e);
     }
+    warnFirstLevelFallbacks(path, factory->refiner());
     const Tessellation t = tessellate(*factory, points, meshScale(m.obj.positions), tess, path);
 
     OutputFile out(outPath);

@@ -98,6 +98,7 @@ int runRefine(const ParsedArgs& args) {
     } catch (const far::Error& e) {
         rethrowWithMesh(path, e);
     }
+    warnFirstLevelFallbacks(path, refiner);
     const far::Mesh& mesh = refiner.mesh(level);
     writeFile(outPath, mesh, p);
     const double ms =

@@ -143,6 +143,7 @@ int runStencils(const ParsedArgs& args) {
     } catch (const far::Error& e) {
         rethrowWithMesh(path, e);
     }
+    warnFirstLevelFallbacks(path, refiner);
     if (args.has("--json"))
         printJson(path, factorize, level, options, rows);
     else

@@ -6,6 +6,7 @@
 #include "far/error.h"
 #include "far/mesh.h"
 #include "far/obj_io.h"
+#include "far/refiner.h"
 #include "options.h"
 
 namespace hnuss::cli {
@@ -37,5 +38,8 @@ LoadedMesh loadMesh(const std::string& path);
 // Errors of the refinement rules name vertices and faces but not the file: this puts the mesh's
 // file name in front ("cube.obj: vertex 3 ..."), as the OBJ reader does for its own messages.
 [[noreturn]] void rethrowWithMesh(const std::string& path, const far::Error& e);
+
+// One warning line on stderr per EP where --first-level section42 fell back to section3.
+void warnFirstLevelFallbacks(const std::string& path, const far::Refiner& refiner);
 
 }  // namespace hnuss::cli

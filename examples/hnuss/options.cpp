@@ -76,8 +76,12 @@ const std::vector<EnumValue<far::AlphaVariant>>& alphaValues() {
 
 const std::vector<EnumValue<far::FirstLevelRule>>& firstLevelValues() {
     static const std::vector<EnumValue<far::FirstLevelRule>> v = {
+        {"section42", far::FirstLevelRule::Section42,
+         "Section 4.2: limit point and tangent plane at each EP from the eigen-polyhedron\n"
+         "          scheme; an EP where that scheme is unstable or Eq 9/13 has no root uses section3\n"
+         "          (warning on stderr)"},
         {"section3", far::FirstLevelRule::Section3,
-         "the EP points P^{0,0} of the first level as in Section 3 of the paper"},
+         "the EP points P^{0,0} of the first level as in Section 3 of the paper (p_i, q_i)"},
     };
     return v;
 }
