@@ -332,11 +332,35 @@ struct LimitStencilFactory::Impl {
     // locations share a face with others. Key: source level, level, hybrid flag, face.
     struct CachedPatch {
         bool regular = false;
-        // Every point is one distinct source with weight 1 (a regular face of the source level
-        // away from boundaries): the patch basis is the stencil, no accumulation needed.
-        bool direct = false;
         Patch patch;  // points expanded to the source level
     };
+    // Faces of level `base` whose 16 points are distinct vertices of that level (regular, away
+    // from boundaries and EPs): over that level their stencils are the tensor basis itself, no
+    // expansion or accumulation needed. Filled on first use; state 0 unknown, 1 direct, -1 not.
+    struct DirectPatch {
+        signed char state = 0;
+        int vertex[16];
+        double intervalsU[5], intervalsV[5];
+    };
+    std::vector<DirectPatch> directPatches;
+    const DirectPatch& directPatch(int face) {
+        if (directPatches.empty()) directPatches.resize(refiner.mesh(base).numFaces());
+        DirectPatch& d = directPatches[face];
+        if (d.state != 0) return d;
+        PatchGrid grid;
+        bool direct = gatherGrid(refiner.mesh(base), face, true, grid);
+        for (int i = 0; i < 16 && direct; ++i) {
+            direct = grid.vertex[i] >= 0;
+            for (int j = 0; j < i && direct; ++j) direct = grid.vertex[j] != grid.vertex[i];
+        }
+        d.state = direct ? 1 : -1;
+        if (direct) {
+            std::copy(grid.vertex, grid.vertex + 16, d.vertex);
+            std::copy(grid.intervalsU, grid.intervalsU + 5, d.intervalsU);
+            std::copy(grid.intervalsV, grid.intervalsV + 5, d.intervalsV);
+        }
+        return d;
+    }
     std::unordered_map<uint64_t, CachedPatch> patchCache;
     const CachedPatch& cachedPatch(int sourceLevel, int level, bool hybrid, int face) {
         const uint64_t key = (static_cast<uint64_t>(sourceLevel) << 56) |
@@ -348,15 +372,8 @@ struct LimitStencilFactory::Impl {
         const Mesh& m = hybrid ? refiner.hybridMesh() : refiner.mesh(level);
         const bool deepEnough = hybrid ? base >= sourceLevel : level >= sourceLevel;
         c.regular = deepEnough && gatherPatch(m, face, !hybrid && level <= base, c.patch);
-        if (c.regular) {
+        if (c.regular)
             for (Sparse& pt : c.patch.points) pt = expand(std::move(pt), level, hybrid, sourceLevel);
-            c.direct = true;
-            for (int i = 0; i < 16 && c.direct; ++i) {
-                const Sparse& pt = c.patch.points[i];
-                c.direct = pt.size() == 1 && pt[0].second == 1.0;
-                for (int j = 0; j < i && c.direct; ++j) c.direct = c.patch.points[j][0].first != pt[0].first;
-            }
-        }
         return patchCache.emplace(key, std::move(c)).first->second;
     }
 
@@ -948,9 +965,7 @@ LimitStencilTable<double> LimitStencilFactory::create(const std::vector<LimitLoc
         t.duvWeights.reserve(expected);
         t.dvvWeights.reserve(expected);
     }
-    // Locations usually come grouped by face: remember the last face's patch.
-    int lastFace = -1;
-    const Impl::CachedPatch* lastPatch = nullptr;
+    const bool directPossible = options.sourceLevel == impl_->base;
     for (const LimitLocation& l : locations) {
         t.offsets.push_back(static_cast<int64_t>(t.indices.size()));
         int size = 0;
@@ -972,14 +987,10 @@ LimitStencilTable<double> LimitStencilFactory::create(const std::vector<LimitLoc
             continue;
         }
         const int baseFace = impl_->locationBaseFace[l.face];
-        if (l.face != lastFace && baseFace >= 0) {
-            lastFace = l.face;
-            lastPatch = &impl_->cachedPatch(options.sourceLevel, impl_->base, false, baseFace);
-        }
-        if (baseFace >= 0 && lastPatch->direct) {
+        if (directPossible && baseFace >= 0 && impl_->directPatch(baseFace).state > 0) {
             // The tensor-product basis of the 16 points is the stencil (basis functions that
             // vanish at knots are dropped, as below).
-            const Patch& p = lastPatch->patch;
+            const Impl::DirectPatch& p = impl_->directPatch(baseFace);
             const CubicBasis bu = cubicBasis(p.intervalsU, l.u, second),
                              bv = cubicBasis(p.intervalsV, l.v, second);
             for (int b = 0; b < 4; ++b)
@@ -992,7 +1003,7 @@ LimitStencilTable<double> LimitStencilFactory::create(const std::vector<LimitLoc
                     if (w == 0.0 && du == 0.0 && dv == 0.0 && duu == 0.0 && duv == 0.0 && dvv == 0.0)
                         continue;
                     ++size;
-                    t.indices.push_back(p.points[b * 4 + a][0].first);
+                    t.indices.push_back(p.vertex[b * 4 + a]);
                     t.weights.push_back(w);
                     t.duWeights.push_back(du);
                     t.dvWeights.push_back(dv);
