@@ -387,7 +387,12 @@ struct LimitStencilFactory::Impl {
 
     Impl(const Mesh& control, RefineOptions options, bool localRefinement) : refiner(control, options) {
         base = needsNurssStep(control) ? 1 : 0;
-        refiner.refineTo(base + 1);  // the hybrid step exists from here on (and has validated)
+        // The hybrid step validates the input for the first level. Without local refinement the
+        // first split is made (and validated) here too; with it, splits are made where a
+        // location needs them, and the submesh factory validates the neighbourhoods of EPs
+        // (regular faces are their B-spline patches: nothing to refuse there).
+        if (localRefinement) refiner.refineHybrid();
+        else refiner.refineTo(base + 1);
         const Mesh& m0 = refiner.mesh(0);
         quadOfControl.assign(m0.numFaces(), -1);
         if (base == 0) {
@@ -730,7 +735,10 @@ void LimitStencilFactory::Impl::setUpLocalRefinement(const RefineOptions& option
     try {
         local = std::make_unique<LimitStencilFactory>(sub->mesh, options, false);
     } catch (const Error&) {
-        return;  // the cut made a configuration the rules refuse: refine the whole mesh
+        // The rules refuse the submesh: if the whole mesh is refused as well this throws the
+        // error for it here; otherwise the cut made the problem and the whole mesh is refined.
+        refiner.refineTo(base + 1);
+        return;
     }
     delegated = std::move(seed);
     localFace = std::move(sub->localFace);
@@ -932,7 +940,7 @@ LimitStencilTable<double> LimitStencilFactory::create(const std::vector<LimitLoc
             throw Error("location " + std::to_string(i) + ": (u, v) = (" + std::to_string(l.u) + ", " +
                         std::to_string(l.v) + ") is not in [0, 1]^2");
     }
-    impl_->refiner.refineTo(std::max(1, options.sourceLevel));
+    impl_->refiner.refineTo(options.sourceLevel);
     // Locations on irregular faces go to the submesh factory first (one call for all of them);
     // their rows are copied in order below with the sources mapped back.
     const bool useLocal = impl_->local && options.sourceLevel == 0;
@@ -953,9 +961,13 @@ LimitStencilTable<double> LimitStencilFactory::create(const std::vector<LimitLoc
     const int used = row.quantities;
     t.sizes.reserve(locations.size());
     t.offsets.reserve(locations.size());
-    // About 16 sources per location (a bicubic patch): reserving avoids growing ~0.5 GB of
-    // output by doubling for a million locations (perf: half the warm time was page faults).
-    const size_t expected = locations.size() * 16;
+    // At most 16 sources per location of a regular patch, and the delegated rows exactly:
+    // reserving avoids growing ~0.5 GB of output by doubling for a million locations (perf:
+    // copies and page faults were half the time).
+    size_t delegatedCount = 0;
+    if (useLocal)
+        for (const LimitLocation& l : locations) delegatedCount += impl_->delegated[l.face];
+    const size_t expected = (locations.size() - delegatedCount) * 16 + delegatedRows.indices.size();
     t.indices.reserve(expected);
     t.weights.reserve(expected);
     t.duWeights.reserve(expected);

@@ -47,16 +47,8 @@ void Refiner::refineTo(int level) {
             levels_.push_back(makeLevel(nurssStep(mesh(0))));
             continue;
         }
-        const bool first = !hybrid_;
-        if (first) {
-            hybridBaseLevel_ = maxLevel();
-            HybridResult h = hybridStep(mesh(maxLevel()), options_);
-            hybrid_ = std::make_unique<Level>();
-            hybrid_->mesh = std::make_unique<Mesh>(std::move(h.mesh));
-            hybrid_->fromPrevious = std::move(h.table);
-            hybridParents_ = std::move(h.parents);
-            firstLevelFallbacks_ = std::move(h.fallbacks);
-        }
+        refineHybrid();
+        const bool first = maxLevel() == hybridBaseLevel_;
         const Mesh& parent = first ? *hybrid_->mesh : mesh(maxLevel());
         checkBudget(parent);
         Level next = makeLevel(splitStep(parent, options_));
@@ -64,6 +56,18 @@ void Refiner::refineTo(int level) {
         if (first && !isIdentity(hybrid_->fromPrevious)) next.composeWithHybrid = true;
         levels_.push_back(std::move(next));
     }
+}
+
+void Refiner::refineHybrid() {
+    if (hybrid_) return;
+    if (maxLevel() == 0 && needsNurssStep(mesh(0))) refineTo(1);  // the NURSS level only
+    hybridBaseLevel_ = maxLevel();
+    HybridResult h = hybridStep(mesh(maxLevel()), options_);
+    hybrid_ = std::make_unique<Level>();
+    hybrid_->mesh = std::make_unique<Mesh>(std::move(h.mesh));
+    hybrid_->fromPrevious = std::move(h.table);
+    hybridParents_ = std::move(h.parents);
+    firstLevelFallbacks_ = std::move(h.fallbacks);
 }
 
 const Mesh& Refiner::mesh(int level) const {

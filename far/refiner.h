@@ -29,6 +29,9 @@ public:
 
     // Refines until `level` exists (throws Error on a configuration the rules cannot handle).
     void refineTo(int level);
+    // The hybrid step alone (after the NURSS step if the mesh needs one), without the first
+    // split: validates what the first level needs and gives hybridMesh().
+    void refineHybrid();
     int maxLevel() const { return static_cast<int>(levels_.size()) - 1; }
 
     // Built on first use (the finest level's half-edge structure is not needed for its tables).

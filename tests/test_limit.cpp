@@ -1091,6 +1091,15 @@ TEST(LimitLocal, SubmeshEvaluationEqualsWholeMeshRefinement) {
     for (int n : {3, 5, 6, 8})
         inputs.push_back({"open fan n = " + std::to_string(n) + " of 8x8 sectors, intervals up to 10:1",
                           hnuss::test::makeFan(n, 8, hnuss::test::randomSpokeIntervals(n, 8, 10.0, rng)).topology});
+    // Zero-interval strips (double and triple knots) one and two edges from the EP.
+    for (int n : {5, 7}) {
+        auto d = hnuss::test::randomSpokeIntervals(n, 8, 10.0, rng);
+        d[0][1] = 0.0;
+        d[2][2] = 0.0;
+        d[2][3] = 0.0;
+        inputs.push_back({"open fan n = " + std::to_string(n) + " with zero strips near the EP",
+                          hnuss::test::makeFan(n, 8, d).topology});
+    }
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     for (const Input& in : inputs) {
         const Mesh mesh = Mesh::fromDescriptor(in.desc);
