@@ -802,6 +802,15 @@ void LimitStencilFactory::Impl::evaluateAtScheme(int face, double u, double v, F
                 Eigen::Map<Eigen::RowVectorXd>(&sumScratch[k * S], static_cast<Eigen::Index>(S)) += ck * m.row(g);
             }
         }
+        if (row.touched.empty()) {
+            // The only contribution to this location (the usual case): S distinct sources, no
+            // scatter needed. (slot stays -1: clear() only resets the touched entries.)
+            row.touched = src.vertices;
+            row.acc.resize(static_cast<size_t>(row.quantities) * S);
+            for (size_t j = 0; j < S; ++j)
+                for (int k = 0; k < row.quantities; ++k) row.acc[j * row.quantities + k] = sumScratch[k * S + j];
+            return;
+        }
         for (size_t j = 0; j < S; ++j) {
             double* a = row.at(src.vertices[j]);
             for (int k = 0; k < row.quantities; ++k) a[k] += sumScratch[k * S + j];
@@ -929,6 +938,12 @@ bool LimitStencilFactory::usesLocalRefinement() const { return impl_->local != n
 
 LimitStencilTable<double> LimitStencilFactory::create(const std::vector<LimitLocation>& locations,
                                                       const LimitOptions& options) {
+    return createAs<double>(locations, options);
+}
+
+template <class Real>
+LimitStencilTable<Real> LimitStencilFactory::createAs(const std::vector<LimitLocation>& locations,
+                                                      const LimitOptions& options) {
     if (options.sourceLevel < 0 || options.sourceLevel > Refiner::kMaxLevel)
         throw Error("source level " + std::to_string(options.sourceLevel) + " out of range");
     for (size_t i = 0; i < locations.size(); ++i) {
@@ -954,7 +969,7 @@ LimitStencilTable<double> LimitStencilFactory::create(const std::vector<LimitLoc
         impl_->ensureSchemes(options.sourceLevel);
     }
     size_t nextDelegated = 0;
-    LimitStencilTable<double> t;
+    LimitStencilTable<Real> t;
     t.numSources = impl_->refiner.mesh(options.sourceLevel).numVertices();
     const bool second = options.secondDerivatives;
     RowAccumulator row(t.numSources, second ? kQuantities : 3);
@@ -986,13 +1001,13 @@ LimitStencilTable<double> LimitStencilFactory::create(const std::vector<LimitLoc
             const size_t r = nextDelegated++;
             for (int64_t e = d.offsets[r]; e < d.offsets[r] + d.sizes[r]; ++e) {
                 t.indices.push_back(impl_->localControlVertex[d.indices[e]]);
-                t.weights.push_back(d.weights[e]);
-                t.duWeights.push_back(d.duWeights[e]);
-                t.dvWeights.push_back(d.dvWeights[e]);
+                t.weights.push_back(static_cast<Real>(d.weights[e]));
+                t.duWeights.push_back(static_cast<Real>(d.duWeights[e]));
+                t.dvWeights.push_back(static_cast<Real>(d.dvWeights[e]));
                 if (second) {
-                    t.duuWeights.push_back(d.duuWeights[e]);
-                    t.duvWeights.push_back(d.duvWeights[e]);
-                    t.dvvWeights.push_back(d.dvvWeights[e]);
+                    t.duuWeights.push_back(static_cast<Real>(d.duuWeights[e]));
+                    t.duvWeights.push_back(static_cast<Real>(d.duvWeights[e]));
+                    t.dvvWeights.push_back(static_cast<Real>(d.dvvWeights[e]));
                 }
             }
             t.sizes.push_back(d.sizes[r]);
@@ -1016,13 +1031,13 @@ LimitStencilTable<double> LimitStencilFactory::create(const std::vector<LimitLoc
                         continue;
                     ++size;
                     t.indices.push_back(p.vertex[b * 4 + a]);
-                    t.weights.push_back(w);
-                    t.duWeights.push_back(du);
-                    t.dvWeights.push_back(dv);
+                    t.weights.push_back(static_cast<Real>(w));
+                    t.duWeights.push_back(static_cast<Real>(du));
+                    t.dvWeights.push_back(static_cast<Real>(dv));
                     if (second) {
-                        t.duuWeights.push_back(duu);
-                        t.duvWeights.push_back(duv);
-                        t.dvvWeights.push_back(dvv);
+                        t.duuWeights.push_back(static_cast<Real>(duu));
+                        t.duvWeights.push_back(static_cast<Real>(duv));
+                        t.dvvWeights.push_back(static_cast<Real>(dvv));
                     }
                 }
             t.sizes.push_back(size);
@@ -1036,13 +1051,13 @@ LimitStencilTable<double> LimitStencilFactory::create(const std::vector<LimitLoc
             if (!any) continue;
             ++size;
             t.indices.push_back(row.touched[i]);
-            t.weights.push_back(w[kPos]);
-            t.duWeights.push_back(w[kDu]);
-            t.dvWeights.push_back(w[kDv]);
+            t.weights.push_back(static_cast<Real>(w[kPos]));
+            t.duWeights.push_back(static_cast<Real>(w[kDu]));
+            t.dvWeights.push_back(static_cast<Real>(w[kDv]));
             if (second) {
-                t.duuWeights.push_back(w[kDuu]);
-                t.duvWeights.push_back(w[kDuv]);
-                t.dvvWeights.push_back(w[kDvv]);
+                t.duuWeights.push_back(static_cast<Real>(w[kDuu]));
+                t.duvWeights.push_back(static_cast<Real>(w[kDuv]));
+                t.dvvWeights.push_back(static_cast<Real>(w[kDvv]));
             }
         }
         t.sizes.push_back(size);
@@ -1050,6 +1065,10 @@ LimitStencilTable<double> LimitStencilFactory::create(const std::vector<LimitLoc
     }
     return t;
 }
+template LimitStencilTable<float> LimitStencilFactory::createAs<float>(const std::vector<LimitLocation>&,
+                                                                      const LimitOptions&);
+template LimitStencilTable<double> LimitStencilFactory::createAs<double>(const std::vector<LimitLocation>&,
+                                                                        const LimitOptions&);
 
 LimitStencilTable<double> LimitStencilFactory::createForVertices(int level, const LimitOptions& options) {
     impl_->refiner.refineTo(std::max(level, 1));

@@ -71,6 +71,11 @@ public:
     // index in the list.
     LimitStencilTable<double> create(const std::vector<LimitLocation>& locations,
                                      const LimitOptions& options = {});
+    // The same stencils stored as Real (float or double): computed in double, rounded once.
+    // Cheaper than create + convertLimitTable for large float tables (half the output bytes).
+    template <class Real>
+    LimitStencilTable<Real> createAs(const std::vector<LimitLocation>& locations,
+                                     const LimitOptions& options = {});
 
     // Limit position, du and dv of every vertex of `level`, at the location of that vertex (for
     // drawing a refined mesh on the limit surface; normal = du x dv).

@@ -1126,6 +1126,33 @@ TEST(LimitLocal, SubmeshEvaluationEqualsWholeMeshRefinement) {
     }
 }
 
+TEST(LimitFloat, CreateAsFloatRoundsTheDoubleTableOnce) {
+    for (const char* f : {"closed_ep56.obj", "square_val5_nonuniform.obj", "torus_nonuniform.obj"}) {
+        const TestMesh tm = loadMesh(f);
+        const Mesh mesh = Mesh::fromDescriptor(tm.desc);
+        LimitStencilFactory factory(mesh);
+        std::mt19937 rng(9);
+        std::uniform_real_distribution<double> unit(0.0, 1.0);
+        std::vector<LimitLocation> locs;
+        for (int face = 0; face < mesh.numFaces(); ++face)
+            for (int r = 0; r < 8; ++r) locs.push_back({face, unit(rng), unit(rng)});
+        for (bool second : {false, true}) {
+            LimitOptions o;
+            o.secondDerivatives = second;
+            const LimitStencilTable<float> expected = far::convertLimitTable<float>(factory.create(locs, o));
+            const LimitStencilTable<float> got = factory.createAs<float>(locs, o);
+            EXPECT_EQ(got.sizes, expected.sizes) << f;
+            EXPECT_EQ(got.offsets, expected.offsets) << f;
+            EXPECT_EQ(got.indices, expected.indices) << f;
+            EXPECT_EQ(got.weights, expected.weights) << f;
+            EXPECT_EQ(got.duWeights, expected.duWeights) << f;
+            EXPECT_EQ(got.dvWeights, expected.dvWeights) << f;
+            EXPECT_EQ(got.duuWeights, expected.duuWeights) << f;
+            EXPECT_EQ(got.dvvWeights, expected.dvvWeights) << f;
+        }
+    }
+}
+
 TEST(LimitErrors, BadLocationsNameTheirIndex) {
     const Mesh mesh = Mesh::fromDescriptor(far::readObj(dataPath("cube.obj")).topology);
     LimitStencilFactory factory(mesh);

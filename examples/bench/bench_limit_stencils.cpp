@@ -336,7 +336,8 @@ struct Stats {
     int64_t zeroWeights = 0;  // entries whose position, du and dv weights are all exactly 0
 };
 
-Stats hnussStats(const hf::LimitStencilTable<double>& t, int64_t locations) {
+template <class Real>
+Stats hnussStats(const hf::LimitStencilTable<Real>& t, int64_t locations) {
     Stats s;
     s.locations = locations;
     s.stencils = t.numStencils();
@@ -346,7 +347,7 @@ Stats hnussStats(const hf::LimitStencilTable<double>& t, int64_t locations) {
     s.bytes = t.byteSize() +
               static_cast<int64_t>((t.duWeights.size() + t.dvWeights.size() + t.duuWeights.size() +
                                     t.duvWeights.size() + t.dvvWeights.size()) *
-                                   sizeof(double));
+                                   sizeof(Real));
     return s;
 }
 
@@ -379,6 +380,21 @@ HnussBuilt buildHnuss(const Case& c) {
     b.mesh = std::make_unique<hf::Mesh>(hf::Mesh::fromDescriptor(c.mesh->desc));
     b.factory = std::make_unique<hf::LimitStencilFactory>(*b.mesh);
     b.table = b.factory->create(c.locations);
+    return b;
+}
+
+// The same with float weights (LimitStencilFactory::createAs<float>), OSD float's precision.
+struct HnussBuiltF32 {
+    std::unique_ptr<hf::Mesh> mesh;
+    std::unique_ptr<hf::LimitStencilFactory> factory;
+    hf::LimitStencilTable<float> table;
+};
+
+HnussBuiltF32 buildHnussF32(const Case& c) {
+    HnussBuiltF32 b;
+    b.mesh = std::make_unique<hf::Mesh>(hf::Mesh::fromDescriptor(c.mesh->desc));
+    b.factory = std::make_unique<hf::LimitStencilFactory>(*b.mesh);
+    b.table = b.factory->createAs<float>(c.locations);
     return b;
 }
 
@@ -468,7 +484,7 @@ std::unique_ptr<const Far::LimitStencilTableReal<Real>> createOsdWarm(const Case
 // ---------------------------------------------------------------------------------------------
 // Libraries (benchmark variants)
 
-enum class Kind { Hnuss, HnussWarm, Osd, OsdWarm };
+enum class Kind { Hnuss, HnussWarm, HnussF32, HnussF32Warm, Osd, OsdWarm };
 struct Lib {
     Kind kind;
     int level = 0;        // OSD isolation level
@@ -477,6 +493,8 @@ struct Lib {
         switch (kind) {
             case Kind::Hnuss: return "hnuss";
             case Kind::HnussWarm: return "hnuss_warm";
+            case Kind::HnussF32: return "hnuss_f32";
+            case Kind::HnussF32Warm: return "hnuss_f32_warm";
             case Kind::Osd: return std::string(real64 ? "osd64" : "osd") + "_L" + std::to_string(level);
             case Kind::OsdWarm:
                 return std::string(real64 ? "osd64" : "osd") + "_warm_L" + std::to_string(level);
@@ -486,7 +504,7 @@ struct Lib {
 };
 
 std::vector<Lib> libs() {
-    std::vector<Lib> out = {{Kind::Hnuss}, {Kind::HnussWarm}};
+    std::vector<Lib> out = {{Kind::Hnuss}, {Kind::HnussWarm}, {Kind::HnussF32}, {Kind::HnussF32Warm}};
     for (bool r64 : {false, true}) {
         if (r64 && !g_settings.osd64) continue;
         for (int l : g_settings.osdLevels) {
@@ -677,6 +695,15 @@ void checkPass() {
             w.warmSame = again.sizes == b.table.sizes && again.indices == b.table.indices &&
                          again.weights == b.table.weights && again.duWeights == b.table.duWeights &&
                          again.dvWeights == b.table.dvWeights;
+            // Float: must be the double table rounded once.
+            const hf::LimitStencilTable<float> f = b.factory->createAs<float>(c.locations);
+            const hf::LimitStencilTable<float> rounded = hf::convertLimitTable<float>(b.table);
+            Check& cf = g_checks["hnuss_f32/" + c.name];
+            cf.stats = hnussStats(f, n);
+            cf.warmSame = f.sizes == rounded.sizes && f.indices == rounded.indices &&
+                          f.weights == rounded.weights && f.duWeights == rounded.duWeights &&
+                          f.dvWeights == rounded.dvWeights;
+            g_checks["hnuss_f32_warm/" + c.name] = cf;
         } catch (const std::exception& e) {
             h.failed = true;
             h.error = e.what();
@@ -819,6 +846,19 @@ void runCase(benchmark::State& state, Lib lib, const Case* c, std::string name) 
                 }
                 break;
             }
+            case Kind::HnussF32:
+                timeBuilds<HnussBuiltF32>(state, [c] { return buildHnussF32(*c); });
+                break;
+            case Kind::HnussF32Warm: {
+                HnussBuiltF32 b = buildHnussF32(*c);
+                for (auto _ : state) {
+                    hf::LimitStencilTable<float> t = b.factory->createAs<float>(c->locations);
+                    state.PauseTiming();
+                    t = hf::LimitStencilTable<float>{};
+                    state.ResumeTiming();
+                }
+                break;
+            }
             case Kind::Osd:
             case Kind::OsdWarm:
                 if (lib.real64)
@@ -897,9 +937,14 @@ void printSummary(const RatioReporter& rep) {
     for (const Lib& l : libs())
         if (l.kind == Kind::Osd)
             std::printf(" %12s %12s", (l.name() + "_cold").c_str(), (l.name() + "_warm").c_str());
-    std::printf(" %8s\n", "bytes");
+    std::printf(" %8s", "bytes");
+    for (const Lib& l : libs())
+        if (l.kind == Kind::Osd && !l.real64)
+            std::printf(" %14s %14s", ("f32/" + l.name() + "_cold").c_str(), ("f32/" + l.name() + "_warm").c_str());
+    std::printf("\n");
     for (const auto& cp : cases()) {
         const double h = get(Lib{Kind::Hnuss}, *cp), hw = get(Lib{Kind::HnussWarm}, *cp);
+        const double hf32 = get(Lib{Kind::HnussF32}, *cp), hf32w = get(Lib{Kind::HnussF32Warm}, *cp);
         if (h < 0 && hw < 0) continue;
         std::printf("%-28s %10.3f %10.3f", cp->name.c_str(), h, hw);
         const std::vector<Lib> ls = libs();
@@ -917,9 +962,17 @@ void printSummary(const RatioReporter& rep) {
                             (static_cast<double>(os.bytes) / os.stencils);
             }
         }
-        std::printf(" %8.3f\n", bytes);
+        std::printf(" %8.3f", bytes);
+        for (size_t i = 0; i < ls.size(); ++i) {
+            if (ls[i].kind != Kind::Osd || ls[i].real64) continue;
+            const double o = get(ls[i], *cp), ow = get(ls[i + 1], *cp);
+            std::printf(" %14.3f %14.3f", o > 0 && hf32 > 0 ? hf32 / o : -1.0,
+                        ow > 0 && hf32w > 0 ? hf32w / ow : -1.0);
+        }
+        std::printf("\n");
     }
-    std::printf("(-1: not run / failed. bytes: against the first float OSD level listed)\n");
+    std::printf("(-1: not run / failed. bytes: against the first float OSD level listed; f32: "
+                "hnuss_f32 (createAs<float>) / osd float)\n");
 }
 
 // ---------------------------------------------------------------------------------------------
