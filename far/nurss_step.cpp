@@ -1,5 +1,6 @@
 #include "nurss_step.h"
 
+#include <array>
 #include <string>
 #include <utility>
 #include <vector>
@@ -87,7 +88,22 @@ SplitResult nurssStep(const Mesh& m) {
             for (int k = 0; k < n; ++k) row.emplace_back(m.faceVertex(f, k), 1.0 / n);
             continue;
         }
-        const auto w = tensorFacePointWeights(m, f, beyondN);
+        // Eq 5 is the tensor rule read from the EP's corner of the face (its ω uses the EP's
+        // averaged interval beyond V); from another corner the far lines' intervals differ. A
+        // face with several EP corners averages their readings (the paper gives one EP per
+        // face), so the result does not depend on which corner the face lists first.
+        std::array<double, 4> w{};
+        int eps = 0;
+        for (int k = 0; k < 4; ++k) {
+            const int c = m.faceVertex(f, k);
+            if (m.isBoundaryVertex(c) || m.valence(c) == 4) continue;
+            const auto wk = tensorFacePointWeights(m, f, beyondN, k);
+            for (int j = 0; j < 4; ++j) w[j] += wk[j];
+            ++eps;
+        }
+        if (eps == 0) w = tensorFacePointWeights(m, f, beyondN);
+        else
+            for (double& x : w) x /= eps;
         for (int k = 0; k < 4; ++k) row.emplace_back(m.faceVertex(f, k), w[k]);
     }
     // Midpoint rule along an edge (M_i of Eqs 6-7): weights on (a, b).

@@ -29,14 +29,20 @@ bool addTensorVertexPoint(const Mesh& m, int v, Beyond&& beyond, StencilBuilder&
     return true;
 }
 
-// Face point of quad f with four nonzero edges: weights on its corners c0..c3.
+// Face point of quad f with four nonzero edges: weights on its corners c0..c3, from the two
+// lines through corner `first` (the intervals beyond the far ends of those lines are read at
+// first's neighbours; in a regular region the parallel lines have the same ones).
 template <class Beyond>
-std::array<double, 4> tensorFacePointWeights(const Mesh& m, int f, Beyond&& beyond) {
-    const int c0 = m.faceVertex(f, 0), c1 = m.faceVertex(f, 1), c3 = m.faceVertex(f, 3);
-    const int e0 = m.faceEdge(f, 0), e3 = m.faceEdge(f, 3);
+std::array<double, 4> tensorFacePointWeights(const Mesh& m, int f, Beyond&& beyond, int first = 0) {
+    const int c0 = m.faceVertex(f, first), c1 = m.faceVertex(f, (first + 1) % 4),
+              c3 = m.faceVertex(f, (first + 3) % 4);
+    const int e0 = m.faceEdge(f, first), e3 = m.faceEdge(f, (first + 3) % 4);
     const auto wu = edgePointWeights(beyond(c0, e0), m.edgeInterval(e0), beyond(c1, e0));  // c0, c1
     const auto wv = edgePointWeights(beyond(c0, e3), m.edgeInterval(e3), beyond(c3, e3));  // c0, c3
-    return {wu[0] * wv[0], wu[1] * wv[0], wu[1] * wv[1], wu[0] * wv[1]};
+    std::array<double, 4> w{};
+    const double local[4] = {wu[0] * wv[0], wu[1] * wv[0], wu[1] * wv[1], wu[0] * wv[1]};
+    for (int k = 0; k < 4; ++k) w[(first + k) % 4] = local[k];
+    return w;
 }
 
 }  // namespace hnuss::far

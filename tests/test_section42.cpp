@@ -250,6 +250,45 @@ TEST(NurssMatrix, EqualsTheNurssStepOfTheRefinerOnAFan) {
     std::printf("M vs the NURSS step: max |difference| %.2e\n", worst);
 }
 
+// Which corner a quad's corner list starts at is a labelling, not geometry: the NURSS step's
+// face and vertex points must not depend on it (Eq 5 is written from the EP's side of a face).
+TEST(NurssMatrix, NurssStepDoesNotDependOnTheFirstCornerOfEachQuad) {
+    std::mt19937 rng(43);
+    double worst = 0;
+    for (int n : {3, 5, 6, 7})
+        for (const Case& c : cases(n, rng, 2)) {
+            const test::Fan fan = c.fan();
+            const Mesh mesh = Mesh::fromDescriptor(fan.topology);
+            const int nv = mesh.numVertices();
+            std::vector<double> pts(3 * static_cast<size_t>(nv));
+            std::uniform_real_distribution<double> u(-1, 1);
+            for (double& x : pts) x = u(rng);
+            auto pointsOf = [&](const Mesh& m) {
+                const far::SplitResult s = far::nurssStep(m);  // vertex, edge, then face points
+                const std::vector<double> q = far::applyTable(s.table, pts, 3);
+                std::vector<double> out(q.begin(), q.begin() + 3 * nv);  // vertex points
+                const size_t faces = 3 * (static_cast<size_t>(nv) + m.numEdges());
+                out.insert(out.end(), q.begin() + static_cast<std::ptrdiff_t>(faces), q.end());
+                return out;
+            };
+            const std::vector<double> reference = pointsOf(mesh);
+            for (int shift = 1; shift < 4; ++shift) {
+                far::TopologyDescriptor rotated = fan.topology;
+                for (size_t f = 0; f < rotated.faceVertexCounts.size(); ++f)
+                    std::rotate(rotated.faceVertexIndices.begin() + 4 * f,
+                                rotated.faceVertexIndices.begin() + 4 * f + shift,
+                                rotated.faceVertexIndices.begin() + 4 * f + 4);
+                const std::vector<double> got = pointsOf(Mesh::fromDescriptor(rotated));
+                ASSERT_EQ(got.size(), reference.size());
+                double err = 0;
+                for (size_t i = 0; i < got.size(); ++i) err = std::max(err, std::abs(got[i] - reference[i]));
+                worst = std::max(worst, err);
+                EXPECT_LT(err, 1e-14) << "n=" << n << " " << c.name << " shift " << shift;
+            }
+        }
+    std::printf("NURSS step, corners rotated: max |difference| %.2e\n", worst);
+}
+
 TEST(EigenPolyhedronMatrix, ScalesTheEigenPolyhedronByLambda) {
     std::mt19937 rng(42);
     double worst = 0;
