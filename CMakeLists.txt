@@ -34,6 +34,8 @@ option(HNUSS_BENCHMARKS "Build the benchmarks (when google-benchmark and OpenSub
 # Dependencies
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
+# The threaded CPU evaluator (osd_kernels/omp_evaluator.h); libgomp comes with g++.
+find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 # GPU backends: detected and reported only, for now (no sources yet).
 set(HNUSS_HAVE_OPENCL OFF)

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "../far/error.h"
+#include "cpu_kernels.h"
 
 namespace hnuss::osd {
 
@@ -19,23 +20,23 @@ std::string describe(const BufferDescriptor& d) {
 
 // The buffer must hold `vertices` vertices past its offset:
 // offset + (vertices - 1) * stride + length <= count. Written so that nothing overflows.
-void checkBuffer(const char* which, const void* ptr, int64_t count, const BufferDescriptor& d,
-                 int64_t vertices) {
+void checkBuffer(const char* who, const char* which, const void* ptr, int64_t count,
+                 const BufferDescriptor& d, int64_t vertices) {
     if (!d.isValid())
-        throw Error(std::string("CpuEvaluator: invalid ") + which + " buffer descriptor (" +
+        throw Error(std::string(who) + ": invalid " + which + " buffer descriptor (" +
                     describe(d) + "; need offset >= 0, length > 0, stride >= length)");
     if (count < 0)
-        throw Error(std::string("CpuEvaluator: negative ") + which + " buffer size " +
+        throw Error(std::string(who) + ": negative " + which + " buffer size " +
                     std::to_string(count));
     if (vertices <= 0) return;
     const int64_t span = (vertices - 1) * static_cast<int64_t>(d.stride) + d.length;
     if (d.offset > count || span > count - d.offset)
-        throw Error(std::string("CpuEvaluator: ") + which + " buffer too small: " +
+        throw Error(std::string(who) + ": " + which + " buffer too small: " +
                     std::to_string(vertices) + " vertices (" + describe(d) + ") need " +
                     (d.offset <= INT64_MAX - span ? std::to_string(d.offset + span)
                                                   : std::string("more than 2^63")) +
                     " elements but it has " + std::to_string(count));
-    if (!ptr) throw Error(std::string("CpuEvaluator: null ") + which + " buffer");
+    if (!ptr) throw Error(std::string(who) + ": null " + which + " buffer");
 }
 
 [[noreturn]] void badIndex(int r, int idx, int numSources) {
@@ -96,64 +97,78 @@ void kernelGeneric(const Real* src, int srcStride, Real* dst, int dstStride, int
 
 }  // namespace
 
+namespace detail {
+
 template <class Real>
-void CpuEvaluator::evalStencils(const Real* src, int64_t srcCount, const BufferDescriptor& srcDesc,
-                                Real* dst, int64_t dstCount, const BufferDescriptor& dstDesc,
-                                const far::StencilTable<Real>& table, int start, int end) {
+int validateStencilCall(const char* who, const Real* src, int64_t srcCount, const BufferDescriptor& srcDesc,
+                        const Real* dst, int64_t dstCount, const BufferDescriptor& dstDesc,
+                        const far::StencilTable<Real>& table, int start, int end) {
     const int n = table.numStencils();
     if (end == -1) end = n;
+    const std::string w = who;
     if (start < 0 || start > end || end > n)
-        throw Error("CpuEvaluator: stencil range [" + std::to_string(start) + ", " +
-                    std::to_string(end) + ") is not within [0, " + std::to_string(n) + "]");
+        throw Error(w + ": stencil range [" + std::to_string(start) + ", " + std::to_string(end) +
+                    ") is not within [0, " + std::to_string(n) + "]");
     if (table.offsets.size() != table.sizes.size() ||
         table.indices.size() != table.weights.size() || table.numSources < 0)
-        throw Error("CpuEvaluator: malformed stencil table (" + std::to_string(table.sizes.size()) +
-                    " sizes, " + std::to_string(table.offsets.size()) + " offsets, " +
+        throw Error(w + ": malformed stencil table (" + std::to_string(table.sizes.size()) + " sizes, " +
+                    std::to_string(table.offsets.size()) + " offsets, " +
                     std::to_string(table.indices.size()) + " indices, " +
                     std::to_string(table.weights.size()) + " weights)");
-    checkBuffer("source", src, srcCount, srcDesc, table.numSources);
-    checkBuffer("destination", dst, dstCount, dstDesc, n);
+    checkBuffer(who, "source", src, srcCount, srcDesc, table.numSources);
+    checkBuffer(who, "destination", dst, dstCount, dstDesc, n);
     if (srcDesc.length != dstDesc.length)
-        throw Error("CpuEvaluator: source length " + std::to_string(srcDesc.length) +
+        throw Error(w + ": source length " + std::to_string(srcDesc.length) +
                     " differs from destination length " + std::to_string(dstDesc.length));
     // Row extents of the evaluated range. Source indices are checked in the kernels as they are
     // read (one predictable compare per weight); a bad one throws after earlier rows were written.
     const int64_t nw = table.numWeights();
     for (int r = start; r < end; ++r) {
         if (table.sizes[r] < 0 || table.offsets[r] < 0 || table.offsets[r] > nw - table.sizes[r])
-            throw Error("CpuEvaluator: stencil " + std::to_string(r) + " (offset " +
-                        std::to_string(table.offsets[r]) + ", size " +
-                        std::to_string(table.sizes[r]) + ") lies outside the table's " +
-                        std::to_string(nw) + " weights");
+            throw Error(w + ": stencil " + std::to_string(r) + " (offset " +
+                        std::to_string(table.offsets[r]) + ", size " + std::to_string(table.sizes[r]) +
+                        ") lies outside the table's " + std::to_string(nw) + " weights");
     }
-    if (start == end) return;
+    return end;
+}
 
+template <class Real>
+void evalRows(const Real* src, const BufferDescriptor& srcDesc, Real* dst, const BufferDescriptor& dstDesc,
+              const far::StencilTable<Real>& table, int start, int end) {
+    if (start == end) return;
     const Real* s = src + srcDesc.offset;
     Real* d = dst + dstDesc.offset;
     const int ss = srcDesc.stride, ds = dstDesc.stride;
     switch (srcDesc.length) {
-        case 1:
-            kernelFixed<Real, 1>(s, ss, d, ds, table, start, end);
-            break;
-        case 2:
-            kernelFixed<Real, 2>(s, ss, d, ds, table, start, end);
-            break;
-        case 3:
-            kernelFixed<Real, 3>(s, ss, d, ds, table, start, end);
-            break;
-        case 4:
-            kernelFixed<Real, 4>(s, ss, d, ds, table, start, end);
-            break;
-        case 6:
-            kernelFixed<Real, 6>(s, ss, d, ds, table, start, end);
-            break;
-        case 8:
-            kernelFixed<Real, 8>(s, ss, d, ds, table, start, end);
-            break;
-        default:
-            kernelGeneric<Real>(s, ss, d, ds, srcDesc.length, table, start, end);
-            break;
+        case 1: kernelFixed<Real, 1>(s, ss, d, ds, table, start, end); break;
+        case 2: kernelFixed<Real, 2>(s, ss, d, ds, table, start, end); break;
+        case 3: kernelFixed<Real, 3>(s, ss, d, ds, table, start, end); break;
+        case 4: kernelFixed<Real, 4>(s, ss, d, ds, table, start, end); break;
+        case 6: kernelFixed<Real, 6>(s, ss, d, ds, table, start, end); break;
+        case 8: kernelFixed<Real, 8>(s, ss, d, ds, table, start, end); break;
+        default: kernelGeneric<Real>(s, ss, d, ds, srcDesc.length, table, start, end); break;
     }
+}
+
+#define HNUSS_INSTANTIATE(Real)                                                                      \
+    template int validateStencilCall<Real>(const char*, const Real*, int64_t, const BufferDescriptor&, \
+                                           const Real*, int64_t, const BufferDescriptor&,             \
+                                           const far::StencilTable<Real>&, int, int);                 \
+    template void evalRows<Real>(const Real*, const BufferDescriptor&, Real*, const BufferDescriptor&, \
+                                 const far::StencilTable<Real>&, int, int);
+HNUSS_INSTANTIATE(float)
+HNUSS_INSTANTIATE(double)
+#undef HNUSS_INSTANTIATE
+
+}  // namespace detail
+
+template <class Real>
+void CpuEvaluator::evalStencils(const Real* src, int64_t srcCount, const BufferDescriptor& srcDesc,
+                                Real* dst, int64_t dstCount, const BufferDescriptor& dstDesc,
+                                const far::StencilTable<Real>& table, int start, int end) {
+    end = detail::validateStencilCall("CpuEvaluator", src, srcCount, srcDesc, dst, dstCount, dstDesc,
+                                      table, start, end);
+    detail::evalRows(src, srcDesc, dst, dstDesc, table, start, end);
 }
 
 template void CpuEvaluator::evalStencils<float>(const float*, int64_t, const BufferDescriptor&,

@@ -1,0 +1,64 @@
+#include "omp_evaluator.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <exception>
+#include <string>
+
+#include "../far/error.h"
+#include "cpu_kernels.h"
+
+namespace hnuss::osd {
+
+int OmpEvaluator::numThreads() { return omp_get_max_threads(); }
+
+template <class Real>
+void OmpEvaluator::evalStencils(const Real* src, int64_t srcCount, const BufferDescriptor& srcDesc,
+                                Real* dst, int64_t dstCount, const BufferDescriptor& dstDesc,
+                                const far::StencilTable<Real>& table, int start, int end) {
+    end = detail::validateStencilCall("OmpEvaluator", src, srcCount, srcDesc, dst, dstCount, dstDesc,
+                                      table, start, end);
+    const int count = end - start;
+    // Small ranges are not worth waking the threads (a block should be well above the ~µs cost
+    // of a parallel region).
+    constexpr int kMinPerThread = 4096;
+    const int threads = std::max(1, std::min(numThreads(), count / kMinPerThread));
+    if (threads == 1) {
+        detail::evalRows(src, srcDesc, dst, dstDesc, table, start, end);
+        return;
+    }
+    // An exception must not leave an OpenMP region: each block keeps its first error and the
+    // lowest block's is rethrown (the one the serial evaluator would have met first).
+    std::exception_ptr errors[256] = {};
+    const int blocks = std::min(threads, 256);
+#pragma omp parallel for num_threads(blocks) schedule(static, 1)
+    for (int b = 0; b < blocks; ++b) {
+        const int lo = start + static_cast<int>(static_cast<int64_t>(count) * b / blocks);
+        const int hi = start + static_cast<int>(static_cast<int64_t>(count) * (b + 1) / blocks);
+        try {
+            detail::evalRows(src, srcDesc, dst, dstDesc, table, lo, hi);
+        } catch (...) {
+            errors[b] = std::current_exception();
+        }
+    }
+    for (int b = 0; b < blocks; ++b)
+        if (errors[b]) {
+            try {
+                std::rethrow_exception(errors[b]);
+            } catch (const far::Error& e) {
+                const std::string m = e.what();
+                const std::string serial = "CpuEvaluator";
+                throw far::Error(m.rfind(serial, 0) == 0 ? "OmpEvaluator" + m.substr(serial.size()) : m);
+            }
+        }
+}
+
+template void OmpEvaluator::evalStencils<float>(const float*, int64_t, const BufferDescriptor&, float*,
+                                                int64_t, const BufferDescriptor&,
+                                                const far::StencilTable<float>&, int, int);
+template void OmpEvaluator::evalStencils<double>(const double*, int64_t, const BufferDescriptor&,
+                                                 double*, int64_t, const BufferDescriptor&,
+                                                 const far::StencilTable<double>&, int, int);
+
+}  // namespace hnuss::osd

@@ -1,0 +1,22 @@
+#pragma once
+// Threaded CPU evaluator (OpenMP): the serial evaluator's kernels (cpu_kernels.h) on contiguous
+// blocks of stencils, one block per thread. Same API, semantics, checks and messages as
+// CpuEvaluator (errors say "OmpEvaluator"); every stencil is computed by one thread in the same
+// order of operations, so results are bit-identical to the serial reference.
+#include <cstdint>
+
+#include "../far/stencil_table.h"
+#include "buffer_descriptor.h"
+
+namespace hnuss::osd {
+
+struct OmpEvaluator {
+    template <class Real>
+    static void evalStencils(const Real* src, int64_t srcCount, const BufferDescriptor& srcDesc,
+                             Real* dst, int64_t dstCount, const BufferDescriptor& dstDesc,
+                             const far::StencilTable<Real>& table, int start = 0, int end = -1);
+    // Threads an evaluation uses (omp_get_max_threads: OMP_NUM_THREADS or the cores).
+    static int numThreads();
+};
+
+}  // namespace hnuss::osd

@@ -1,0 +1,122 @@
+// Threaded CPU evaluator against the serial reference: every stencil is computed by one thread
+// with the serial kernel's order of operations, so the results must be bit-identical (a stronger
+// check than a tolerance), for random descriptors, subranges, float and double, per-level and
+// factorized refinement tables of bundled meshes and a large synthetic table.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "far/error.h"
+#include "far/mesh.h"
+#include "far/obj_io.h"
+#include "far/refiner.h"
+#include "far/stencil_table.h"
+#include "osd_kernels/cpu_evaluator.h"
+#include "osd_kernels/omp_evaluator.h"
+
+namespace {
+
+using hnuss::far::StencilTable;
+using hnuss::osd::BufferDescriptor;
+using hnuss::osd::CpuEvaluator;
+using hnuss::osd::OmpEvaluator;
+
+std::string dataPath(const std::string& f) { return std::string(HNUSS_SOURCE_DIR) + "/examples/data/" + f; }
+
+// Random sparse table: `n` stencils of 1..20 entries over `sources` vertices.
+StencilTable<double> syntheticTable(int n, int sources, std::mt19937& rng) {
+    StencilTable<double> t;
+    t.numSources = sources;
+    std::uniform_int_distribution<int> size(1, 20), src(0, sources - 1);
+    std::uniform_real_distribution<double> w(-1.0, 1.0);
+    for (int r = 0; r < n; ++r) {
+        t.offsets.push_back(static_cast<int64_t>(t.indices.size()));
+        t.sizes.push_back(size(rng));
+        for (int k = 0; k < t.sizes.back(); ++k) {
+            t.indices.push_back(src(rng));
+            t.weights.push_back(w(rng));
+        }
+    }
+    return t;
+}
+
+std::vector<StencilTable<double>> tables(std::mt19937& rng) {
+    std::vector<StencilTable<double>> out;
+    for (const char* f : {"closed_ep56.obj", "torus_nonuniform.obj", "square_val5_nonuniform.obj"}) {
+        hnuss::far::Refiner r(hnuss::far::Mesh::fromDescriptor(hnuss::far::readObj(dataPath(f)).topology));
+        r.refineTo(4);
+        out.push_back(r.levelTable(4));
+        out.push_back(r.factorizedTable(4));
+    }
+    out.push_back(syntheticTable(200000, 50000, rng));
+    return out;
+}
+
+template <class Real>
+void compareOn(const StencilTable<double>& table64, std::mt19937& rng, int& runs) {
+    const StencilTable<Real> table = hnuss::far::convertTable<Real>(table64);
+    std::uniform_int_distribution<int> length(1, 16), pad(0, 5), offset(0, 7);
+    std::uniform_real_distribution<double> value(-10.0, 10.0);
+    for (int trial = 0; trial < 4; ++trial) {
+        const int len = length(rng);
+        const BufferDescriptor sd(offset(rng), len, len + pad(rng)), dd(offset(rng), len, len + pad(rng));
+        std::vector<Real> src(static_cast<size_t>(sd.offset + int64_t(table.numSources) * sd.stride));
+        for (Real& x : src) x = static_cast<Real>(value(rng));
+        const int n = table.numStencils();
+        std::uniform_int_distribution<int> cut(0, n);
+        int a = cut(rng), b = cut(rng);
+        if (trial == 0) a = 0, b = n;
+        if (a > b) std::swap(a, b);
+        const size_t dstSize = static_cast<size_t>(dd.offset + int64_t(n) * dd.stride);
+        std::vector<Real> serial(dstSize, Real(-7)), threaded(dstSize, Real(-7));
+        CpuEvaluator::evalStencils(src.data(), int64_t(src.size()), sd, serial.data(), int64_t(dstSize), dd,
+                                   table, a, b);
+        OmpEvaluator::evalStencils(src.data(), int64_t(src.size()), sd, threaded.data(), int64_t(dstSize),
+                                   dd, table, a, b);
+        ASSERT_TRUE(serial == threaded) << "length " << len << " range [" << a << ", " << b << ") of " << n;
+        ++runs;
+    }
+}
+
+TEST(OmpEvaluator, BitIdenticalToTheSerialReference) {
+    omp_set_num_threads(4);  // several blocks even on a one-core machine
+    ASSERT_GE(OmpEvaluator::numThreads(), 2);
+    std::mt19937 rng(2024);
+    int runs = 0;
+    for (const StencilTable<double>& t : tables(rng)) {
+        compareOn<float>(t, rng, runs);
+        compareOn<double>(t, rng, runs);
+    }
+    std::printf("  %d evaluations, threaded == serial bit for bit (%d threads)\n", runs,
+                OmpEvaluator::numThreads());
+}
+
+TEST(OmpEvaluator, ErrorsAreTheSerialOnesAndLeaveNoThreadBehind) {
+    omp_set_num_threads(4);
+    std::mt19937 rng(7);
+    StencilTable<double> t = syntheticTable(100000, 1000, rng);
+    t.indices[t.offsets[70000]] = 1000;  // one source out of range, in a later block
+    std::vector<double> src(3000), dst(300000);
+    const BufferDescriptor d(0, 3, 3);
+    try {
+        OmpEvaluator::evalStencils(src.data(), int64_t(src.size()), d, dst.data(), int64_t(dst.size()), d, t);
+        FAIL() << "no error";
+    } catch (const hnuss::far::Error& e) {
+        EXPECT_NE(std::string(e.what()).find("OmpEvaluator: stencil 70000 reads source 1000"), std::string::npos)
+            << e.what();
+    }
+    // Buffer checks happen before any thread starts, with the serial evaluator's wording.
+    try {
+        OmpEvaluator::evalStencils(src.data(), 10, d, dst.data(), int64_t(dst.size()), d, t);
+        FAIL() << "no error";
+    } catch (const hnuss::far::Error& e) {
+        EXPECT_NE(std::string(e.what()).find("OmpEvaluator: source buffer too small"), std::string::npos)
+            << e.what();
+    }
+}
+
+}  // namespace
