@@ -1,0 +1,169 @@
+// Evaluation speed of one factorized stencil table: hnuss's serial and threaded (OpenMP) CPU
+// evaluators against OpenSubdiv's Osd::CpuEvaluator and Osd::OmpEvaluator on its Catmull–Clark
+// table of the same mesh and level, for 3- and 4-float vertices, with a STREAM-like triad
+// (a = b + s c over doubles) in the same run as the bandwidth yardstick.
+//
+//   build/bench/bench_evaluators [--grid=N] [--level=L] [google-benchmark flags]
+//
+// Mesh: N x N open quad grid (default 128), uniform intervals (the same surface in both
+// libraries), refined to level L (default 3); tables built before timing. Bytes per evaluation
+// (the GB/s counter): sizes + offsets + indices + weights of the table, one source vertex read per
+// weight, one destination vertex written per stencil.
+#include <benchmark/benchmark.h>
+#include <opensubdiv/far/stencilTableFactory.h>
+#include <opensubdiv/far/topologyRefinerFactory.h>
+#include <opensubdiv/osd/bufferDescriptor.h>
+#include <opensubdiv/osd/cpuEvaluator.h>
+#include <opensubdiv/osd/ompEvaluator.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "far/mesh.h"
+#include "far/refiner.h"
+#include "far/stencil_table.h"
+#include "osd_descriptor.h"
+#include "osd_kernels/cpu_evaluator.h"
+#include "osd_kernels/omp_evaluator.h"
+
+namespace {
+
+namespace Far = OpenSubdiv::Far;
+namespace Osd = OpenSubdiv::Osd;
+namespace hf = hnuss::far;
+
+int g_grid = 128, g_level = 3;
+
+hf::TopologyDescriptor makeGrid(int n) {
+    hf::TopologyDescriptor d;
+    const int row = n + 1;
+    d.numVertices = row * row;
+    d.faceVertexCounts.assign(static_cast<size_t>(n) * n, 4);
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i)
+            d.faceVertexIndices.insert(d.faceVertexIndices.end(),
+                                       {j * row + i, j * row + i + 1, (j + 1) * row + i + 1, (j + 1) * row + i});
+    return d;
+}
+
+struct Tables {
+    hf::TopologyDescriptor desc;
+    hf::StencilTable<float> hnuss;
+    std::unique_ptr<const Far::StencilTable> osd;
+};
+
+const Tables& tables() {
+    static const Tables t = [] {
+        Tables r;
+        r.desc = makeGrid(g_grid);
+        hf::Refiner refiner(hf::Mesh::fromDescriptor(r.desc));
+        refiner.refineTo(g_level);
+        r.hnuss = hf::convertTable<float>(refiner.factorizedTable(g_level));
+        using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
+        OpenSubdiv::Sdc::Options sdc;
+        sdc.SetVtxBoundaryInterpolation(OpenSubdiv::Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER);
+        const Far::TopologyDescriptor od = hnuss::bench::osdDescriptor(r.desc);
+        std::unique_ptr<Far::TopologyRefiner> osdRefiner(
+            Factory::Create(od, Factory::Options(OpenSubdiv::Sdc::SCHEME_CATMARK, sdc)));
+        osdRefiner->RefineUniform(Far::TopologyRefiner::UniformOptions(g_level));
+        Far::StencilTableFactory::Options o;
+        o.generateIntermediateLevels = false;
+        o.factorizeIntermediateLevels = true;
+        o.generateOffsets = true;
+        o.maxLevel = static_cast<unsigned>(g_level);
+        r.osd.reset(Far::StencilTableFactory::Create(*osdRefiner, o));
+        std::printf("grid %d level %d: hnuss %d stencils, %lld weights; OpenSubdiv %d stencils, %zu weights\n",
+                    g_grid, g_level, r.hnuss.numStencils(), static_cast<long long>(r.hnuss.numWeights()),
+                    r.osd->GetNumStencils(), r.osd->GetWeights().size());
+        return r;
+    }();
+    return t;
+}
+
+double evalBytes(int64_t stencils, int64_t weights, int length) {
+    return static_cast<double>(stencils) * (4 + 8) + static_cast<double>(weights) * (4 + 4) +
+           static_cast<double>(weights) * 4 * length + static_cast<double>(stencils) * 4 * length;
+}
+
+template <bool Threaded>
+void hnussEval(benchmark::State& state) {
+    const Tables& t = tables();
+    const int L = static_cast<int>(state.range(0));
+    std::vector<float> src(static_cast<size_t>(t.hnuss.numSources) * L, 1.0f);
+    std::vector<float> dst(static_cast<size_t>(t.hnuss.numStencils()) * L);
+    const hnuss::osd::BufferDescriptor d(0, L, L);
+    for (auto _ : state) {
+        if (Threaded)
+            hnuss::osd::OmpEvaluator::evalStencils(src.data(), int64_t(src.size()), d, dst.data(),
+                                                   int64_t(dst.size()), d, t.hnuss);
+        else
+            hnuss::osd::CpuEvaluator::evalStencils(src.data(), int64_t(src.size()), d, dst.data(),
+                                                   int64_t(dst.size()), d, t.hnuss);
+        benchmark::DoNotOptimize(dst.data());
+        benchmark::ClobberMemory();
+    }
+    state.SetBytesProcessed(static_cast<int64_t>(state.iterations() *
+                                                 evalBytes(t.hnuss.numStencils(), t.hnuss.numWeights(), L)));
+}
+
+template <bool Threaded>
+void osdEval(benchmark::State& state) {
+    const Tables& t = tables();
+    const int L = static_cast<int>(state.range(0));
+    const Far::StencilTable& s = *t.osd;
+    const int nsrc = t.desc.numVertices;
+    std::vector<float> src(static_cast<size_t>(nsrc) * L, 1.0f);
+    std::vector<float> dst(static_cast<size_t>(s.GetNumStencils()) * L);
+    const Osd::BufferDescriptor d(0, L, L);
+    for (auto _ : state) {
+        if (Threaded)
+            Osd::OmpEvaluator::EvalStencils(src.data(), d, dst.data(), d, &s.GetSizes()[0], &s.GetOffsets()[0],
+                                            &s.GetControlIndices()[0], &s.GetWeights()[0], 0, s.GetNumStencils());
+        else
+            Osd::CpuEvaluator::EvalStencils(src.data(), d, dst.data(), d, &s.GetSizes()[0], &s.GetOffsets()[0],
+                                            &s.GetControlIndices()[0], &s.GetWeights()[0], 0, s.GetNumStencils());
+        benchmark::DoNotOptimize(dst.data());
+        benchmark::ClobberMemory();
+    }
+    state.SetBytesProcessed(static_cast<int64_t>(
+        state.iterations() * evalBytes(s.GetNumStencils(), static_cast<int64_t>(s.GetWeights().size()), L)));
+}
+
+// a = b + s c on doubles, arrays of 32 MiB each (beyond the caches), threaded like the evaluator.
+void triad(benchmark::State& state) {
+    const size_t n = size_t(32) << 17;
+    std::vector<double> a(n, 0.0), b(n, 1.0), c(n, 2.0);
+    for (auto _ : state) {
+        const double s = 3.0;
+#pragma omp parallel for schedule(static)
+        for (long long i = 0; i < static_cast<long long>(n); ++i) a[i] = b[i] + s * c[i];
+        benchmark::DoNotOptimize(a.data());
+        benchmark::ClobberMemory();
+    }
+    state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * 3 * n * sizeof(double)));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    std::vector<char*> rest;
+    for (int i = 0; i < argc; ++i) {
+        if (std::strncmp(argv[i], "--grid=", 7) == 0) g_grid = std::max(1, std::atoi(argv[i] + 7));
+        else if (std::strncmp(argv[i], "--level=", 8) == 0) g_level = std::max(1, std::atoi(argv[i] + 8));
+        else rest.push_back(argv[i]);
+    }
+    int n = static_cast<int>(rest.size());
+    benchmark::Initialize(&n, rest.data());
+    benchmark::RegisterBenchmark("hnuss_serial", hnussEval<false>)->Arg(3)->Arg(4)->UseRealTime();
+    benchmark::RegisterBenchmark("hnuss_omp", hnussEval<true>)->Arg(3)->Arg(4)->UseRealTime();
+    benchmark::RegisterBenchmark("osd_cpu", osdEval<false>)->Arg(3)->Arg(4)->UseRealTime();
+    benchmark::RegisterBenchmark("osd_omp", osdEval<true>)->Arg(3)->Arg(4)->UseRealTime();
+    benchmark::RegisterBenchmark("triad", triad)->UseRealTime();
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}
