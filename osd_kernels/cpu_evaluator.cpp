@@ -70,6 +70,34 @@ void kernelFixed(const Real* src, int srcStride, Real* dst, int dstStride,
     }
 }
 
+// Three elements (xyz, the common case): named accumulators. GCC keeps a Real[3] array on the
+// stack and adds through memory (store-to-load latency on every weight: 2x slower than four
+// elements in bench_evaluators).
+template <class Real>
+void kernelXyz(const Real* src, int srcStride, Real* dst, int dstStride, const far::StencilTable<Real>& t,
+               int start, int end) {
+    const int* sizes = t.sizes.data();
+    const int64_t* offsets = t.offsets.data();
+    const int* indices = t.indices.data();
+    const Real* weights = t.weights.data();
+    const unsigned ns = static_cast<unsigned>(t.numSources);
+    for (int r = start; r < end; ++r) {
+        Real x = 0, y = 0, z = 0;
+        const int64_t b = offsets[r], e = b + sizes[r];
+        for (int64_t k = b; k < e; ++k) {
+            const int idx = indices[k];
+            if (static_cast<unsigned>(idx) >= ns) badIndex(r, idx, t.numSources);
+            const Real w = weights[k];
+            const Real* s = src + static_cast<int64_t>(idx) * srcStride;
+            x += w * s[0];
+            y += w * s[1];
+            z += w * s[2];
+        }
+        Real* d = dst + static_cast<int64_t>(r) * dstStride;
+        d[0] = x, d[1] = y, d[2] = z;
+    }
+}
+
 template <class Real>
 void kernelGeneric(const Real* src, int srcStride, Real* dst, int dstStride, int length,
                    const far::StencilTable<Real>& t, int start, int end) {
@@ -142,7 +170,7 @@ void evalRows(const Real* src, const BufferDescriptor& srcDesc, Real* dst, const
     switch (srcDesc.length) {
         case 1: kernelFixed<Real, 1>(s, ss, d, ds, table, start, end); break;
         case 2: kernelFixed<Real, 2>(s, ss, d, ds, table, start, end); break;
-        case 3: kernelFixed<Real, 3>(s, ss, d, ds, table, start, end); break;
+        case 3: kernelXyz<Real>(s, ss, d, ds, table, start, end); break;
         case 4: kernelFixed<Real, 4>(s, ss, d, ds, table, start, end); break;
         case 6: kernelFixed<Real, 6>(s, ss, d, ds, table, start, end); break;
         case 8: kernelFixed<Real, 8>(s, ss, d, ds, table, start, end); break;
