@@ -37,7 +37,7 @@ find_package(Threads REQUIRED)
 # The threaded CPU evaluator (osd_kernels/omp_evaluator.h); libgomp comes with g++.
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 
-# GPU backends: detected and reported only, for now (no sources yet).
+# GPU backends: OpenCL builds hnuss::osd_opencl (osd_kernels/opencl); Vulkan is detected only.
 set(HNUSS_HAVE_OPENCL OFF)
 if(HNUSS_OPENCL)
     find_package(OpenCL QUIET)
@@ -75,6 +75,9 @@ endforeach()
 
 add_subdirectory(far)
 add_subdirectory(osd_kernels)
+if(HNUSS_HAVE_OPENCL)
+    add_subdirectory(osd_kernels/opencl)
+endif()
 
 set(HNUSS_BUILD_BENCHMARKS OFF)
 if(HNUSS_EXAMPLES OR HNUSS_BENCHMARKS)
@@ -95,7 +98,11 @@ endif()
 
 # ---------------------------------------------------------------------------------------------
 # Install and package config: find_package(hnuss) -> hnuss::far, hnuss::osd
-install(TARGETS hnuss_far hnuss_osd
+set(_hnuss_installed hnuss_far hnuss_osd)
+if(TARGET hnuss_osd_opencl)
+    list(APPEND _hnuss_installed hnuss_osd_opencl)
+endif()
+install(TARGETS ${_hnuss_installed}
     EXPORT hnussTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
@@ -123,7 +130,7 @@ install(FILES
 # ---------------------------------------------------------------------------------------------
 # Summary
 message(STATUS "hnuss ${PROJECT_VERSION} (${CMAKE_BUILD_TYPE})")
-message(STATUS "  OpenCL      : ${HNUSS_HAVE_OPENCL} (option HNUSS_OPENCL=${HNUSS_OPENCL}; detected only, no sources yet)")
+message(STATUS "  OpenCL      : ${HNUSS_HAVE_OPENCL} (option HNUSS_OPENCL=${HNUSS_OPENCL}; hnuss::osd_opencl)")
 message(STATUS "  Vulkan      : ${HNUSS_HAVE_VULKAN} (option HNUSS_VULKAN=${HNUSS_VULKAN}; detected only, no sources yet)")
 message(STATUS "  OpenSubdiv  : ${OpenSubdivDebian_FOUND} ${OpenSubdivDebian_VERSION}")
 message(STATUS "  examples    : ${HNUSS_EXAMPLES}")
