@@ -37,6 +37,10 @@ if(HNUSS_BENCHMARKS)
             target_link_libraries(${_target} PRIVATE hnuss::osd hnuss::far
                                   benchmark::benchmark OpenSubdiv::osdCPU)
             target_compile_definitions(${_target} PRIVATE HNUSS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+            if(TARGET hnuss_osd_opencl)
+                target_link_libraries(${_target} PRIVATE hnuss::osd_opencl)
+                target_compile_definitions(${_target} PRIVATE HNUSS_HAVE_OPENCL=1)
+            endif()
             hnuss_target_warnings(${_target})
             set_target_properties(${_target} PROPERTIES
                 RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bench")

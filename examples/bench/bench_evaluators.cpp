@@ -1,5 +1,5 @@
 // Evaluation speed of one factorized stencil table: hnuss's serial and threaded (OpenMP) CPU
-// evaluators against OpenSubdiv's Osd::CpuEvaluator and Osd::OmpEvaluator on its Catmull–Clark
+// evaluators and its OpenCL evaluator (when built with OpenCL) against OpenSubdiv's Osd::CpuEvaluator and Osd::OmpEvaluator on its Catmull–Clark
 // table of the same mesh and level, for 3- and 4-float vertices, with a STREAM-like triad
 // (a = b + s c over doubles) in the same run as the bandwidth yardstick.
 //
@@ -19,6 +19,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <exception>
 #include <memory>
 #include <string>
 #include <vector>
@@ -29,6 +30,9 @@
 #include "osd_descriptor.h"
 #include "osd_kernels/cpu_evaluator.h"
 #include "osd_kernels/omp_evaluator.h"
+#ifdef HNUSS_HAVE_OPENCL
+#include "osd_kernels/opencl/cl_evaluator.h"
+#endif
 
 namespace {
 
@@ -133,6 +137,33 @@ void osdEval(benchmark::State& state) {
         state.iterations() * evalBytes(s.GetNumStencils(), static_cast<int64_t>(s.GetWeights().size()), L)));
 }
 
+#ifdef HNUSS_HAVE_OPENCL
+// The table and source buffer on the device made once; per iteration one evaluation (the call
+// returns when the results are on the device; no read-back).
+void openclEval(benchmark::State& state) {
+    const Tables& t = tables();
+    const int L = static_cast<int>(state.range(0));
+    std::shared_ptr<hnuss::osd::ClDevice> device;
+    try {
+        device = hnuss::osd::ClDevice::create();
+    } catch (const std::exception& e) {
+        state.SkipWithError(e.what());
+        return;
+    }
+    const hnuss::osd::ClStencilTable<float> table(device, t.hnuss);
+    hnuss::osd::ClBuffer<float> src(device, int64_t(t.hnuss.numSources) * L),
+        dst(device, int64_t(t.hnuss.numStencils()) * L);
+    const std::vector<float> ones(static_cast<size_t>(src.count()), 1.0f);
+    src.write(ones.data(), src.count());
+    const hnuss::osd::BufferDescriptor d(0, L, L);
+    hnuss::osd::ClEvaluator::evalStencils(src, d, dst, d, table);  // compile the kernel untimed
+    for (auto _ : state) hnuss::osd::ClEvaluator::evalStencils(src, d, dst, d, table);
+    state.SetBytesProcessed(static_cast<int64_t>(state.iterations() *
+                                                 evalBytes(t.hnuss.numStencils(), t.hnuss.numWeights(), L)));
+    state.SetLabel(device->description());
+}
+#endif
+
 // a = b + s c on doubles, arrays of 32 MiB each (beyond the caches), threaded like the evaluator.
 void triad(benchmark::State& state) {
     const size_t n = size_t(32) << 17;
@@ -160,6 +191,9 @@ int main(int argc, char** argv) {
     benchmark::Initialize(&n, rest.data());
     benchmark::RegisterBenchmark("hnuss_serial", hnussEval<false>)->Arg(3)->Arg(4)->UseRealTime();
     benchmark::RegisterBenchmark("hnuss_omp", hnussEval<true>)->Arg(3)->Arg(4)->UseRealTime();
+#ifdef HNUSS_HAVE_OPENCL
+    benchmark::RegisterBenchmark("hnuss_opencl", openclEval)->Arg(3)->Arg(4)->UseRealTime();
+#endif
     benchmark::RegisterBenchmark("osd_cpu", osdEval<false>)->Arg(3)->Arg(4)->UseRealTime();
     benchmark::RegisterBenchmark("osd_omp", osdEval<true>)->Arg(3)->Arg(4)->UseRealTime();
     benchmark::RegisterBenchmark("triad", triad)->UseRealTime();
