@@ -298,6 +298,18 @@ TEST_F(Cli, CommandHelp) {
 
 // --- info -----------------------------------------------------------------------------------
 
+TEST_F(Cli, InfoBackendsListsEveryEvaluator) {
+    Result r = expectSuccess("info --backends");
+    for (const char* line : {"serial CPU:   yes", "threaded CPU: yes (OpenMP, ", "OpenCL:", "Vulkan:"})
+        EXPECT_TRUE(contains(r.out, line)) << line << " missing in\n" << r.out;
+#ifdef HNUSS_HAVE_OPENCL
+    // Built with OpenCL: CI installs PoCL, so a device must be there (else the line says why).
+    EXPECT_TRUE(contains(r.out, "OpenCL:       yes (")) << r.out;
+#endif
+    Result both = expectSuccess("info --backends " + sh(dataMesh("cube.obj")));
+    EXPECT_TRUE(contains(both.out, "threaded CPU:") && contains(both.out, "vertices:")) << both.out;
+}
+
 TEST_F(Cli, InfoCube) {
     Result r = expectSuccess("info " + sh(dataMesh("cube.obj")));
     EXPECT_TRUE(contains(r.out, "vertices:")) << r.out;

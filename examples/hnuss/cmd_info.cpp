@@ -1,4 +1,5 @@
-// hnuss info MESH.obj [--json]: counts, valences, EPs, face sizes, knot intervals, weights.
+// hnuss info MESH.obj [--json]: counts, valences, EPs, face sizes, knot intervals, weights;
+// hnuss info --backends: the evaluators this build and machine have.
 #include <algorithm>
 #include <filesystem>
 #include <iomanip>
@@ -10,6 +11,10 @@
 #include "commands.h"
 #include "far/error.h"
 #include "json.h"
+#include "osd_kernels/omp_evaluator.h"
+#ifdef HNUSS_HAVE_OPENCL
+#include "osd_kernels/opencl/cl_evaluator.h"
+#endif
 
 namespace hnuss::cli {
 
@@ -161,7 +166,29 @@ void printJson(const MeshInfo& i) {
     std::cout << s;
 }
 
+// What this build and machine can evaluate on: one line per backend (available or why not).
+void printBackends() {
+    std::cout << "serial CPU:   yes (the reference)\n";
+    std::cout << "threaded CPU: yes (OpenMP, " << osd::OmpEvaluator::numThreads() << " threads)\n";
+#ifdef HNUSS_HAVE_OPENCL
+    try {
+        const auto device = osd::ClDevice::create();
+        std::cout << "OpenCL:       yes (" << device->description()
+                  << ", double: " << (device->supportsDouble() ? "yes" : "no") << ")\n";
+    } catch (const far::Error& e) {
+        std::cout << "OpenCL:       no (" << e.what() << ")\n";
+    }
+#else
+    std::cout << "OpenCL:       no (built without OpenCL: CMake did not find it)\n";
+#endif
+    std::cout << "Vulkan:       no (not implemented yet)\n";
+}
+
 int runInfo(const ParsedArgs& args) {
+    if (args.has("--backends")) {
+        printBackends();
+        if (args.positional.empty()) return kExitOk;
+    }
     const std::string& path = args.meshPath();
     LoadedMesh m = loadMesh(path);
     MeshInfo info = gather(path, m);
@@ -201,11 +228,13 @@ void warnFirstLevelFallbacks(const std::string& path, const far::Refiner& refine
 const Command& infoCommand() {
     static const Command c{
         "info",
-        "MESH.obj [--json]",
+        "MESH.obj [--json] | --backends",
         "counts, valences, extraordinary points, face sizes, knot intervals, rational weights",
         "EPs are interior vertices of valence != 4; boundary EPs are boundary vertices of\n"
-        "valence > 3. Intervals are those of the edges after tag propagation (untagged: 1).",
-        {{"--json", "", "print one JSON object instead of text"}},
+        "valence > 3. Intervals are those of the edges after tag propagation (untagged: 1).\n"
+        "--backends lists the evaluators this build and machine have (MESH.obj optional).",
+        {{"--json", "", "print one JSON object instead of text"},
+         {"--backends", "", "list the evaluation backends (serial, OpenMP, OpenCL, Vulkan)"}},
         &runInfo,
     };
     return c;
