@@ -1,5 +1,6 @@
 #include "cpu_evaluator.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -123,6 +124,64 @@ void kernelGeneric(const Real* src, int srcStride, Real* dst, int dstStride, int
     }
 }
 
+// Limit tables, three elements (xyz): one pass reading each index and source once for the
+// position and both derivatives.
+template <class Real>
+void limitKernelXyz(const Real* src, int ss, Real* dst, int ds, Real* du, int dus, Real* dv, int dvs,
+                    const far::LimitStencilTable<Real>& t, int start, int end) {
+    const int* sizes = t.sizes.data();
+    const int64_t* offsets = t.offsets.data();
+    const int* indices = t.indices.data();
+    const Real *w = t.weights.data(), *wu = t.duWeights.data(), *wv = t.dvWeights.data();
+    const unsigned ns = static_cast<unsigned>(t.numSources);
+    for (int r = start; r < end; ++r) {
+        Real px = 0, py = 0, pz = 0, ux = 0, uy = 0, uz = 0, vx = 0, vy = 0, vz = 0;
+        const int64_t b = offsets[r], e = b + sizes[r];
+        for (int64_t k = b; k < e; ++k) {
+            const int idx = indices[k];
+            if (static_cast<unsigned>(idx) >= ns) badIndex(r, idx, t.numSources);
+            const Real* s = src + static_cast<int64_t>(idx) * ss;
+            const Real x = s[0], y = s[1], z = s[2];
+            px += w[k] * x, py += w[k] * y, pz += w[k] * z;
+            ux += wu[k] * x, uy += wu[k] * y, uz += wu[k] * z;
+            vx += wv[k] * x, vy += wv[k] * y, vz += wv[k] * z;
+        }
+        Real* d = dst + static_cast<int64_t>(r) * ds;
+        d[0] = px, d[1] = py, d[2] = pz;
+        if (du) {
+            Real* o = du + static_cast<int64_t>(r) * dus;
+            o[0] = ux, o[1] = uy, o[2] = uz;
+        }
+        if (dv) {
+            Real* o = dv + static_cast<int64_t>(r) * dvs;
+            o[0] = vx, o[1] = vy, o[2] = vz;
+        }
+    }
+}
+
+// Any length: one output at a time through the position kernel's generic loop.
+template <class Real>
+void limitKernelGeneric(const Real* src, int ss, Real* out, int os, int length, const Real* weights,
+                        const far::StencilTable<Real>& t, int start, int end) {
+    const int* sizes = t.sizes.data();
+    const int64_t* offsets = t.offsets.data();
+    const int* indices = t.indices.data();
+    const unsigned ns = static_cast<unsigned>(t.numSources);
+    std::vector<Real> acc(static_cast<size_t>(length));
+    for (int r = start; r < end; ++r) {
+        std::fill(acc.begin(), acc.end(), Real(0));
+        const int64_t b = offsets[r], e = b + sizes[r];
+        for (int64_t k = b; k < e; ++k) {
+            const int idx = indices[k];
+            if (static_cast<unsigned>(idx) >= ns) badIndex(r, idx, t.numSources);
+            const Real* s = src + static_cast<int64_t>(idx) * ss;
+            for (int i = 0; i < length; ++i) acc[i] += weights[k] * s[i];
+        }
+        Real* o = out + static_cast<int64_t>(r) * os;
+        for (int i = 0; i < length; ++i) o[i] = acc[i];
+    }
+}
+
 }  // namespace
 
 namespace detail {
@@ -178,12 +237,66 @@ void evalRows(const Real* src, const BufferDescriptor& srcDesc, Real* dst, const
     }
 }
 
+template <class Real>
+int validateLimitCall(const char* who, const Real* src, int64_t srcCount, const BufferDescriptor& srcDesc,
+                      const Real* dst, int64_t dstCount, const BufferDescriptor& dstDesc, const Real* du,
+                      int64_t duCount, const BufferDescriptor& duDesc, const Real* dv, int64_t dvCount,
+                      const BufferDescriptor& dvDesc, const far::LimitStencilTable<Real>& table, int start,
+                      int end) {
+    end = validateStencilCall(who, src, srcCount, srcDesc, dst, dstCount, dstDesc, table, start, end);
+    const std::string w = who;
+    auto derivative = [&](const char* which, const Real* p, int64_t count, const BufferDescriptor& d,
+                          const std::vector<Real>& weights) {
+        if (!p) return;
+        if (weights.size() != table.weights.size())
+            throw Error(w + ": the table has " + std::to_string(weights.size()) + " " + which +
+                        " weights for " + std::to_string(table.weights.size()) + " position weights");
+        checkBuffer(who, which, p, count, d, table.numStencils());
+        if (d.length != srcDesc.length)
+            throw Error(w + ": " + which + " length " + std::to_string(d.length) +
+                        " differs from source length " + std::to_string(srcDesc.length));
+    };
+    derivative("du", du, duCount, duDesc, table.duWeights);
+    derivative("dv", dv, dvCount, dvDesc, table.dvWeights);
+    return end;
+}
+
+template <class Real>
+void evalLimitRows(const Real* src, const BufferDescriptor& srcDesc, Real* dst, const BufferDescriptor& dstDesc,
+                   Real* du, const BufferDescriptor& duDesc, Real* dv, const BufferDescriptor& dvDesc,
+                   const far::LimitStencilTable<Real>& table, int start, int end) {
+    if (start == end) return;
+    const Real* s = src + srcDesc.offset;
+    Real* d = dst + dstDesc.offset;
+    Real* u = du ? du + duDesc.offset : nullptr;
+    Real* v = dv ? dv + dvDesc.offset : nullptr;
+    if (srcDesc.length == 3) {
+        limitKernelXyz(s, srcDesc.stride, d, dstDesc.stride, u, duDesc.stride, v, dvDesc.stride, table, start, end);
+        return;
+    }
+    evalRows(src, srcDesc, dst, dstDesc, static_cast<const far::StencilTable<Real>&>(table), start, end);
+    if (u)
+        limitKernelGeneric(s, srcDesc.stride, u, duDesc.stride, srcDesc.length, table.duWeights.data(), table,
+                           start, end);
+    if (v)
+        limitKernelGeneric(s, srcDesc.stride, v, dvDesc.stride, srcDesc.length, table.dvWeights.data(), table,
+                           start, end);
+}
+
 #define HNUSS_INSTANTIATE(Real)                                                                      \
     template int validateStencilCall<Real>(const char*, const Real*, int64_t, const BufferDescriptor&, \
                                            const Real*, int64_t, const BufferDescriptor&,             \
                                            const far::StencilTable<Real>&, int, int);                 \
     template void evalRows<Real>(const Real*, const BufferDescriptor&, Real*, const BufferDescriptor&, \
-                                 const far::StencilTable<Real>&, int, int);
+                                 const far::StencilTable<Real>&, int, int);                            \
+    template int validateLimitCall<Real>(const char*, const Real*, int64_t, const BufferDescriptor&,   \
+                                         const Real*, int64_t, const BufferDescriptor&, const Real*,   \
+                                         int64_t, const BufferDescriptor&, const Real*, int64_t,       \
+                                         const BufferDescriptor&, const far::LimitStencilTable<Real>&, \
+                                         int, int);                                                   \
+    template void evalLimitRows<Real>(const Real*, const BufferDescriptor&, Real*, const BufferDescriptor&, \
+                                      Real*, const BufferDescriptor&, Real*, const BufferDescriptor&,      \
+                                      const far::LimitStencilTable<Real>&, int, int);
 HNUSS_INSTANTIATE(float)
 HNUSS_INSTANTIATE(double)
 #undef HNUSS_INSTANTIATE
@@ -198,6 +311,27 @@ void CpuEvaluator::evalStencils(const Real* src, int64_t srcCount, const BufferD
                                       table, start, end);
     detail::evalRows(src, srcDesc, dst, dstDesc, table, start, end);
 }
+
+template <class Real>
+void CpuEvaluator::evalLimitStencils(const Real* src, int64_t srcCount, const BufferDescriptor& srcDesc, Real* dst,
+                                     int64_t dstCount, const BufferDescriptor& dstDesc, Real* du, int64_t duCount,
+                                     const BufferDescriptor& duDesc, Real* dv, int64_t dvCount,
+                                     const BufferDescriptor& dvDesc, const far::LimitStencilTable<Real>& table,
+                                     int start, int end) {
+    end = detail::validateLimitCall("CpuEvaluator", src, srcCount, srcDesc, dst, dstCount, dstDesc, du, duCount,
+                                    duDesc, dv, dvCount, dvDesc, table, start, end);
+    detail::evalLimitRows(src, srcDesc, dst, dstDesc, du, duDesc, dv, dvDesc, table, start, end);
+}
+
+template void CpuEvaluator::evalLimitStencils<float>(const float*, int64_t, const BufferDescriptor&, float*, int64_t,
+                                                     const BufferDescriptor&, float*, int64_t, const BufferDescriptor&,
+                                                     float*, int64_t, const BufferDescriptor&,
+                                                     const far::LimitStencilTable<float>&, int, int);
+template void CpuEvaluator::evalLimitStencils<double>(const double*, int64_t, const BufferDescriptor&, double*,
+                                                      int64_t, const BufferDescriptor&, double*, int64_t,
+                                                      const BufferDescriptor&, double*, int64_t,
+                                                      const BufferDescriptor&, const far::LimitStencilTable<double>&,
+                                                      int, int);
 
 template void CpuEvaluator::evalStencils<float>(const float*, int64_t, const BufferDescriptor&,
                                                 float*, int64_t, const BufferDescriptor&,

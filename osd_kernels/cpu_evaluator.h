@@ -7,6 +7,7 @@
 // checked and a mismatch throws hnuss::far::Error naming the buffer.
 #include <cstdint>
 
+#include "../far/limit_stencil_table.h"
 #include "../far/stencil_table.h"
 #include "buffer_descriptor.h"
 
@@ -18,6 +19,14 @@ struct CpuEvaluator {
     static void evalStencils(const Real* src, int64_t srcCount, const BufferDescriptor& srcDesc,
                              Real* dst, int64_t dstCount, const BufferDescriptor& dstDesc,
                              const far::StencilTable<Real>& table, int start = 0, int end = -1);
+    // Limit tables: positions into dst, du and dv (each with its own buffer and descriptor;
+    // null skips it) from the table's parallel derivative weights; the normal is du x dv.
+    template <class Real>
+    static void evalLimitStencils(const Real* src, int64_t srcCount, const BufferDescriptor& srcDesc, Real* dst,
+                                  int64_t dstCount, const BufferDescriptor& dstDesc, Real* du, int64_t duCount,
+                                  const BufferDescriptor& duDesc, Real* dv, int64_t dvCount,
+                                  const BufferDescriptor& dvDesc, const far::LimitStencilTable<Real>& table,
+                                  int start = 0, int end = -1);
 };
 
 }  // namespace hnuss::osd

@@ -3,6 +3,7 @@
 // so that both backends share one implementation of the semantics.
 #include <cstdint>
 
+#include "../far/limit_stencil_table.h"
 #include "../far/stencil_table.h"
 #include "buffer_descriptor.h"
 
@@ -19,5 +20,19 @@ int validateStencilCall(const char* who, const Real* src, int64_t srcCount, cons
 template <class Real>
 void evalRows(const Real* src, const BufferDescriptor& srcDesc, Real* dst, const BufferDescriptor& dstDesc,
               const far::StencilTable<Real>& table, int start, int end);
+
+// Limit tables: position, du and dv outputs ([du, dv] may be null: skipped). Checks as
+// validateStencilCall plus the derivative buffers and weight arrays; returns the resolved end.
+template <class Real>
+int validateLimitCall(const char* who, const Real* src, int64_t srcCount, const BufferDescriptor& srcDesc,
+                      const Real* dst, int64_t dstCount, const BufferDescriptor& dstDesc, const Real* du,
+                      int64_t duCount, const BufferDescriptor& duDesc, const Real* dv, int64_t dvCount,
+                      const BufferDescriptor& dvDesc, const far::LimitStencilTable<Real>& table, int start,
+                      int end);
+
+template <class Real>
+void evalLimitRows(const Real* src, const BufferDescriptor& srcDesc, Real* dst, const BufferDescriptor& dstDesc,
+                   Real* du, const BufferDescriptor& duDesc, Real* dv, const BufferDescriptor& dvDesc,
+                   const far::LimitStencilTable<Real>& table, int start, int end);
 
 }  // namespace hnuss::osd::detail

@@ -13,23 +13,23 @@ namespace hnuss::osd {
 
 int OmpEvaluator::numThreads() { return omp_get_max_threads(); }
 
-template <class Real>
-void OmpEvaluator::evalStencils(const Real* src, int64_t srcCount, const BufferDescriptor& srcDesc,
-                                Real* dst, int64_t dstCount, const BufferDescriptor& dstDesc,
-                                const far::StencilTable<Real>& table, int start, int end) {
-    end = detail::validateStencilCall("OmpEvaluator", src, srcCount, srcDesc, dst, dstCount, dstDesc,
-                                      table, start, end);
+namespace {
+
+// Runs rows(lo, hi) on contiguous blocks of [start, end), one per thread (serially for small
+// ranges). An exception must not leave an OpenMP region: each block keeps its first error and the
+// lowest block's is rethrown (the one the serial evaluator would have met first), with the serial
+// evaluator's name replaced by ours.
+template <class Rows>
+void inBlocks(int start, int end, Rows&& rows) {
     const int count = end - start;
     // Small ranges are not worth waking the threads (a block should be well above the ~µs cost
     // of a parallel region).
     constexpr int kMinPerThread = 4096;
-    const int threads = std::max(1, std::min(numThreads(), count / kMinPerThread));
+    const int threads = std::max(1, std::min(OmpEvaluator::numThreads(), count / kMinPerThread));
     if (threads == 1) {
-        detail::evalRows(src, srcDesc, dst, dstDesc, table, start, end);
+        rows(start, end);
         return;
     }
-    // An exception must not leave an OpenMP region: each block keeps its first error and the
-    // lowest block's is rethrown (the one the serial evaluator would have met first).
     std::exception_ptr errors[256] = {};
     const int blocks = std::min(threads, 256);
 #pragma omp parallel for num_threads(blocks) schedule(static, 1)
@@ -37,7 +37,7 @@ void OmpEvaluator::evalStencils(const Real* src, int64_t srcCount, const BufferD
         const int lo = start + static_cast<int>(static_cast<int64_t>(count) * b / blocks);
         const int hi = start + static_cast<int>(static_cast<int64_t>(count) * (b + 1) / blocks);
         try {
-            detail::evalRows(src, srcDesc, dst, dstDesc, table, lo, hi);
+            rows(lo, hi);
         } catch (...) {
             errors[b] = std::current_exception();
         }
@@ -52,6 +52,40 @@ void OmpEvaluator::evalStencils(const Real* src, int64_t srcCount, const BufferD
                 throw far::Error(m.rfind(serial, 0) == 0 ? "OmpEvaluator" + m.substr(serial.size()) : m);
             }
         }
+}
+
+}  // namespace
+
+template <class Real>
+void OmpEvaluator::evalLimitStencils(const Real* src, int64_t srcCount, const BufferDescriptor& srcDesc, Real* dst,
+                                     int64_t dstCount, const BufferDescriptor& dstDesc, Real* du, int64_t duCount,
+                                     const BufferDescriptor& duDesc, Real* dv, int64_t dvCount,
+                                     const BufferDescriptor& dvDesc, const far::LimitStencilTable<Real>& table,
+                                     int start, int end) {
+    end = detail::validateLimitCall("OmpEvaluator", src, srcCount, srcDesc, dst, dstCount, dstDesc, du, duCount,
+                                    duDesc, dv, dvCount, dvDesc, table, start, end);
+    inBlocks(start, end, [&](int lo, int hi) {
+        detail::evalLimitRows(src, srcDesc, dst, dstDesc, du, duDesc, dv, dvDesc, table, lo, hi);
+    });
+}
+
+template void OmpEvaluator::evalLimitStencils<float>(const float*, int64_t, const BufferDescriptor&, float*, int64_t,
+                                                     const BufferDescriptor&, float*, int64_t, const BufferDescriptor&,
+                                                     float*, int64_t, const BufferDescriptor&,
+                                                     const far::LimitStencilTable<float>&, int, int);
+template void OmpEvaluator::evalLimitStencils<double>(const double*, int64_t, const BufferDescriptor&, double*,
+                                                      int64_t, const BufferDescriptor&, double*, int64_t,
+                                                      const BufferDescriptor&, double*, int64_t,
+                                                      const BufferDescriptor&, const far::LimitStencilTable<double>&,
+                                                      int, int);
+
+template <class Real>
+void OmpEvaluator::evalStencils(const Real* src, int64_t srcCount, const BufferDescriptor& srcDesc,
+                                Real* dst, int64_t dstCount, const BufferDescriptor& dstDesc,
+                                const far::StencilTable<Real>& table, int start, int end) {
+    end = detail::validateStencilCall("OmpEvaluator", src, srcCount, srcDesc, dst, dstCount, dstDesc,
+                                      table, start, end);
+    inBlocks(start, end, [&](int lo, int hi) { detail::evalRows(src, srcDesc, dst, dstDesc, table, lo, hi); });
 }
 
 template void OmpEvaluator::evalStencils<float>(const float*, int64_t, const BufferDescriptor&, float*,

@@ -5,6 +5,7 @@
 // order of operations, so results are bit-identical to the serial reference.
 #include <cstdint>
 
+#include "../far/limit_stencil_table.h"
 #include "../far/stencil_table.h"
 #include "buffer_descriptor.h"
 
@@ -15,6 +16,13 @@ struct OmpEvaluator {
     static void evalStencils(const Real* src, int64_t srcCount, const BufferDescriptor& srcDesc,
                              Real* dst, int64_t dstCount, const BufferDescriptor& dstDesc,
                              const far::StencilTable<Real>& table, int start = 0, int end = -1);
+    // As CpuEvaluator::evalLimitStencils.
+    template <class Real>
+    static void evalLimitStencils(const Real* src, int64_t srcCount, const BufferDescriptor& srcDesc, Real* dst,
+                                  int64_t dstCount, const BufferDescriptor& dstDesc, Real* du, int64_t duCount,
+                                  const BufferDescriptor& duDesc, Real* dv, int64_t dvCount,
+                                  const BufferDescriptor& dvDesc, const far::LimitStencilTable<Real>& table,
+                                  int start = 0, int end = -1);
     // Threads an evaluation uses (omp_get_max_threads: OMP_NUM_THREADS or the cores).
     static int numThreads();
 };

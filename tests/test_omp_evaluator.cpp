@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "far/error.h"
+#include "far/limit_stencil_table.h"
 #include "far/mesh.h"
 #include "far/obj_io.h"
 #include "far/refiner.h"
@@ -93,6 +94,54 @@ TEST(OmpEvaluator, BitIdenticalToTheSerialReference) {
     }
     std::printf("  %d evaluations, threaded == serial bit for bit (%d threads)\n", runs,
                 OmpEvaluator::numThreads());
+}
+
+// Limit tables: serial and threaded evaluators against far::applyLimitTable (the reference path
+// of the limit tests, an independent loop): positions, du and dv, xyz (the fused kernel) and
+// other lengths, subranges; threaded bit-identical to serial.
+TEST(OmpEvaluator, LimitTablesMatchTheReferenceAndTheSerialEvaluator) {
+    omp_set_num_threads(4);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    for (const char* f : {"closed_ep56.obj", "square_val5_nonuniform.obj"}) {
+        const hnuss::far::Mesh mesh = hnuss::far::Mesh::fromDescriptor(hnuss::far::readObj(dataPath(f)).topology);
+        hnuss::far::LimitStencilFactory factory(mesh);
+        std::vector<hnuss::far::LimitLocation> locs;
+        for (int r = 0; r < 12000; ++r)
+            locs.push_back({static_cast<int>(r % factory.numFaces()), unit(rng), unit(rng)});
+        const hnuss::far::LimitStencilTable<double> t = factory.create(locs);
+        for (int len : {3, 1, 4, 7}) {
+            const int n = t.numStencils();
+            std::vector<double> src(static_cast<size_t>(t.numSources) * len);
+            for (double& x : src) x = unit(rng) * 4 - 2;
+            const hnuss::far::LimitPoints ref = hnuss::far::applyLimitTable(t, src, len);
+            const BufferDescriptor d(0, len, len);
+            const int64_t count = int64_t(n) * len;
+            std::vector<double> p(count), u(count), v(count), p2(count), u2(count), v2(count);
+            CpuEvaluator::evalLimitStencils(src.data(), int64_t(src.size()), d, p.data(), count, d, u.data(), count, d,
+                                            v.data(), count, d, t);
+            OmpEvaluator::evalLimitStencils(src.data(), int64_t(src.size()), d, p2.data(), count, d, u2.data(), count,
+                                            d, v2.data(), count, d, t);
+            EXPECT_TRUE(p == p2 && u == u2 && v == v2) << f << " length " << len;
+            double worst = 0;
+            for (int64_t i = 0; i < count; ++i)
+                worst = std::max({worst, std::abs(p[i] - ref.position[i]) / (1 + std::abs(ref.position[i])),
+                                  std::abs(u[i] - ref.du[i]) / (1 + std::abs(ref.du[i])),
+                                  std::abs(v[i] - ref.dv[i]) / (1 + std::abs(ref.dv[i]))});
+            EXPECT_LT(worst, 1e-12) << f << " length " << len;
+            // A subrange writes only its rows; du and dv may be skipped.
+            std::vector<double> q(count, -7.0);
+            OmpEvaluator::evalLimitStencils(src.data(), int64_t(src.size()), d, q.data(), count, d,
+                                            static_cast<double*>(nullptr), 0, d, static_cast<double*>(nullptr), 0,
+                                            d, t, n / 3, 2 * n / 3);
+            for (int r = 0; r < n; ++r)
+                for (int i = 0; i < len; ++i) {
+                    const size_t at = static_cast<size_t>(r) * len + i;
+                    if (r < n / 3 || r >= 2 * n / 3) ASSERT_EQ(q[at], -7.0);
+                    else ASSERT_EQ(q[at], p[at]);
+                }
+        }
+    }
 }
 
 TEST(OmpEvaluator, ErrorsAreTheSerialOnesAndLeaveNoThreadBehind) {

@@ -16,6 +16,8 @@
 #include <opensubdiv/osd/cpuEvaluator.h>
 #include <opensubdiv/osd/ompEvaluator.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -24,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "far/limit_stencil_table.h"
 #include "far/mesh.h"
 #include "far/refiner.h"
 #include "far/stencil_table.h"
@@ -164,6 +167,47 @@ void openclEval(benchmark::State& state) {
 }
 #endif
 
+// Real-time limit evaluation: positions and both derivatives (the normal is du x dv) of the
+// limit surface at 1 048 576 locations (8 x 8 cell centres per face of the 128 x 128 grid; float
+// table from createAs<float>, built untimed), xyz vertices.
+const hf::LimitStencilTable<float>& limitTable() {
+    static const hf::LimitStencilTable<float> t = [] {
+        const Tables& base = tables();
+        const hf::Mesh mesh = hf::Mesh::fromDescriptor(base.desc);
+        hf::LimitStencilFactory factory(mesh);
+        std::vector<hf::LimitLocation> locs;
+        const int k = std::max(1, static_cast<int>(std::lround(std::sqrt((1 << 20) / double(mesh.numFaces())))));
+        for (int f = 0; f < mesh.numFaces(); ++f)
+            for (int j = 0; j < k; ++j)
+                for (int i = 0; i < k; ++i) locs.push_back({f, (i + 0.5) / k, (j + 0.5) / k});
+        hf::LimitStencilTable<float> table = factory.createAs<float>(locs);
+        std::printf("limit table: %d locations, %lld entries\n", table.numStencils(),
+                    static_cast<long long>(table.numWeights()));
+        return table;
+    }();
+    return t;
+}
+
+template <bool Threaded>
+void limitEval(benchmark::State& state) {
+    const hf::LimitStencilTable<float>& t = limitTable();
+    std::vector<float> src(static_cast<size_t>(t.numSources) * 3, 1.0f);
+    const int64_t count = int64_t(t.numStencils()) * 3;
+    std::vector<float> p(count), du(count), dv(count);
+    const hnuss::osd::BufferDescriptor d(0, 3, 3);
+    for (auto _ : state) {
+        if (Threaded)
+            hnuss::osd::OmpEvaluator::evalLimitStencils(src.data(), int64_t(src.size()), d, p.data(), count, d,
+                                                        du.data(), count, d, dv.data(), count, d, t);
+        else
+            hnuss::osd::CpuEvaluator::evalLimitStencils(src.data(), int64_t(src.size()), d, p.data(), count, d,
+                                                        du.data(), count, d, dv.data(), count, d, t);
+        benchmark::DoNotOptimize(p.data());
+        benchmark::ClobberMemory();
+    }
+    state.counters["locations"] = t.numStencils();
+}
+
 // a = b + s c on doubles, arrays of 32 MiB each (beyond the caches), threaded like the evaluator.
 void triad(benchmark::State& state) {
     const size_t n = size_t(32) << 17;
@@ -196,6 +240,8 @@ int main(int argc, char** argv) {
 #endif
     benchmark::RegisterBenchmark("osd_cpu", osdEval<false>)->Arg(3)->Arg(4)->UseRealTime();
     benchmark::RegisterBenchmark("osd_omp", osdEval<true>)->Arg(3)->Arg(4)->UseRealTime();
+    benchmark::RegisterBenchmark("hnuss_limit_serial", limitEval<false>)->UseRealTime()->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark("hnuss_limit_omp", limitEval<true>)->UseRealTime()->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark("triad", triad)->UseRealTime();
     benchmark::RunSpecifiedBenchmarks();
     benchmark::Shutdown();
