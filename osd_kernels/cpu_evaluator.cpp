@@ -99,13 +99,13 @@ void kernelXyz(const Real* src, int srcStride, Real* dst, int dstStride, const f
     }
 }
 
+// Any length. `weights` parallel to t.indices: the table's own, or a limit table's du / dv ones.
 template <class Real>
 void kernelGeneric(const Real* src, int srcStride, Real* dst, int dstStride, int length,
-                   const far::StencilTable<Real>& t, int start, int end) {
+                   const far::StencilTable<Real>& t, const Real* weights, int start, int end) {
     const int* sizes = t.sizes.data();
     const int64_t* offsets = t.offsets.data();
     const int* indices = t.indices.data();
-    const Real* weights = t.weights.data();
     const unsigned ns = static_cast<unsigned>(t.numSources);
     std::vector<Real> accv(static_cast<size_t>(length));
     Real* acc = accv.data();
@@ -156,29 +156,6 @@ void limitKernelXyz(const Real* src, int ss, Real* dst, int ds, Real* du, int du
             Real* o = dv + static_cast<int64_t>(r) * dvs;
             o[0] = vx, o[1] = vy, o[2] = vz;
         }
-    }
-}
-
-// Any length: one output at a time through the position kernel's generic loop.
-template <class Real>
-void limitKernelGeneric(const Real* src, int ss, Real* out, int os, int length, const Real* weights,
-                        const far::StencilTable<Real>& t, int start, int end) {
-    const int* sizes = t.sizes.data();
-    const int64_t* offsets = t.offsets.data();
-    const int* indices = t.indices.data();
-    const unsigned ns = static_cast<unsigned>(t.numSources);
-    std::vector<Real> acc(static_cast<size_t>(length));
-    for (int r = start; r < end; ++r) {
-        std::fill(acc.begin(), acc.end(), Real(0));
-        const int64_t b = offsets[r], e = b + sizes[r];
-        for (int64_t k = b; k < e; ++k) {
-            const int idx = indices[k];
-            if (static_cast<unsigned>(idx) >= ns) badIndex(r, idx, t.numSources);
-            const Real* s = src + static_cast<int64_t>(idx) * ss;
-            for (int i = 0; i < length; ++i) acc[i] += weights[k] * s[i];
-        }
-        Real* o = out + static_cast<int64_t>(r) * os;
-        for (int i = 0; i < length; ++i) o[i] = acc[i];
     }
 }
 
@@ -233,7 +210,7 @@ void evalRows(const Real* src, const BufferDescriptor& srcDesc, Real* dst, const
         case 4: kernelFixed<Real, 4>(s, ss, d, ds, table, start, end); break;
         case 6: kernelFixed<Real, 6>(s, ss, d, ds, table, start, end); break;
         case 8: kernelFixed<Real, 8>(s, ss, d, ds, table, start, end); break;
-        default: kernelGeneric<Real>(s, ss, d, ds, srcDesc.length, table, start, end); break;
+        default: kernelGeneric<Real>(s, ss, d, ds, srcDesc.length, table, table.weights.data(), start, end); break;
     }
 }
 
@@ -276,11 +253,11 @@ void evalLimitRows(const Real* src, const BufferDescriptor& srcDesc, Real* dst, 
     }
     evalRows(src, srcDesc, dst, dstDesc, static_cast<const far::StencilTable<Real>&>(table), start, end);
     if (u)
-        limitKernelGeneric(s, srcDesc.stride, u, duDesc.stride, srcDesc.length, table.duWeights.data(), table,
-                           start, end);
+        kernelGeneric(s, srcDesc.stride, u, duDesc.stride, srcDesc.length, table, table.duWeights.data(), start,
+                      end);
     if (v)
-        limitKernelGeneric(s, srcDesc.stride, v, dvDesc.stride, srcDesc.length, table.dvWeights.data(), table,
-                           start, end);
+        kernelGeneric(s, srcDesc.stride, v, dvDesc.stride, srcDesc.length, table, table.dvWeights.data(), start,
+                      end);
 }
 
 #define HNUSS_INSTANTIATE(Real)                                                                      \
