@@ -46,6 +46,7 @@
 //   --iters=N             fixed iterations per benchmark (default: google-benchmark picks)
 //   --data-dir=DIR        where the OBJ files are (default examples/data)
 #include "osd_descriptor.h"
+#include "tests/mesh_generators.h"
 #include <unistd.h>
 
 #include <algorithm>
@@ -153,37 +154,14 @@ MeshInput makeGrid(int n) {
     return m;
 }
 
-// Cube with n x n quads per side, projected to the unit sphere: 8 valence-3 EPs, 6 n^2 faces.
+// Cube with n x n quads per side, projected to the unit sphere: 8 valence-3 EPs, 6 n^2 faces
+// (the tests' generator, uniform intervals).
 MeshInput makeQuadSphere(int n) {
+    hnuss::test::Fan sphere = hnuss::test::makeQuadSphere(n, 1.0, 0);
     MeshInput m;
     m.name = "sphere" + std::to_string(n);
-    std::map<std::array<int, 3>, int> index;  // lattice point (coordinates times n) -> vertex
-    auto vertex = [&](std::array<int, 3> p) {
-        auto it = index.find(p);
-        if (it != index.end()) return it->second;
-        const double x = p[0], y = p[1], z = p[2], l = std::sqrt(x * x + y * y + z * z);
-        m.positions.insert(m.positions.end(), {x / l, y / l, z / l});
-        return index.emplace(p, static_cast<int>(index.size())).first->second;
-    };
-    hf::TopologyDescriptor& d = m.desc;
-    for (int axis = 0; axis < 3; ++axis)
-        for (int side : {-1, 1})
-            for (int i = 0; i < n; ++i)
-                for (int j = 0; j < n; ++j) {
-                    int quad[4];
-                    static const int corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
-                    for (int k = 0; k < 4; ++k) {
-                        std::array<int, 3> p;
-                        p[axis] = -n + 2 * (i + corner[k][0]);
-                        p[(axis + 1) % 3] = -n + 2 * (j + corner[k][1]);
-                        p[(axis + 2) % 3] = side * n;
-                        quad[k] = vertex(p);
-                    }
-                    if (side < 0) std::swap(quad[1], quad[3]);  // outward orientation
-                    d.faceVertexCounts.push_back(4);
-                    d.faceVertexIndices.insert(d.faceVertexIndices.end(), quad, quad + 4);
-                }
-    d.numVertices = static_cast<int>(index.size());
+    m.desc = std::move(sphere.topology);
+    m.positions = std::move(sphere.positions);
     return m;
 }
 
@@ -369,34 +347,24 @@ Stats osdStats(const Far::LimitStencilTableReal<Real>* t, int64_t locations) {
     return s;
 }
 
-struct HnussBuilt {
+// A factory and its table, double (create) or float (createAs<float>, OSD float's precision).
+template <class Real>
+struct HnussBuiltAs {
     std::unique_ptr<hf::Mesh> mesh;
     std::unique_ptr<hf::LimitStencilFactory> factory;
-    hf::LimitStencilTable<double> table;
+    hf::LimitStencilTable<Real> table;
 };
+using HnussBuilt = HnussBuiltAs<double>;
 
-HnussBuilt buildHnuss(const Case& c) {
-    HnussBuilt b;
+template <class Real>
+HnussBuiltAs<Real> buildHnussAs(const Case& c) {
+    HnussBuiltAs<Real> b;
     b.mesh = std::make_unique<hf::Mesh>(hf::Mesh::fromDescriptor(c.mesh->desc));
     b.factory = std::make_unique<hf::LimitStencilFactory>(*b.mesh);
-    b.table = b.factory->create(c.locations);
+    b.table = b.factory->template createAs<Real>(c.locations);
     return b;
 }
-
-// The same with float weights (LimitStencilFactory::createAs<float>), OSD float's precision.
-struct HnussBuiltF32 {
-    std::unique_ptr<hf::Mesh> mesh;
-    std::unique_ptr<hf::LimitStencilFactory> factory;
-    hf::LimitStencilTable<float> table;
-};
-
-HnussBuiltF32 buildHnussF32(const Case& c) {
-    HnussBuiltF32 b;
-    b.mesh = std::make_unique<hf::Mesh>(hf::Mesh::fromDescriptor(c.mesh->desc));
-    b.factory = std::make_unique<hf::LimitStencilFactory>(*b.mesh);
-    b.table = b.factory->createAs<float>(c.locations);
-    return b;
-}
+HnussBuilt buildHnuss(const Case& c) { return buildHnussAs<double>(c); }
 
 Far::TopologyDescriptor osdDescriptor(const MeshInput& m) { return hnuss::bench::osdDescriptor(m.desc); }
 
@@ -823,6 +791,22 @@ void runOsd(benchmark::State& state, const Lib& lib, const Case& c) {
     }
 }
 
+// Cold: from the topology; warm: create again on a factory already refined for these locations.
+template <class Real>
+void runHnuss(benchmark::State& state, bool warm, const Case& c) {
+    if (!warm) {
+        timeBuilds<HnussBuiltAs<Real>>(state, [&c] { return buildHnussAs<Real>(c); });
+        return;
+    }
+    HnussBuiltAs<Real> b = buildHnussAs<Real>(c);
+    for (auto _ : state) {
+        hf::LimitStencilTable<Real> t = b.factory->template createAs<Real>(c.locations);
+        state.PauseTiming();
+        t = hf::LimitStencilTable<Real>{};
+        state.ResumeTiming();
+    }
+}
+
 void runCase(benchmark::State& state, Lib lib, const Case* c, std::string name) {
     auto it = g_checks.find(name);
     if (it != g_checks.end() && it->second.failed) {
@@ -834,31 +818,17 @@ void runCase(benchmark::State& state, Lib lib, const Case* c, std::string name) 
     try {
         switch (lib.kind) {
             case Kind::Hnuss:
-                timeBuilds<HnussBuilt>(state, [c] { return buildHnuss(*c); });
+                runHnuss<double>(state, false, *c);
                 break;
-            case Kind::HnussWarm: {
-                HnussBuilt b = buildHnuss(*c);  // factory refined for these locations
-                for (auto _ : state) {
-                    hf::LimitStencilTable<double> t = b.factory->create(c->locations);
-                    state.PauseTiming();
-                    t = hf::LimitStencilTable<double>{};
-                    state.ResumeTiming();
-                }
+            case Kind::HnussWarm:
+                runHnuss<double>(state, true, *c);
                 break;
-            }
             case Kind::HnussF32:
-                timeBuilds<HnussBuiltF32>(state, [c] { return buildHnussF32(*c); });
+                runHnuss<float>(state, false, *c);
                 break;
-            case Kind::HnussF32Warm: {
-                HnussBuiltF32 b = buildHnussF32(*c);
-                for (auto _ : state) {
-                    hf::LimitStencilTable<float> t = b.factory->createAs<float>(c->locations);
-                    state.PauseTiming();
-                    t = hf::LimitStencilTable<float>{};
-                    state.ResumeTiming();
-                }
+            case Kind::HnussF32Warm:
+                runHnuss<float>(state, true, *c);
                 break;
-            }
             case Kind::Osd:
             case Kind::OsdWarm:
                 if (lib.real64)
