@@ -2,8 +2,10 @@
 
 #include <CL/opencl.hpp>
 
+#include <algorithm>
 #include <map>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -31,14 +33,20 @@ struct ClDevice::Impl {
     cl::Context context;
     cl::CommandQueue queue;
     bool fp64 = false;
-    std::map<std::pair<bool, int>, cl::Kernel> kernels;  // (double, length)
+    int64_t maxAlloc = 0;
+    // (double, length, derivatives): derivatives -1 is evalStencils, 0..3 evalLimitStencils with
+    // bit 0 = du, bit 1 = dv.
+    std::map<std::tuple<bool, int, int>, cl::Kernel> kernels;
 
-    cl::Kernel& kernel(bool isDouble, int length) {
-        auto it = kernels.find({isDouble, length});
+    cl::Kernel& kernel(bool isDouble, int length, int derivatives = -1) {
+        const auto key = std::make_tuple(isDouble, length, derivatives);
+        auto it = kernels.find(key);
         if (it != kernels.end()) return it->second;
         cl::Program program(context, std::string(kStencilEvalClSource));
-        const std::string options = std::string("-DREAL=") + (isDouble ? "double -DHNUSS_DOUBLE" : "float") +
-                                    " -DLENGTH=" + std::to_string(length);
+        std::string options = std::string("-DREAL=") + (isDouble ? "double -DHNUSS_DOUBLE" : "float") +
+                              " -DLENGTH=" + std::to_string(length);
+        if (derivatives >= 0)
+            options += " -DDU=" + std::to_string(derivatives & 1) + " -DDV=" + std::to_string((derivatives >> 1) & 1);
         try {
             program.build(std::vector<cl::Device>{device}, options.c_str());
         } catch (const cl::Error& e) {
@@ -49,7 +57,8 @@ struct ClDevice::Impl {
             }
             throw Error("OpenCL: building the stencil kernel (" + options + ") failed: " + e.what() + " " + log);
         }
-        return kernels.emplace(std::make_pair(isDouble, length), cl::Kernel(program, "evalStencils")).first->second;
+        return kernels.emplace(key, cl::Kernel(program, derivatives < 0 ? "evalStencils" : "evalLimitStencils"))
+            .first->second;
     }
 };
 
@@ -93,6 +102,7 @@ std::shared_ptr<ClDevice> ClDevice::create() {
         m.context = cl::Context(m.device);
         m.queue = cl::CommandQueue(m.context, m.device);
         m.fp64 = m.device.getInfo<CL_DEVICE_EXTENSIONS>().find("cl_khr_fp64") != std::string::npos;
+        m.maxAlloc = static_cast<int64_t>(m.device.getInfo<CL_DEVICE_MAX_MEM_ALLOC_SIZE>());
     } catch (const cl::Error& e) {
         fail("creating a context on " + d->description(), e);
     }
@@ -104,6 +114,8 @@ std::string ClDevice::description() const {
 }
 
 bool ClDevice::supportsDouble() const { return impl_->fp64; }
+
+int64_t ClDevice::maxAllocationBytes() const { return impl_->maxAlloc; }
 
 // ---------------------------------------------------------------------------------------------
 
@@ -118,6 +130,11 @@ ClBuffer<Real>::ClBuffer(std::shared_ptr<ClDevice> device, int64_t count) : coun
     if (count < 0) throw Error("ClBuffer: negative size " + std::to_string(count));
     if (sizeof(Real) == 8 && !device->supportsDouble())
         throw Error("OpenCL: " + device->description() + " has no double precision (cl_khr_fp64)");
+    if (count > device->maxAllocationBytes() / static_cast<int64_t>(sizeof(Real)))
+        throw Error("OpenCL: a buffer of " + std::to_string(count) + " elements (" +
+                    std::to_string(count * static_cast<int64_t>(sizeof(Real))) + " bytes) exceeds " +
+                    device->description() + "'s largest allocation of " +
+                    std::to_string(device->maxAllocationBytes()) + " bytes");
     impl_->device = std::move(device);
     try {
         impl_->buffer = cl::Buffer(impl_->device->impl().context, CL_MEM_READ_WRITE, bytes(count, sizeof(Real)));
@@ -159,14 +176,28 @@ void ClBuffer<Real>::read(Real* host, int64_t count, int64_t at) const {
 
 // ---------------------------------------------------------------------------------------------
 
-template <class Real>
-struct ClStencilTable<Real>::Impl {
-    std::shared_ptr<ClDevice> device;
-    cl::Buffer sizes, offsets, indices, weights;
+// One chunk: stencils [first, end) with their offsets rebased to the chunk's first weight.
+struct ClChunk {
+    int first = 0, end = 0;
+    cl::Buffer sizes, offsets, indices, weights, duWeights, dvWeights;
 };
 
 template <class Real>
-ClStencilTable<Real>::ClStencilTable(std::shared_ptr<ClDevice> device, const far::StencilTable<Real>& t)
+struct ClStencilTable<Real>::Impl {
+    std::shared_ptr<ClDevice> device;
+    std::vector<ClChunk> chunks;
+    bool limit = false;
+};
+
+template <class Real>
+ClStencilTable<Real>::ClStencilTable(std::shared_ptr<ClDevice> device, const far::StencilTable<Real>& t,
+                                     int64_t maxChunkBytes)
+    : ClStencilTable(std::move(device), t, nullptr, nullptr, maxChunkBytes) {}
+
+template <class Real>
+ClStencilTable<Real>::ClStencilTable(std::shared_ptr<ClDevice> device, const far::StencilTable<Real>& t,
+                                     const std::vector<Real>* duWeights, const std::vector<Real>* dvWeights,
+                                     int64_t maxChunkBytes)
     : numStencils_(t.numStencils()), numSources_(t.numSources), impl_(new Impl) {
     // Checked once here, so the kernel reads indices unchecked.
     if (t.offsets.size() != t.sizes.size() || t.indices.size() != t.weights.size() || t.numSources < 0)
@@ -184,17 +215,62 @@ ClStencilTable<Real>::ClStencilTable(std::shared_ptr<ClDevice> device, const far
     }
     if (sizeof(Real) == 8 && !device->supportsDouble())
         throw Error("OpenCL: " + device->description() + " has no double precision (cl_khr_fp64)");
+    for (const std::vector<Real>* d : {duWeights, dvWeights})
+        if (d && d->size() != t.weights.size())
+            throw Error("ClLimitStencilTable: the table has " + std::to_string(d->size()) + " " +
+                        (d == duWeights ? "du" : "dv") + " weights for " + std::to_string(nw) +
+                        " position weights");
+    const Real* du = duWeights ? duWeights->data() : nullptr;
+    const Real* dv = dvWeights ? dvWeights->data() : nullptr;
+    if (maxChunkBytes <= 0) maxChunkBytes = device->maxAllocationBytes();
     impl_->device = std::move(device);
+    impl_->limit = duWeights != nullptr;
     const cl::Context& c = impl_->device->impl().context;
-    auto upload = [&](const void* data, size_t n) {
+    auto upload = [&](const void* data, int64_t n) {
         return n == 0 ? cl::Buffer(c, CL_MEM_READ_ONLY, 1)
-                      : cl::Buffer(c, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, n, const_cast<void*>(data));
+                      : cl::Buffer(c, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, static_cast<size_t>(n),
+                                   const_cast<void*>(data));
     };
+    // Greedy cut: a chunk grows while its largest array (offsets per stencil; indices and weights
+    // per entry) stays within maxChunkBytes. Stencils need not be stored in order, so each chunk
+    // copies its entries contiguously.
+    const int64_t perEntry = std::max<int64_t>(sizeof(int), sizeof(Real));
+    const int64_t maxEntries = maxChunkBytes / perEntry, maxStencils = maxChunkBytes / int64_t(sizeof(int64_t));
+    std::vector<int64_t> offsets;
+    std::vector<int> indices;
+    std::vector<Real> w0, w1, w2;
     try {
-        impl_->sizes = upload(t.sizes.data(), t.sizes.size() * sizeof(int));
-        impl_->offsets = upload(t.offsets.data(), t.offsets.size() * sizeof(int64_t));
-        impl_->indices = upload(t.indices.data(), t.indices.size() * sizeof(int));
-        impl_->weights = upload(t.weights.data(), t.weights.size() * sizeof(Real));
+        int first = 0;
+        do {  // an empty table is one empty chunk
+            int end = first;
+            int64_t entries = 0;
+            while (end < numStencils_ && end - first < maxStencils && entries + t.sizes[end] <= maxEntries)
+                entries += t.sizes[end++];
+            if (end == first && first < numStencils_)
+                throw Error("ClStencilTable: stencil " + std::to_string(first) + " has " +
+                            std::to_string(t.sizes[first]) + " weights, more than one allocation of " +
+                            std::to_string(maxChunkBytes) + " bytes holds");
+            offsets.assign(static_cast<size_t>(end - first), 0);
+            indices.clear(), w0.clear(), w1.clear(), w2.clear();
+            for (int r = first; r < end; ++r) {
+                offsets[r - first] = static_cast<int64_t>(indices.size());
+                const auto b = t.indices.begin() + t.offsets[r], e = b + t.sizes[r];
+                indices.insert(indices.end(), b, e);
+                w0.insert(w0.end(), t.weights.begin() + t.offsets[r], t.weights.begin() + t.offsets[r] + t.sizes[r]);
+                if (impl_->limit) w1.insert(w1.end(), du + t.offsets[r], du + t.offsets[r] + t.sizes[r]);
+                if (impl_->limit) w2.insert(w2.end(), dv + t.offsets[r], dv + t.offsets[r] + t.sizes[r]);
+            }
+            ClChunk chunk;
+            chunk.first = first, chunk.end = end;
+            chunk.sizes = upload(t.sizes.data() + first, int64_t(end - first) * int64_t(sizeof(int)));
+            chunk.offsets = upload(offsets.data(), int64_t(offsets.size()) * int64_t(sizeof(int64_t)));
+            chunk.indices = upload(indices.data(), int64_t(indices.size()) * int64_t(sizeof(int)));
+            chunk.weights = upload(w0.data(), int64_t(w0.size()) * int64_t(sizeof(Real)));
+            if (impl_->limit) chunk.duWeights = upload(w1.data(), int64_t(w1.size()) * int64_t(sizeof(Real)));
+            if (impl_->limit) chunk.dvWeights = upload(w2.data(), int64_t(w2.size()) * int64_t(sizeof(Real)));
+            impl_->chunks.push_back(std::move(chunk));
+            first = end;
+        } while (first < numStencils_);
     } catch (const cl::Error& e) {
         fail("copying a table of " + std::to_string(nw) + " weights to the device", e);
     }
@@ -202,6 +278,16 @@ ClStencilTable<Real>::ClStencilTable(std::shared_ptr<ClDevice> device, const far
 
 template <class Real>
 ClStencilTable<Real>::~ClStencilTable() = default;
+
+template <class Real>
+int ClStencilTable<Real>::numChunks() const {
+    return static_cast<int>(impl_->chunks.size());
+}
+
+template <class Real>
+ClLimitStencilTable<Real>::ClLimitStencilTable(std::shared_ptr<ClDevice> device,
+                                               const far::LimitStencilTable<Real>& t, int64_t maxChunkBytes)
+    : ClStencilTable<Real>(std::move(device), t, &t.duWeights, &t.dvWeights, maxChunkBytes) {}
 
 // ---------------------------------------------------------------------------------------------
 
@@ -225,10 +311,12 @@ void checkBuffer(const char* which, int64_t count, const BufferDescriptor& d, in
 
 }  // namespace
 
+namespace {
+
+// The checks every evaluation makes; returns the resolved end.
 template <class Real>
-void ClEvaluator::evalStencils(const ClBuffer<Real>& src, const BufferDescriptor& srcDesc, ClBuffer<Real>& dst,
-                               const BufferDescriptor& dstDesc, const ClStencilTable<Real>& table, int start,
-                               int end) {
+int checkCall(const ClBuffer<Real>& src, const BufferDescriptor& srcDesc, const ClBuffer<Real>& dst,
+              const BufferDescriptor& dstDesc, const ClStencilTable<Real>& table, int start, int end) {
     const int n = table.numStencils();
     if (end == -1) end = n;
     if (start < 0 || start > end || end > n)
@@ -239,29 +327,96 @@ void ClEvaluator::evalStencils(const ClBuffer<Real>& src, const BufferDescriptor
     if (srcDesc.length != dstDesc.length)
         throw Error("ClEvaluator: source length " + std::to_string(srcDesc.length) +
                     " differs from destination length " + std::to_string(dstDesc.length));
+    return end;
+}
+
+// Launches one kernel per chunk that meets [start, end); `setChunkArgs(kernel, chunk)` sets the
+// table arguments that differ per chunk, the last three arguments are (first, start, end).
+template <class SetChunkArgs>
+void launchChunks(ClDevice::Impl& dev, cl::Kernel& k, const std::vector<ClChunk>& chunks, int start, int end,
+                  SetChunkArgs setChunkArgs) {
+    const cl_uint last = k.getInfo<CL_KERNEL_NUM_ARGS>() - 1;
+    for (const ClChunk& c : chunks) {
+        const int a = std::max(start, c.first), b = std::min(end, c.end);
+        if (a >= b) continue;
+        setChunkArgs(k, c);
+        k.setArg(last - 2, static_cast<cl_int>(c.first));
+        k.setArg(last - 1, static_cast<cl_int>(a));
+        k.setArg(last, static_cast<cl_int>(b));
+        const size_t group = 64, count = static_cast<size_t>(b - a);
+        dev.queue.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange((count + group - 1) / group * group),
+                                       cl::NDRange(group));
+    }
+    dev.queue.finish();
+}
+
+}  // namespace
+
+template <class Real>
+void ClEvaluator::evalStencils(const ClBuffer<Real>& src, const BufferDescriptor& srcDesc, ClBuffer<Real>& dst,
+                               const BufferDescriptor& dstDesc, const ClStencilTable<Real>& table, int start,
+                               int end) {
+    end = checkCall(src, srcDesc, dst, dstDesc, table, start, end);
     if (start == end) return;
     ClDevice::Impl& dev = table.impl().device->impl();
     try {
         cl::Kernel& k = dev.kernel(sizeof(Real) == 8, srcDesc.length);
-        const auto& t = table.impl();
         k.setArg(0, src.impl().buffer);
         k.setArg(1, static_cast<cl_long>(srcDesc.offset));
         k.setArg(2, static_cast<cl_int>(srcDesc.stride));
         k.setArg(3, dst.impl().buffer);
         k.setArg(4, static_cast<cl_long>(dstDesc.offset));
         k.setArg(5, static_cast<cl_int>(dstDesc.stride));
-        k.setArg(6, t.sizes);
-        k.setArg(7, t.offsets);
-        k.setArg(8, t.indices);
-        k.setArg(9, t.weights);
-        k.setArg(10, static_cast<cl_int>(start));
-        k.setArg(11, static_cast<cl_int>(end));
-        const size_t group = 64, count = static_cast<size_t>(end - start);
-        dev.queue.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange((count + group - 1) / group * group),
-                                       cl::NDRange(group));
-        dev.queue.finish();
+        launchChunks(dev, k, table.impl().chunks, start, end, [](cl::Kernel& kk, const ClChunk& c) {
+            kk.setArg(6, c.sizes);
+            kk.setArg(7, c.offsets);
+            kk.setArg(8, c.indices);
+            kk.setArg(9, c.weights);
+        });
     } catch (const cl::Error& e) {
         fail("evaluating " + std::to_string(end - start) + " stencils", e);
+    }
+}
+
+template <class Real>
+void ClEvaluator::evalLimitStencils(const ClBuffer<Real>& src, const BufferDescriptor& srcDesc, ClBuffer<Real>& dst,
+                                    const BufferDescriptor& dstDesc, ClBuffer<Real>* du,
+                                    const BufferDescriptor& duDesc, ClBuffer<Real>* dv,
+                                    const BufferDescriptor& dvDesc, const ClLimitStencilTable<Real>& table,
+                                    int start, int end) {
+    end = checkCall(src, srcDesc, dst, dstDesc, table, start, end);
+    for (auto [which, buffer, desc] : {std::make_tuple("du", du, &duDesc), std::make_tuple("dv", dv, &dvDesc)}) {
+        if (!buffer) continue;
+        checkBuffer(which, buffer->count(), *desc, table.numStencils());
+        if (desc->length != srcDesc.length)
+            throw Error(std::string("ClEvaluator: ") + which + " length " + std::to_string(desc->length) +
+                        " differs from source length " + std::to_string(srcDesc.length));
+    }
+    if (start == end) return;
+    ClDevice::Impl& dev = table.impl().device->impl();
+    try {
+        cl::Kernel& k = dev.kernel(sizeof(Real) == 8, srcDesc.length, (du ? 1 : 0) | (dv ? 2 : 0));
+        // An output that is not computed is never touched: dst stands in for its buffer argument.
+        k.setArg(0, src.impl().buffer);
+        k.setArg(1, static_cast<cl_long>(srcDesc.offset));
+        k.setArg(2, static_cast<cl_int>(srcDesc.stride));
+        int arg = 3;
+        for (auto [buffer, desc] : {std::make_pair(&dst, &dstDesc), std::make_pair(du, &duDesc),
+                                    std::make_pair(dv, &dvDesc)}) {
+            k.setArg(arg++, (buffer ? buffer : &dst)->impl().buffer);
+            k.setArg(arg++, static_cast<cl_long>(buffer ? desc->offset : 0));
+            k.setArg(arg++, static_cast<cl_int>(buffer ? desc->stride : 0));
+        }
+        launchChunks(dev, k, table.impl().chunks, start, end, [](cl::Kernel& kk, const ClChunk& c) {
+            kk.setArg(12, c.sizes);
+            kk.setArg(13, c.offsets);
+            kk.setArg(14, c.indices);
+            kk.setArg(15, c.weights);
+            kk.setArg(16, c.duWeights);
+            kk.setArg(17, c.dvWeights);
+        });
+    } catch (const cl::Error& e) {
+        fail("evaluating " + std::to_string(end - start) + " limit stencils", e);
     }
 }
 
@@ -269,6 +424,18 @@ template class ClBuffer<float>;
 template class ClBuffer<double>;
 template class ClStencilTable<float>;
 template class ClStencilTable<double>;
+template class ClLimitStencilTable<float>;
+template class ClLimitStencilTable<double>;
+template void ClEvaluator::evalLimitStencils<float>(const ClBuffer<float>&, const BufferDescriptor&,
+                                                    ClBuffer<float>&, const BufferDescriptor&, ClBuffer<float>*,
+                                                    const BufferDescriptor&, ClBuffer<float>*,
+                                                    const BufferDescriptor&, const ClLimitStencilTable<float>&, int,
+                                                    int);
+template void ClEvaluator::evalLimitStencils<double>(const ClBuffer<double>&, const BufferDescriptor&,
+                                                     ClBuffer<double>&, const BufferDescriptor&, ClBuffer<double>*,
+                                                     const BufferDescriptor&, ClBuffer<double>*,
+                                                     const BufferDescriptor&, const ClLimitStencilTable<double>&,
+                                                     int, int);
 template void ClEvaluator::evalStencils<float>(const ClBuffer<float>&, const BufferDescriptor&, ClBuffer<float>&,
                                                const BufferDescriptor&, const ClStencilTable<float>&, int, int);
 template void ClEvaluator::evalStencils<double>(const ClBuffer<double>&, const BufferDescriptor&, ClBuffer<double>&,
