@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -46,19 +47,48 @@ void checkBuffer(const char* who, const char* which, const void* ptr, int64_t co
                 " sources");
 }
 
+[[noreturn]] void badRow(int r, int64_t offset, int size, int64_t numWeights) {
+    throw Error("CpuEvaluator: stencil " + std::to_string(r) + " (offset " + std::to_string(offset) + ", size " +
+                std::to_string(size) + ") lies outside the table's " + std::to_string(numWeights) + " weights");
+}
+
+// How far ahead (in entries) the kernels prefetch the table's streams. The hardware prefetcher
+// alone left the loads of a table beyond the caches unoverlapped with the arithmetic (grid 128,
+// level 3, float xyz: 11.4 ms -> 6.2 ms with 2 threads); 512 entries (2 KiB of 32-bit indices)
+// was the best of 256 / 512 / 1024 there.
+constexpr int kPrefetchEntries = 512;
+
+// Row r's entries [b, e), checked against the table as they are read (so a call needs no
+// separate validation pass over sizes and offsets), with the streams prefetched ahead.
+struct RowExtent {
+    int64_t b, e;
+};
+template <class Real>
+inline RowExtent rowExtent(const far::StencilTable<Real>& t, int r, std::initializer_list<const Real*> weights) {
+    const int64_t b = t.offsets[r];
+    const int n = t.sizes[r];
+    const int64_t nw = static_cast<int64_t>(t.indices.size());
+    if (n < 0 || b < 0 || b > nw - n) badRow(r, b, n, nw);
+    __builtin_prefetch(t.indices.data() + b + kPrefetchEntries);
+    for (const Real* w : weights) __builtin_prefetch(w + b + kPrefetchEntries);
+    if ((r & 7) == 0) {  // one cache line of offsets holds 8
+        __builtin_prefetch(t.offsets.data() + r + kPrefetchEntries / 8);
+        __builtin_prefetch(t.sizes.data() + r + kPrefetchEntries / 8);
+    }
+    return {b, b + n};
+}
+
 // Length known at compile time: the accumulator lives in registers and the loop over elements
 // unrolls. Stride and offsets stay runtime values (design.md: specialise on length only).
 template <class Real, int L>
 void kernelFixed(const Real* src, int srcStride, Real* dst, int dstStride,
                  const far::StencilTable<Real>& t, int start, int end) {
-    const int* sizes = t.sizes.data();
-    const int64_t* offsets = t.offsets.data();
     const int* indices = t.indices.data();
     const Real* weights = t.weights.data();
     const unsigned ns = static_cast<unsigned>(t.numSources);
     for (int r = start; r < end; ++r) {
         Real acc[L] = {};
-        const int64_t b = offsets[r], e = b + sizes[r];
+        const auto [b, e] = rowExtent(t, r, {weights});
         for (int64_t k = b; k < e; ++k) {
             const int idx = indices[k];
             if (static_cast<unsigned>(idx) >= ns) badIndex(r, idx, t.numSources);
@@ -77,14 +107,12 @@ void kernelFixed(const Real* src, int srcStride, Real* dst, int dstStride,
 template <class Real>
 void kernelXyz(const Real* src, int srcStride, Real* dst, int dstStride, const far::StencilTable<Real>& t,
                int start, int end) {
-    const int* sizes = t.sizes.data();
-    const int64_t* offsets = t.offsets.data();
     const int* indices = t.indices.data();
     const Real* weights = t.weights.data();
     const unsigned ns = static_cast<unsigned>(t.numSources);
     for (int r = start; r < end; ++r) {
         Real x = 0, y = 0, z = 0;
-        const int64_t b = offsets[r], e = b + sizes[r];
+        const auto [b, e] = rowExtent(t, r, {weights});
         for (int64_t k = b; k < e; ++k) {
             const int idx = indices[k];
             if (static_cast<unsigned>(idx) >= ns) badIndex(r, idx, t.numSources);
@@ -103,15 +131,13 @@ void kernelXyz(const Real* src, int srcStride, Real* dst, int dstStride, const f
 template <class Real>
 void kernelGeneric(const Real* src, int srcStride, Real* dst, int dstStride, int length,
                    const far::StencilTable<Real>& t, const Real* weights, int start, int end) {
-    const int* sizes = t.sizes.data();
-    const int64_t* offsets = t.offsets.data();
     const int* indices = t.indices.data();
     const unsigned ns = static_cast<unsigned>(t.numSources);
     std::vector<Real> accv(static_cast<size_t>(length));
     Real* acc = accv.data();
     for (int r = start; r < end; ++r) {
         for (int i = 0; i < length; ++i) acc[i] = Real(0);
-        const int64_t b = offsets[r], e = b + sizes[r];
+        const auto [b, e] = rowExtent(t, r, {weights});
         for (int64_t k = b; k < e; ++k) {
             const int idx = indices[k];
             if (static_cast<unsigned>(idx) >= ns) badIndex(r, idx, t.numSources);
@@ -129,14 +155,12 @@ void kernelGeneric(const Real* src, int srcStride, Real* dst, int dstStride, int
 template <class Real>
 void limitKernelXyz(const Real* src, int ss, Real* dst, int ds, Real* du, int dus, Real* dv, int dvs,
                     const far::LimitStencilTable<Real>& t, int start, int end) {
-    const int* sizes = t.sizes.data();
-    const int64_t* offsets = t.offsets.data();
     const int* indices = t.indices.data();
     const Real *w = t.weights.data(), *wu = t.duWeights.data(), *wv = t.dvWeights.data();
     const unsigned ns = static_cast<unsigned>(t.numSources);
     for (int r = start; r < end; ++r) {
         Real px = 0, py = 0, pz = 0, ux = 0, uy = 0, uz = 0, vx = 0, vy = 0, vz = 0;
-        const int64_t b = offsets[r], e = b + sizes[r];
+        const auto [b, e] = rowExtent(t, r, {w, wu, wv});
         for (int64_t k = b; k < e; ++k) {
             const int idx = indices[k];
             if (static_cast<unsigned>(idx) >= ns) badIndex(r, idx, t.numSources);
@@ -184,15 +208,8 @@ int validateStencilCall(const char* who, const Real* src, int64_t srcCount, cons
     if (srcDesc.length != dstDesc.length)
         throw Error(w + ": source length " + std::to_string(srcDesc.length) +
                     " differs from destination length " + std::to_string(dstDesc.length));
-    // Row extents of the evaluated range. Source indices are checked in the kernels as they are
-    // read (one predictable compare per weight); a bad one throws after earlier rows were written.
-    const int64_t nw = table.numWeights();
-    for (int r = start; r < end; ++r) {
-        if (table.sizes[r] < 0 || table.offsets[r] < 0 || table.offsets[r] > nw - table.sizes[r])
-            throw Error(w + ": stencil " + std::to_string(r) + " (offset " +
-                        std::to_string(table.offsets[r]) + ", size " + std::to_string(table.sizes[r]) +
-                        ") lies outside the table's " + std::to_string(nw) + " weights");
-    }
+    // Row extents and source indices are checked in the kernels as they are read (predictable
+    // compares); a bad one throws after earlier rows were written.
     return end;
 }
 
