@@ -897,10 +897,53 @@ TEST_F(Cli, LimitBadTess) {
     EXPECT_FALSE(fs::exists(out));
 }
 
-// --- not implemented yet --------------------------------------------------------------------
+// --- bench ----------------------------------------------------------------------------------
 
-TEST_F(Cli, PendingCommandsExit2) {
-    expectFailure("bench", 2, {"'bench' is not implemented yet"});
+// Small run (tiny triad, few repeats): the report's structure and its ratios, not speed.
+TEST_F(Cli, BenchReportsEveryBackendOpenSubdivAndTheTriad) {
+    const Result r = expectSuccess("bench --sphere 3 --level 2 --repeat 3 --lengths 3,4 --limit 2000 --triad-mib 8 --json");
+    const std::string& j = r.out;
+    EXPECT_EQ(jsonValue(j, "level"), 2) << j;
+    EXPECT_EQ(jsonValue(j, "faces"), 54);
+    const std::string hf = jsonObject(jsonObject(j, "hnuss"), "float");
+    EXPECT_GT(jsonValue(hf, "stencils"), 0) << j;
+    EXPECT_GT(jsonValue(hf, "weights"), jsonValue(hf, "stencils"));
+    // sizes (4) + offsets (8) per stencil, index (4) + weight (4) per entry
+    EXPECT_EQ(jsonValue(hf, "bytes"), 12 * jsonValue(hf, "stencils") + 8 * jsonValue(hf, "weights"));
+    EXPECT_GT(jsonValue(jsonObject(j, "triad"), "gbPerSecond"), 0);
+    // Each evaluator in each precision and length, with its measurements.
+    for (const char* row : {"\"library\": \"hnuss\", \"backend\": \"serial\", \"precision\": \"float\"",
+                            "\"library\": \"hnuss\", \"backend\": \"openmp\", \"precision\": \"double\"",
+                            "\"library\": \"opensubdiv\", \"backend\": \"cpu\"",
+                            "\"library\": \"opensubdiv\", \"backend\": \"openmp\""}) {
+        const size_t at = j.find(row);
+        ASSERT_NE(at, std::string::npos) << row << " missing in " << j;
+        EXPECT_GT(jsonValue(j, "medianMs", at), 0);
+        EXPECT_GT(jsonValue(j, "gbPerSecond", at), 0);
+    }
+    // The serial row is its own reference.
+    EXPECT_EQ(jsonValue(j, "speedupVsSerial", j.find("\"backend\": \"serial\"")), 1);
+#ifdef HNUSS_HAVE_OPENCL
+    // PoCL is installed wherever the tests run: the OpenCL rows must be measured, not skipped.
+    const size_t cl = j.find("\"backend\": \"opencl\", \"precision\": \"float\", \"available\": true");
+    EXPECT_NE(cl, std::string::npos) << j;
+#endif
+    const std::string limit = jsonObject(j, "limit");
+    EXPECT_GE(jsonValue(limit, "locations"), 2000) << j;
+    EXPECT_NE(limit.find("\"backend\": \"openmp\", \"available\": true"), std::string::npos) << limit;
+
+    const Result text = expectSuccess("bench --torus 6 --level 1 --repeat 1 --lengths 3 --triad-mib 1");
+    for (const char* word : {"hnuss table", "OpenSubdiv", "triad", "serial", "openmp", "%triad"})
+        EXPECT_TRUE(contains(text.out, word)) << word << " not in " << text.out;
+}
+
+TEST_F(Cli, BenchUsageErrors) {
+    expectFailure("bench", 2, {"MESH.obj", "--grid"});
+    expectFailure("bench --grid 4 --torus 4", 2, {"one mesh"});
+    expectFailure("bench --grid 0", 2, {"--grid"});
+    expectFailure("bench --grid 4 --lengths 3,x", 2, {"--lengths"});
+    expectFailure("bench --grid 4 --level 0", 2, {"--level"});
+    expectFailure("bench " + sh(tmp("missing.obj")), 1, {"missing.obj"});
 }
 
 // --- errors ---------------------------------------------------------------------------------

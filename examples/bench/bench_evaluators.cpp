@@ -208,9 +208,11 @@ void limitEval(benchmark::State& state) {
     state.counters["locations"] = t.numStencils();
 }
 
-// a = b + s c on doubles, arrays of 32 MiB each (beyond the caches), threaded like the evaluator.
+// a = b + s c on doubles, arrays of 256 MiB each, threaded like the evaluator. Smaller arrays
+// measure cache, not memory, here: 3 x 32 MiB gave 33 GB/s, 3 x 128 MiB and more 21-24 GB/s
+// (the L3 this VM reports is 480 MiB, shared).
 void triad(benchmark::State& state) {
-    const size_t n = size_t(32) << 17;
+    const size_t n = size_t(256) << 17;
     std::vector<double> a(n, 0.0), b(n, 1.0), c(n, 2.0);
     for (auto _ : state) {
         const double s = 3.0;

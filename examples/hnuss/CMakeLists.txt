@@ -7,7 +7,12 @@ if(NOT _hnuss_sources)
 endif()
 
 add_executable(hnuss ${_hnuss_sources})
-target_link_libraries(hnuss PRIVATE hnuss::osd hnuss::far)
+target_link_libraries(hnuss PRIVATE hnuss::osd hnuss::far OpenMP::OpenMP_CXX)
+# `hnuss bench` compares with OpenSubdiv's evaluators when it is found.
+if(TARGET OpenSubdiv::osdCPU)
+    target_link_libraries(hnuss PRIVATE OpenSubdiv::osdCPU)
+    target_compile_definitions(hnuss PRIVATE HNUSS_HAVE_OPENSUBDIV=1)
+endif()
 if(TARGET hnuss_osd_opencl)
     target_link_libraries(hnuss PRIVATE hnuss::osd_opencl)
     target_compile_definitions(hnuss PRIVATE HNUSS_HAVE_OPENCL=1)
