@@ -14,6 +14,8 @@ PACKAGES=(
     libeigen3-dev
     # tests, benchmarks, reference implementation (OpenSubdiv)
     libgtest-dev libbenchmark-dev libosd-dev
+    # benchmarks only: TBB, to compare with the OpenMP threading of the CPU evaluator
+    libtbb-dev
     # OpenCL backend (PoCL on the CPU)
     pocl-opencl-icd ocl-icd-opencl-dev opencl-headers opencl-clhpp-headers clinfo
     # Vulkan backend (lavapipe on the CPU) and shader tools

@@ -1,14 +1,15 @@
 // Evaluation speed of one factorized stencil table: hnuss's serial and threaded (OpenMP) CPU
-// evaluators and its OpenCL evaluator (when built with OpenCL) against OpenSubdiv's Osd::CpuEvaluator and Osd::OmpEvaluator on its Catmull–Clark
-// table of the same mesh and level, for 3- and 4-float vertices, with a STREAM-like triad
+// evaluators, the same row kernels under TBB (when found: the threading choice), its OpenCL
+// evaluator (when built with OpenCL) against OpenSubdiv's Osd::CpuEvaluator and
+// Osd::OmpEvaluator on its Catmull–Clark table of the same mesh and level, for 3- and 4-float vertices, with a STREAM-like triad
 // (a = b + s c over doubles) in the same run as the bandwidth yardstick.
 //
 //   build/bench/bench_evaluators [--grid=N] [--level=L] [google-benchmark flags]
 //
 // Mesh: N x N open quad grid (default 128), uniform intervals (the same surface in both
 // libraries), refined to level L (default 3); tables built before timing. Bytes per evaluation
-// (the GB/s counter): sizes + offsets + indices + weights of the table, one source vertex read per
-// weight, one destination vertex written per stencil.
+// (the GB/s counter): sizes + offsets + indices + weights of the table, each source vertex read
+// once, each destination vertex written once (evalBytes).
 #include <benchmark/benchmark.h>
 #include <opensubdiv/far/stencilTableFactory.h>
 #include <opensubdiv/far/topologyRefinerFactory.h>
@@ -35,6 +36,12 @@
 #include "osd_kernels/omp_evaluator.h"
 #ifdef HNUSS_HAVE_OPENCL
 #include "osd_kernels/opencl/cl_evaluator.h"
+#endif
+#ifdef HNUSS_HAVE_TBB
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "osd_kernels/cpu_kernels.h"
 #endif
 
 namespace {
@@ -91,9 +98,12 @@ const Tables& tables() {
     return t;
 }
 
-double evalBytes(int64_t stencils, int64_t weights, int length) {
-    return static_cast<double>(stencils) * (4 + 8) + static_cast<double>(weights) * (4 + 4) +
-           static_cast<double>(weights) * 4 * length + static_cast<double>(stencils) * 4 * length;
+// The bytes an evaluation must move at least (as `hnuss bench`): sizes and offsets per stencil,
+// index and weight per entry, each source vertex once (neighbouring stencils' re-reads hit the
+// caches), each destination vertex once. float vertices.
+double evalBytes(int64_t stencils, int64_t weights, int64_t sources, int offsetBytes, int length) {
+    return static_cast<double>(stencils) * (4 + offsetBytes) + static_cast<double>(weights) * (4 + 4) +
+           static_cast<double>(sources + stencils) * 4 * length;
 }
 
 template <bool Threaded>
@@ -114,8 +124,32 @@ void hnussEval(benchmark::State& state) {
         benchmark::ClobberMemory();
     }
     state.SetBytesProcessed(static_cast<int64_t>(state.iterations() *
-                                                 evalBytes(t.hnuss.numStencils(), t.hnuss.numWeights(), L)));
+                                                 evalBytes(t.hnuss.numStencils(), t.hnuss.numWeights(), t.hnuss.numSources, 8, L)));
 }
+
+#ifdef HNUSS_HAVE_TBB
+// The threading choice (OpenMP or TBB) was made by measurement: the OpenMP evaluator's row kernels
+// (detail::evalRows) driven by tbb::parallel_for instead, grain 4096 stencils as OmpEvaluator's
+// smallest block, automatic partitioning.
+void tbbEval(benchmark::State& state) {
+    const Tables& t = tables();
+    const int L = static_cast<int>(state.range(0));
+    std::vector<float> src(static_cast<size_t>(t.hnuss.numSources) * L, 1.0f);
+    std::vector<float> dst(static_cast<size_t>(t.hnuss.numStencils()) * L);
+    const hnuss::osd::BufferDescriptor d(0, L, L);
+    for (auto _ : state) {
+        tbb::parallel_for(tbb::blocked_range<int>(0, t.hnuss.numStencils(), 4096),
+                          [&](const tbb::blocked_range<int>& r) {
+                              hnuss::osd::detail::evalRows(src.data(), d, dst.data(), d, t.hnuss, r.begin(),
+                                                           r.end());
+                          });
+        benchmark::DoNotOptimize(dst.data());
+        benchmark::ClobberMemory();
+    }
+    state.SetBytesProcessed(static_cast<int64_t>(state.iterations() *
+                                                 evalBytes(t.hnuss.numStencils(), t.hnuss.numWeights(), t.hnuss.numSources, 8, L)));
+}
+#endif
 
 template <bool Threaded>
 void osdEval(benchmark::State& state) {
@@ -137,7 +171,7 @@ void osdEval(benchmark::State& state) {
         benchmark::ClobberMemory();
     }
     state.SetBytesProcessed(static_cast<int64_t>(
-        state.iterations() * evalBytes(s.GetNumStencils(), static_cast<int64_t>(s.GetWeights().size()), L)));
+        state.iterations() * evalBytes(s.GetNumStencils(), static_cast<int64_t>(s.GetWeights().size()), nsrc, 4, L)));
 }
 
 #ifdef HNUSS_HAVE_OPENCL
@@ -162,7 +196,7 @@ void openclEval(benchmark::State& state) {
     hnuss::osd::ClEvaluator::evalStencils(src, d, dst, d, table);  // compile the kernel untimed
     for (auto _ : state) hnuss::osd::ClEvaluator::evalStencils(src, d, dst, d, table);
     state.SetBytesProcessed(static_cast<int64_t>(state.iterations() *
-                                                 evalBytes(t.hnuss.numStencils(), t.hnuss.numWeights(), L)));
+                                                 evalBytes(t.hnuss.numStencils(), t.hnuss.numWeights(), t.hnuss.numSources, 8, L)));
     state.SetLabel(device->description());
 }
 #endif
@@ -213,12 +247,16 @@ void limitEval(benchmark::State& state) {
 // (the L3 this VM reports is 480 MiB, shared).
 void triad(benchmark::State& state) {
     const size_t n = size_t(256) << 17;
-    std::vector<double> a(n, 0.0), b(n, 1.0), c(n, 2.0);
+    // First touch on the threads that run the triad (std::vector would fill them on one thread;
+    // here that left the second OpenMP thread on the first core for seconds: 12 instead of 24 GB/s).
+    std::unique_ptr<double[]> a(new double[n]), b(new double[n]), c(new double[n]);
+#pragma omp parallel for schedule(static)
+    for (long long i = 0; i < static_cast<long long>(n); ++i) a[i] = 0.0, b[i] = 1.0, c[i] = 2.0;
     for (auto _ : state) {
         const double s = 3.0;
 #pragma omp parallel for schedule(static)
         for (long long i = 0; i < static_cast<long long>(n); ++i) a[i] = b[i] + s * c[i];
-        benchmark::DoNotOptimize(a.data());
+        benchmark::DoNotOptimize(a.get());
         benchmark::ClobberMemory();
     }
     state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * 3 * n * sizeof(double)));
@@ -237,6 +275,9 @@ int main(int argc, char** argv) {
     benchmark::Initialize(&n, rest.data());
     benchmark::RegisterBenchmark("hnuss_serial", hnussEval<false>)->Arg(3)->Arg(4)->UseRealTime();
     benchmark::RegisterBenchmark("hnuss_omp", hnussEval<true>)->Arg(3)->Arg(4)->UseRealTime();
+#ifdef HNUSS_HAVE_TBB
+    benchmark::RegisterBenchmark("hnuss_tbb", tbbEval)->Arg(3)->Arg(4)->UseRealTime();
+#endif
 #ifdef HNUSS_HAVE_OPENCL
     benchmark::RegisterBenchmark("hnuss_opencl", openclEval)->Arg(3)->Arg(4)->UseRealTime();
 #endif
