@@ -37,7 +37,8 @@ find_package(Threads REQUIRED)
 # The threaded CPU evaluator (osd_kernels/omp_evaluator.h); libgomp comes with g++.
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 
-# GPU backends: OpenCL builds hnuss::osd_opencl (osd_kernels/opencl); Vulkan is detected only.
+# GPU backends: OpenCL builds hnuss::osd_opencl (osd_kernels/opencl), Vulkan hnuss::osd_vulkan
+# (osd_kernels/vulkan; its shaders are compiled by glslc at build time).
 set(HNUSS_HAVE_OPENCL OFF)
 if(HNUSS_OPENCL)
     find_package(OpenCL QUIET)
@@ -78,6 +79,9 @@ add_subdirectory(osd_kernels)
 if(HNUSS_HAVE_OPENCL)
     add_subdirectory(osd_kernels/opencl)
 endif()
+if(HNUSS_HAVE_VULKAN)
+    add_subdirectory(osd_kernels/vulkan)
+endif()
 
 set(HNUSS_BUILD_BENCHMARKS OFF)
 if(HNUSS_EXAMPLES OR HNUSS_BENCHMARKS)
@@ -97,10 +101,14 @@ if(HNUSS_TESTS)
 endif()
 
 # ---------------------------------------------------------------------------------------------
-# Install and package config: find_package(hnuss) -> hnuss::far, hnuss::osd
+# Install and package config: find_package(hnuss) -> hnuss::far, hnuss::osd (and
+# hnuss::osd_opencl, hnuss::osd_vulkan where built)
 set(_hnuss_installed hnuss_far hnuss_osd)
 if(TARGET hnuss_osd_opencl)
     list(APPEND _hnuss_installed hnuss_osd_opencl)
+endif()
+if(TARGET hnuss_osd_vulkan)
+    list(APPEND _hnuss_installed hnuss_osd_vulkan)
 endif()
 install(TARGETS ${_hnuss_installed}
     EXPORT hnussTargets
@@ -131,7 +139,7 @@ install(FILES
 # Summary
 message(STATUS "hnuss ${PROJECT_VERSION} (${CMAKE_BUILD_TYPE})")
 message(STATUS "  OpenCL      : ${HNUSS_HAVE_OPENCL} (option HNUSS_OPENCL=${HNUSS_OPENCL}; hnuss::osd_opencl)")
-message(STATUS "  Vulkan      : ${HNUSS_HAVE_VULKAN} (option HNUSS_VULKAN=${HNUSS_VULKAN}; detected only, no sources yet)")
+message(STATUS "  Vulkan      : ${HNUSS_HAVE_VULKAN} (option HNUSS_VULKAN=${HNUSS_VULKAN}; hnuss::osd_vulkan, shaders compiled by glslc)")
 message(STATUS "  OpenSubdiv  : ${OpenSubdivDebian_FOUND} ${OpenSubdivDebian_VERSION}")
 message(STATUS "  examples    : ${HNUSS_EXAMPLES}")
 message(STATUS "  tests       : ${HNUSS_BUILD_TESTS}")

@@ -6,6 +6,8 @@
 #   HNUSS_BINARY_DIR="<build dir>"
 #   HNUSS_CLI="<path of the hnuss tool>"  when the tool is built (and it is built first)
 #   HNUSS_HAVE_OPENSUBDIV=1  and OpenSubdiv::osdCPU linked, when OpenSubdiv is found
+#   HNUSS_HAVE_OPENCL=1 / HNUSS_HAVE_VULKAN=1  and hnuss::osd_opencl / hnuss::osd_vulkan linked,
+#                            when those backends are built
 # and runs with the repository root as its working directory.
 include(GoogleTest)
 
@@ -32,6 +34,10 @@ foreach(_src IN LISTS _test_sources)
     if(TARGET hnuss_osd_opencl)
         target_link_libraries(${_name} PRIVATE hnuss::osd_opencl)
         target_compile_definitions(${_name} PRIVATE HNUSS_HAVE_OPENCL=1)
+    endif()
+    if(TARGET hnuss_osd_vulkan)
+        target_link_libraries(${_name} PRIVATE hnuss::osd_vulkan)
+        target_compile_definitions(${_name} PRIVATE HNUSS_HAVE_VULKAN=1)
     endif()
     if(TARGET hnuss)
         target_compile_definitions(${_name} PRIVATE HNUSS_CLI="$<TARGET_FILE:hnuss>")

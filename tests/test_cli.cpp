@@ -306,6 +306,11 @@ TEST_F(Cli, InfoBackendsListsEveryEvaluator) {
     // Built with OpenCL: CI installs PoCL, so a device must be there (else the line says why).
     EXPECT_TRUE(contains(r.out, "OpenCL:       yes (")) << r.out;
 #endif
+#ifdef HNUSS_HAVE_VULKAN
+    // Built with Vulkan: CI installs lavapipe (mesa-vulkan-drivers), so a device must be there.
+    EXPECT_TRUE(contains(r.out, "Vulkan:       yes (Vulkan 1.")) << r.out;
+#endif
+    EXPECT_FALSE(contains(r.out, "not implemented")) << r.out;
     Result both = expectSuccess("info --backends " + sh(dataMesh("cube.obj")));
     EXPECT_TRUE(contains(both.out, "threaded CPU:") && contains(both.out, "vertices:")) << both.out;
 }

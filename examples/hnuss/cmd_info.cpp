@@ -15,6 +15,9 @@
 #ifdef HNUSS_HAVE_OPENCL
 #include "osd_kernels/opencl/cl_evaluator.h"
 #endif
+#ifdef HNUSS_HAVE_VULKAN
+#include "osd_kernels/vulkan/vk_evaluator.h"
+#endif
 
 namespace hnuss::cli {
 
@@ -181,7 +184,17 @@ void printBackends() {
 #else
     std::cout << "OpenCL:       no (built without OpenCL: CMake did not find it)\n";
 #endif
-    std::cout << "Vulkan:       no (not implemented yet)\n";
+#ifdef HNUSS_HAVE_VULKAN
+    try {
+        const auto device = osd::VulkanDevice::create();
+        std::cout << "Vulkan:       yes (" << device->description()
+                  << ", double: " << (device->supportsDouble() ? "yes" : "no") << ")\n";
+    } catch (const far::Error& e) {
+        std::cout << "Vulkan:       no (" << e.what() << ")\n";
+    }
+#else
+    std::cout << "Vulkan:       no (built without Vulkan: CMake did not find the Vulkan loader and glslc)\n";
+#endif
 }
 
 int runInfo(const ParsedArgs& args) {
