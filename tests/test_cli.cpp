@@ -933,6 +933,12 @@ TEST_F(Cli, BenchReportsEveryBackendOpenSubdivAndTheTriad) {
     const size_t cl = j.find("\"backend\": \"opencl\", \"precision\": \"float\", \"available\": true");
     EXPECT_NE(cl, std::string::npos) << j;
 #endif
+#ifdef HNUSS_HAVE_VULKAN
+    // lavapipe likewise.
+    const size_t vk = j.find("\"backend\": \"vulkan\", \"precision\": \"double\", \"available\": true");
+    EXPECT_NE(vk, std::string::npos) << j;
+    EXPECT_NE(jsonObject(j, "limit").find("\"backend\": \"vulkan\", \"available\": true"), std::string::npos);
+#endif
     const std::string limit = jsonObject(j, "limit");
     EXPECT_GE(jsonValue(limit, "locations"), 2000) << j;
     EXPECT_NE(limit.find("\"backend\": \"openmp\", \"available\": true"), std::string::npos) << limit;

@@ -27,6 +27,9 @@
 #ifdef HNUSS_HAVE_OPENCL
 #include "osd_kernels/opencl/cl_evaluator.h"
 #endif
+#ifdef HNUSS_HAVE_VULKAN
+#include "osd_kernels/vulkan/vk_evaluator.h"
+#endif
 #ifdef HNUSS_HAVE_OPENSUBDIV
 #include <opensubdiv/far/stencilTableFactory.h>
 #include <opensubdiv/far/topologyRefinerFactory.h>
@@ -199,32 +202,80 @@ void hostRows(const far::StencilTable<Real>& t, const std::vector<int>& lengths,
     }
 }
 
+// GPU backends, one traits struct each: the same measurement for OpenCL and Vulkan. Tables and
+// source buffers are made once, outside the timing; a timed call is one blocking evaluation (the
+// results on the device, not read back).
 #ifdef HNUSS_HAVE_OPENCL
-template <class Real>
-void openclRows(const far::StencilTable<Real>& t, const std::vector<int>& lengths, int repeat,
+struct OpenClBackend {
+    static constexpr const char* name = "opencl";
+    using Device = osd::ClDevice;
+    template <class Real>
+    using Buffer = osd::ClBuffer<Real>;
+    template <class Real>
+    using Table = osd::ClStencilTable<Real>;
+    template <class Real>
+    using LimitTable = osd::ClLimitStencilTable<Real>;
+    using Evaluator = osd::ClEvaluator;
+    static std::shared_ptr<Device> create() { return Device::create(); }
+};
+#endif
+#ifdef HNUSS_HAVE_VULKAN
+struct VulkanBackend {
+    static constexpr const char* name = "vulkan";
+    using Device = osd::VulkanDevice;
+    template <class Real>
+    using Buffer = osd::VulkanBuffer<Real>;
+    template <class Real>
+    using Table = osd::VulkanStencilTable<Real>;
+    template <class Real>
+    using LimitTable = osd::VulkanLimitStencilTable<Real>;
+    using Evaluator = osd::VulkanEvaluator;
+    static std::shared_ptr<Device> create() { return Device::create(); }
+};
+#endif
+
+template <class Backend, class Real>
+void deviceRows(const far::StencilTable<Real>& t, const std::vector<int>& lengths, int repeat,
                 std::vector<Row>& rows) {
     const char* precision = sizeof(Real) == 4 ? "float" : "double";
-    std::shared_ptr<osd::ClDevice> device;
     try {
-        device = osd::ClDevice::create();
+        const auto device = Backend::create();
         if (sizeof(Real) == 8 && !device->supportsDouble())
-            throw far::Error("OpenCL: " + device->description() + " has no double precision");
+            throw far::Error(device->description() + " has no double precision");
+        const typename Backend::template Table<Real> table(device, t);
+        for (int L : lengths) {
+            typename Backend::template Buffer<Real> src(device, int64_t(t.numSources) * L),
+                dst(device, int64_t(t.numStencils()) * L);
+            const std::vector<Real> ones(size_t(src.count()), Real(1));
+            src.write(ones.data(), src.count());
+            const osd::BufferDescriptor d(0, L, L);
+            const double ms = medianMs(repeat, [&] { Backend::Evaluator::evalStencils(src, d, dst, d, table); });
+            rows.push_back({"hnuss", Backend::name, precision, L, ms, shapeOf(t).evalBytes(L, sizeof(Real)),
+                            device->description(), true});
+        }
     } catch (const far::Error& e) {
-        rows.push_back({"hnuss", "opencl", precision, 0, 0, 0, e.what(), false});
-        return;
-    }
-    const osd::ClStencilTable<Real> table(device, t);
-    for (int L : lengths) {
-        osd::ClBuffer<Real> src(device, int64_t(t.numSources) * L), dst(device, int64_t(t.numStencils()) * L);
-        const std::vector<Real> ones(size_t(src.count()), Real(1));
-        src.write(ones.data(), src.count());
-        const osd::BufferDescriptor d(0, L, L);
-        const double ms = medianMs(repeat, [&] { osd::ClEvaluator::evalStencils(src, d, dst, d, table); });
-        rows.push_back({"hnuss", "opencl", precision, L, ms, shapeOf(t).evalBytes(L, sizeof(Real)),
-                        device->description(), true});
+        rows.push_back({"hnuss", Backend::name, precision, 0, 0, 0, e.what(), false});
     }
 }
-#endif
+
+template <class Backend>
+void deviceLimitRow(const far::LimitStencilTable<float>& t, const std::vector<float>& src, int repeat,
+                    int64_t bytes, std::vector<Row>& rows) {
+    try {
+        const auto device = Backend::create();
+        const typename Backend::template LimitTable<float> table(device, t);
+        const int64_t n = int64_t(t.numStencils()) * 3;
+        typename Backend::template Buffer<float> s(device, int64_t(src.size())), p(device, n), u(device, n),
+            v(device, n);
+        s.write(src.data(), s.count());
+        const osd::BufferDescriptor d(0, 3, 3);
+        const double ms =
+            medianMs(repeat, [&] { Backend::Evaluator::evalLimitStencils(s, d, p, d, &u, d, &v, d, table); });
+        rows.push_back({"hnuss", Backend::name, "float", 3, ms, bytes, device->description(), true});
+    } catch (const far::Error& e) {
+        rows.push_back({"hnuss", Backend::name, "float", 3, 0, 0, e.what(), false});
+    }
+}
 
 // ---------------------------------------------------------------------------------------------
 // OpenSubdiv: Catmull–Clark, uniform refinement to the same level, one factorized table.
@@ -355,17 +406,10 @@ LimitSide limitRows(const far::TopologyDescriptor& topology, const far::RefineOp
     out.rows.push_back({"hnuss", "openmp", "float", 3, omp, bytes,
                         std::to_string(osd::OmpEvaluator::numThreads()) + " threads", true});
 #ifdef HNUSS_HAVE_OPENCL
-    try {
-        const auto device = osd::ClDevice::create();
-        const osd::ClLimitStencilTable<float> table(device, t);
-        osd::ClBuffer<float> s(device, int64_t(src.size())), cp(device, n), cu(device, n), cv(device, n);
-        s.write(src.data(), s.count());
-        const double ms = medianMs(
-            repeat, [&] { osd::ClEvaluator::evalLimitStencils(s, d, cp, d, &cu, d, &cv, d, table); });
-        out.rows.push_back({"hnuss", "opencl", "float", 3, ms, bytes, device->description(), true});
-    } catch (const far::Error& e) {
-        out.rows.push_back({"hnuss", "opencl", "float", 3, 0, 0, e.what(), false});
-    }
+    deviceLimitRow<OpenClBackend>(t, src, repeat, bytes, out.rows);
+#endif
+#ifdef HNUSS_HAVE_VULKAN
+    deviceLimitRow<VulkanBackend>(t, src, repeat, bytes, out.rows);
 #endif
     return out;
 }
@@ -572,10 +616,16 @@ int runBench(const ParsedArgs& args) {
     hostRows(table32, lengths, r.repeat, r.rows);
     hostRows(table64, lengths, r.repeat, r.rows);
 #ifdef HNUSS_HAVE_OPENCL
-    openclRows(table32, lengths, r.repeat, r.rows);
-    openclRows(table64, lengths, r.repeat, r.rows);
+    deviceRows<OpenClBackend>(table32, lengths, r.repeat, r.rows);
+    deviceRows<OpenClBackend>(table64, lengths, r.repeat, r.rows);
 #else
     r.rows.push_back({"hnuss", "opencl", "float", 0, 0, 0, "built without OpenCL", false});
+#endif
+#ifdef HNUSS_HAVE_VULKAN
+    deviceRows<VulkanBackend>(table32, lengths, r.repeat, r.rows);
+    deviceRows<VulkanBackend>(table64, lengths, r.repeat, r.rows);
+#else
+    r.rows.push_back({"hnuss", "vulkan", "float", 0, 0, 0, "built without Vulkan", false});
 #endif
     osdRows(r.osd, lengths, r.repeat, r.rows);
     if (limitLocations > 0) r.limit = limitRows(mesh.topology, options, limitLocations, r.repeat);
@@ -597,10 +647,10 @@ const Command& benchCommand() {
         "evaluation speed on every backend vs the serial reference, OpenSubdiv and the memory bandwidth",
         "Builds the factorized table of level L (default 3) from the control vertices and times its\n"
         "evaluation (median of R, default 15, after one warm-up) with the serial and OpenMP CPU\n"
-        "evaluators and the GPU backends this build has, in float and double, for vertices of each\n"
-        "length (interleaved, stride = length); OpenSubdiv's Catmull-Clark table of the same topology\n"
-        "and level through its CpuEvaluator and OmpEvaluator (float); a triad a = b + s c in the same\n"
-        "run. GB/s counts the bytes an evaluation must move at least: the table (sizes, offsets,\n"
+        "evaluators and the GPU backends this build has (OpenCL, Vulkan), in float and double,\n"
+        "for vertices of each length (interleaved, stride = length); OpenSubdiv's Catmull-Clark\n"
+        "table of the same topology and level through its CpuEvaluator and OmpEvaluator (float);\n"
+        "a triad a = b + s c in the same run. GB/s counts the bytes an evaluation must move at least: the table (sizes, offsets,\n"
         "indices, weights), each source vertex once and each destination vertex once.\n"
         "Peak memory of construction: resident bytes added while building (Linux /proc).\n"
         "--limit N: also positions + du + dv at about N surface locations (k x k per face).\n"

@@ -380,8 +380,10 @@ void ClEvaluator::evalStencils(const ClBuffer<Real>& src, const BufferDescriptor
 
 template <class Real>
 void ClEvaluator::evalLimitStencils(const ClBuffer<Real>& src, const BufferDescriptor& srcDesc, ClBuffer<Real>& dst,
-                                    const BufferDescriptor& dstDesc, ClBuffer<Real>* du,
-                                    const BufferDescriptor& duDesc, ClBuffer<Real>* dv,
+                                    const BufferDescriptor& dstDesc,
+                                    typename detail::NonDeduced<ClBuffer<Real>>::type* du,
+                                    const BufferDescriptor& duDesc,
+                                    typename detail::NonDeduced<ClBuffer<Real>>::type* dv,
                                     const BufferDescriptor& dvDesc, const ClLimitStencilTable<Real>& table,
                                     int start, int end) {
     end = checkCall(src, srcDesc, dst, dstDesc, table, start, end);

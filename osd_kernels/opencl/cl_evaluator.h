@@ -18,6 +18,7 @@
 #include "../../far/limit_stencil_table.h"
 #include "../../far/stencil_table.h"
 #include "../buffer_descriptor.h"
+#include "../non_deduced.h"
 
 namespace hnuss::osd {
 
@@ -96,9 +97,12 @@ struct ClEvaluator {
     // as CpuEvaluator::evalLimitStencils.
     template <class Real>
     static void evalLimitStencils(const ClBuffer<Real>& src, const BufferDescriptor& srcDesc, ClBuffer<Real>& dst,
-                                  const BufferDescriptor& dstDesc, ClBuffer<Real>* du, const BufferDescriptor& duDesc,
-                                  ClBuffer<Real>* dv, const BufferDescriptor& dvDesc,
-                                  const ClLimitStencilTable<Real>& table, int start = 0, int end = -1);
+                                  const BufferDescriptor& dstDesc,
+                                  typename detail::NonDeduced<ClBuffer<Real>>::type* du,
+                                  const BufferDescriptor& duDesc,
+                                  typename detail::NonDeduced<ClBuffer<Real>>::type* dv,
+                                  const BufferDescriptor& dvDesc, const ClLimitStencilTable<Real>& table,
+                                  int start = 0, int end = -1);
 };
 
 }  // namespace hnuss::osd

@@ -34,6 +34,7 @@
 #include "../../far/limit_stencil_table.h"
 #include "../../far/stencil_table.h"
 #include "../buffer_descriptor.h"
+#include "../non_deduced.h"
 
 namespace hnuss::osd {
 
@@ -137,15 +138,6 @@ class VulkanLimitStencilTable : public VulkanStencilTable<Real> {
 public:
     VulkanLimitStencilTable(std::shared_ptr<VulkanDevice> device, const far::LimitStencilTable<Real>& table);
 };
-
-namespace detail {
-// Keeps a parameter out of template argument deduction (std::type_identity_t in C++20), so that
-// du / dv accept a plain nullptr.
-template <class T>
-struct NonDeduced {
-    using type = T;
-};
-}  // namespace detail
 
 struct VulkanEvaluator {
     // Same checks as CpuEvaluator (range, descriptors, buffer sizes, lengths), then one invocation
