@@ -1,6 +1,6 @@
 // Evaluation speed of one factorized stencil table: hnuss's serial and threaded (OpenMP) CPU
-// evaluators, the same row kernels under TBB (when found: the threading choice), its OpenCL
-// evaluator (when built with OpenCL) against OpenSubdiv's Osd::CpuEvaluator and
+// evaluators, the same row kernels under TBB (when found: the threading choice), its OpenCL and
+// Vulkan evaluators (when built with them) against OpenSubdiv's Osd::CpuEvaluator and
 // Osd::OmpEvaluator on its Catmull–Clark table of the same mesh and level, for 3- and 4-float vertices, with a STREAM-like triad
 // (a = b + s c over doubles) in the same run as the bandwidth yardstick.
 //
@@ -36,6 +36,9 @@
 #include "osd_kernels/omp_evaluator.h"
 #ifdef HNUSS_HAVE_OPENCL
 #include "osd_kernels/opencl/cl_evaluator.h"
+#endif
+#ifdef HNUSS_HAVE_VULKAN
+#include "osd_kernels/vulkan/vk_evaluator.h"
 #endif
 #ifdef HNUSS_HAVE_TBB
 #include <tbb/blocked_range.h>
@@ -201,6 +204,32 @@ void openclEval(benchmark::State& state) {
 }
 #endif
 
+#ifdef HNUSS_HAVE_VULKAN
+// As openclEval, on the Vulkan evaluator (lavapipe here).
+void vulkanEval(benchmark::State& state) {
+    const Tables& t = tables();
+    const int L = static_cast<int>(state.range(0));
+    std::shared_ptr<hnuss::osd::VulkanDevice> device;
+    try {
+        device = hnuss::osd::VulkanDevice::create();
+    } catch (const std::exception& e) {
+        state.SkipWithError(e.what());
+        return;
+    }
+    const hnuss::osd::VulkanStencilTable<float> table(device, t.hnuss);
+    hnuss::osd::VulkanBuffer<float> src(device, int64_t(t.hnuss.numSources) * L),
+        dst(device, int64_t(t.hnuss.numStencils()) * L);
+    const std::vector<float> ones(static_cast<size_t>(src.count()), 1.0f);
+    src.write(ones.data(), src.count());
+    const hnuss::osd::BufferDescriptor d(0, L, L);
+    hnuss::osd::VulkanEvaluator::evalStencils(src, d, dst, d, table);  // build the pipeline untimed
+    for (auto _ : state) hnuss::osd::VulkanEvaluator::evalStencils(src, d, dst, d, table);
+    state.SetBytesProcessed(static_cast<int64_t>(
+        state.iterations() * evalBytes(t.hnuss.numStencils(), t.hnuss.numWeights(), t.hnuss.numSources, 8, L)));
+    state.SetLabel(device->description());
+}
+#endif
+
 // Real-time limit evaluation: positions and both derivatives (the normal is du x dv) of the
 // limit surface at 1 048 576 locations (8 x 8 cell centres per face of the 128 x 128 grid; float
 // table from createAs<float>, built untimed), xyz vertices.
@@ -280,6 +309,9 @@ int main(int argc, char** argv) {
 #endif
 #ifdef HNUSS_HAVE_OPENCL
     benchmark::RegisterBenchmark("hnuss_opencl", openclEval)->Arg(3)->Arg(4)->UseRealTime();
+#endif
+#ifdef HNUSS_HAVE_VULKAN
+    benchmark::RegisterBenchmark("hnuss_vulkan", vulkanEval)->Arg(3)->Arg(4)->UseRealTime();
 #endif
     benchmark::RegisterBenchmark("osd_cpu", osdEval<false>)->Arg(3)->Arg(4)->UseRealTime();
     benchmark::RegisterBenchmark("osd_omp", osdEval<true>)->Arg(3)->Arg(4)->UseRealTime();
