@@ -34,6 +34,10 @@ struct ClDevice::Impl {
     cl::CommandQueue queue;
     bool fp64 = false;
     int64_t maxAlloc = 0;
+    // Launch shape (shaders/stencil_eval.cl, ROWS_PER_ITEM): CPU devices 64 rows per work-item,
+    // one work-item per group; others 1 row per work-item in groups of 64.
+    int rowsPerItem = 1;
+    size_t groupSize = 64;
     // (double, length, derivatives): derivatives -1 is evalStencils, 0..3 evalLimitStencils with
     // bit 0 = du, bit 1 = dv.
     std::map<std::tuple<bool, int, int>, cl::Kernel> kernels;
@@ -44,7 +48,7 @@ struct ClDevice::Impl {
         if (it != kernels.end()) return it->second;
         cl::Program program(context, std::string(kStencilEvalClSource));
         std::string options = std::string("-DREAL=") + (isDouble ? "double -DHNUSS_DOUBLE" : "float") +
-                              " -DLENGTH=" + std::to_string(length);
+                              " -DLENGTH=" + std::to_string(length) + " -DROWS_PER_ITEM=" + std::to_string(rowsPerItem);
         if (derivatives >= 0)
             options += " -DDU=" + std::to_string(derivatives & 1) + " -DDV=" + std::to_string((derivatives >> 1) & 1);
         try {
@@ -103,6 +107,7 @@ std::shared_ptr<ClDevice> ClDevice::create() {
         m.queue = cl::CommandQueue(m.context, m.device);
         m.fp64 = m.device.getInfo<CL_DEVICE_EXTENSIONS>().find("cl_khr_fp64") != std::string::npos;
         m.maxAlloc = static_cast<int64_t>(m.device.getInfo<CL_DEVICE_MAX_MEM_ALLOC_SIZE>());
+        if (m.device.getInfo<CL_DEVICE_TYPE>() & CL_DEVICE_TYPE_CPU) m.rowsPerItem = 64, m.groupSize = 1;
     } catch (const cl::Error& e) {
         fail("creating a context on " + d->description(), e);
     }
@@ -343,8 +348,9 @@ void launchChunks(ClDevice::Impl& dev, cl::Kernel& k, const std::vector<ClChunk>
         k.setArg(last - 2, static_cast<cl_int>(c.first));
         k.setArg(last - 1, static_cast<cl_int>(a));
         k.setArg(last, static_cast<cl_int>(b));
-        const size_t group = 64, count = static_cast<size_t>(b - a);
-        dev.queue.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange((count + group - 1) / group * group),
+        const size_t group = dev.groupSize, rows = static_cast<size_t>(dev.rowsPerItem);
+        const size_t items = (static_cast<size_t>(b - a) + rows - 1) / rows;
+        dev.queue.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange((items + group - 1) / group * group),
                                        cl::NDRange(group));
     }
     dev.queue.finish();
