@@ -20,6 +20,10 @@ PACKAGES=(
     pocl-opencl-icd ocl-icd-opencl-dev opencl-headers opencl-clhpp-headers clinfo
     # Vulkan backend (lavapipe on the CPU) and shader tools
     mesa-vulkan-drivers libvulkan-dev vulkan-validationlayers glslang-tools glslc spirv-tools
+    # viewer (examples/viewer): GL entry points without a generated loader (libepoxy); the panel
+    # (Dear ImGui 1.86: a static libimgui.a with its GLFW and OpenGL 3 backends, needs libstb);
+    # PNG screenshots, read back by tests/test_viewer.cpp (libpng)
+    libepoxy-dev libimgui-dev libstb-dev libpng-dev
 )
 
 # Installed with their recommends: GLFW opens several X11 extension libraries at run time

@@ -6,7 +6,9 @@
 #   HNUSS_BINARY_DIR="<build dir>"
 #   HNUSS_CLI="<path of the hnuss tool>"  when the tool is built (and it is built first)
 #   HNUSS_HAVE_OPENSUBDIV=1  and OpenSubdiv::osdCPU linked, when OpenSubdiv is found
-# and runs with the repository root as its working directory.
+# and runs with the repository root as its working directory. test_viewer also gets
+#   HNUSS_VIEWER="<path of hnuss_viewer>" and libpng, or HNUSS_VIEWER_MISSING="<packages>" (it fails)
+# and is skipped entirely when the examples are off (-DHNUSS_EXAMPLES=OFF).
 include(GoogleTest)
 
 file(GLOB _test_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp")
@@ -17,6 +19,16 @@ endif()
 # PoCL needs a writable cache dir, else it reports no device (design.md).
 set(_test_env "POCL_CACHE_DIR=${PROJECT_BINARY_DIR}/pocl-cache")
 file(MAKE_DIRECTORY "${PROJECT_BINARY_DIR}/pocl-cache")
+
+# The viewer's test needs the examples; libpng reads its screenshots.
+if(NOT HNUSS_EXAMPLES)
+    list(FILTER _test_sources EXCLUDE REGEX "/test_viewer\\.cpp$")
+endif()
+find_package(PNG QUIET)
+if(NOT PNG_FOUND)
+    list(FILTER _test_sources EXCLUDE REGEX "/test_viewer\\.cpp$")
+    message(WARNING "hnuss: libpng not found (apt-get install libpng-dev): test_viewer is not built")
+endif()
 
 foreach(_src IN LISTS _test_sources)
     get_filename_component(_name "${_src}" NAME_WE)
@@ -37,6 +49,16 @@ foreach(_src IN LISTS _test_sources)
         target_compile_definitions(${_name} PRIVATE HNUSS_CLI="$<TARGET_FILE:hnuss>")
         add_dependencies(${_name} hnuss)
     endif()
+    if(_name STREQUAL "test_viewer")
+        target_link_libraries(${_name} PRIVATE PNG::PNG)
+        if(TARGET hnuss_viewer)
+            target_compile_definitions(${_name} PRIVATE HNUSS_VIEWER="$<TARGET_FILE:hnuss_viewer>")
+            add_dependencies(${_name} hnuss_viewer)
+        else()
+            get_property(_viewer_missing GLOBAL PROPERTY HNUSS_VIEWER_MISSING)
+            target_compile_definitions(${_name} PRIVATE HNUSS_VIEWER_MISSING="${_viewer_missing}")
+        endif()
+    endif()
     hnuss_target_warnings(${_name})
     set_target_properties(${_name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/tests")
     gtest_discover_tests(${_name}
@@ -44,3 +66,12 @@ foreach(_src IN LISTS _test_sources)
         DISCOVERY_TIMEOUT 60
         PROPERTIES ENVIRONMENT "${_test_env}")
 endforeach()
+
+# The embedding example (examples/embedding), built in-tree, runs on a bundled mesh; .ci/run also
+# builds it against the installed package.
+if(TARGET hnuss_embedding)
+    add_test(NAME embedding_example
+             COMMAND hnuss_embedding "${PROJECT_SOURCE_DIR}/examples/data/torus_nonuniform.obj")
+    set_tests_properties(embedding_example PROPERTIES ENVIRONMENT "${_test_env}"
+                         PASS_REGULAR_EXPRESSION "agrees with the CPU|no OpenCL in this build")
+endif()

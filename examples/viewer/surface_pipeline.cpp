@@ -1,0 +1,107 @@
+#include "surface_pipeline.h"
+
+#include <algorithm>
+#include <chrono>
+#include <utility>
+
+#include "far/error.h"
+
+namespace hnuss::viewer {
+
+SurfacePipeline::SurfacePipeline(std::shared_ptr<const ControlCage> cage,
+                                 std::unique_ptr<EvaluatorBackend> backend, int tess,
+                                 far::FirstLevelRule rule)
+    : cage_(std::move(cage)), backend_(std::move(backend)) {
+    stride_ = cage_->isRational() ? 4 : 3;
+    sources_.assign(size_t(cage_->numVertices()) * stride_, 0.0f);
+    rebuild(tess, rule, cage_->strips.intervals);
+}
+
+SurfacePipeline::~SurfacePipeline() = default;
+
+void SurfacePipeline::setTessellation(int tess) {
+    if (tess != layout_.tess) rebuild(tess, rule_, intervals_);
+}
+
+void SurfacePipeline::setFirstLevelRule(far::FirstLevelRule rule) {
+    if (rule != rule_) rebuild(layout_.tess, rule, intervals_);
+}
+
+void SurfacePipeline::setStripInterval(int strip, double interval) {
+    if (strip < 0 || strip >= cage_->strips.size())
+        throw far::Error("strip " + std::to_string(strip) + " out of range (" +
+                         std::to_string(cage_->strips.size()) + " strips)");
+    std::vector<double> intervals = intervals_;
+    intervals[strip] = interval;
+    if (intervals != intervals_) rebuild(layout_.tess, rule_, intervals);
+}
+
+void SurfacePipeline::setBackend(std::unique_ptr<EvaluatorBackend> backend) {
+    backend->setTable(table_, cage_->numVertices(), stride_);
+    backend_ = std::move(backend);
+    samples_ = {};  // the new backend sizes them
+}
+
+void SurfacePipeline::rebuild(int tess, far::FirstLevelRule rule, const std::vector<double>& intervals) {
+    const auto start = std::chrono::steady_clock::now();
+    RebuildInfo info;
+    // Everything is made in locals and committed at the end, so a failure changes nothing.
+    std::unique_ptr<far::Mesh> mesh;
+    std::unique_ptr<far::LimitStencilFactory> factory;
+    TessellationLayout layout;
+    std::shared_ptr<const LimitTable> table;
+    try {
+        const bool newMesh = !mesh_ || intervals != intervals_;
+        if (newMesh || !factory_ || rule != rule_) {
+            mesh = std::make_unique<far::Mesh>(
+                newMesh ? far::Mesh::fromDescriptor(withStripIntervals(cage_->obj.topology, cage_->mesh,
+                                                                       cage_->strips, intervals))
+                        : *mesh_);
+            far::RefineOptions options;
+            options.firstLevelRule = rule;
+            factory = std::make_unique<far::LimitStencilFactory>(*mesh, options);
+            info.factoryRebuilt = true;
+        }
+        far::LimitStencilFactory& f = factory ? *factory : *factory_;
+        layout = makeTessellationLayout(f.numFaces(), tess);
+        // Refinement (and so far's checks of the intervals near EPs) happens here.
+        table = std::make_shared<const LimitTable>(f.createAs<float>(layout.locations));
+    } catch (const far::Error& e) {
+        throw far::Error(withMeshName(cage_->path, e.what()));
+    }
+    backend_->setTable(table, cage_->numVertices(), stride_);
+
+    if (mesh) mesh_ = std::move(mesh);
+    if (factory) factory_ = std::move(factory);
+    intervals_ = intervals;
+    rule_ = rule;
+    layout_ = std::move(layout);
+    epSamples_ = viewer::extraordinarySamples(cage_->mesh, layout_);
+    table_ = std::move(table);
+    info.firstLevelFallbacks = int(factory_->refiner().firstLevelFallbacks().size());
+    info.tableEntries = int64_t(table_->weights.size());
+    info.milliseconds =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    lastRebuild_ = info;
+}
+
+void SurfacePipeline::evaluate(const std::vector<float>& controlPoints) {
+    const size_t n = size_t(cage_->numVertices());
+    if (controlPoints.size() != 3 * n)
+        throw far::Error("internal error: " + std::to_string(controlPoints.size() / 3) +
+                         " control points for a mesh of " + std::to_string(n));
+    if (stride_ == 3) {
+        std::copy(controlPoints.begin(), controlPoints.end(), sources_.begin());
+    } else {
+        // Rational: homogeneous (w x, w y, w z, w), the form the stencils apply to (Remark 2).
+        for (size_t v = 0; v < n; ++v) {
+            const float w = float(cage_->obj.weights[v]);
+            for (int c = 0; c < 3; ++c) sources_[4 * v + c] = w * controlPoints[3 * v + c];
+            sources_[4 * v + 3] = w;
+        }
+    }
+    backend_->evaluate(sources_.data(), samples_);
+    updateSurfaceVertices(samples_, stride_, layout_, vertices_);
+}
+
+}  // namespace hnuss::viewer
