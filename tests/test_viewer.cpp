@@ -213,7 +213,8 @@ TEST_P(ViewerBackend, ScreenshotShowsTheSurfaceAndAgreesWithSerial) {
     EXPECT_LT(d.fractionOver, 0.005) << backend << " and serial disagree";
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, ViewerBackend, ::testing::Values("serial", "openmp", "opencl"),
+INSTANTIATE_TEST_SUITE_P(Backends, ViewerBackend,
+                         ::testing::Values("serial", "openmp", "opencl", "vulkan"),
                          [](const auto& info) { return info.param; });
 
 TEST(Viewer, ScalingAStripIntervalMovesTheSurface) {

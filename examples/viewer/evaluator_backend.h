@@ -47,5 +47,8 @@ std::unique_ptr<EvaluatorBackend> makeOpenMpBackend();
 #ifdef HNUSS_HAVE_OPENCL
 std::unique_ptr<EvaluatorBackend> makeOpenClBackend();
 #endif
+#ifdef HNUSS_HAVE_VULKAN
+std::unique_ptr<EvaluatorBackend> makeVulkanBackend();
+#endif
 
 }  // namespace hnuss::viewer

@@ -22,15 +22,9 @@ const std::vector<BackendEntry>& backendEntries() {
 #ifdef HNUSS_HAVE_OPENCL
         {"opencl", &makeOpenClBackend},
 #endif
-        // ---- Vulkan goes here -------------------------------------------------------------
-        // When hnuss::osd_vulkan exists (osd_kernels/vulkan/vk_evaluator.h): a vulkan_backend.cpp
-        // like opencl_backend.cpp (VulkanDevice::create(), VulkanBuffer<float> for the sources
-        // and the three results, VulkanLimitStencilTable<float> in setTable,
-        // VulkanEvaluator::evalLimitStencils in evaluate), then:
-        //     #ifdef HNUSS_HAVE_VULKAN_EVALUATOR
-        //         {"vulkan", &makeVulkanBackend},
-        //     #endif
-        // and in CMakeLists.txt the source, hnuss::osd_vulkan and that definition.
+#ifdef HNUSS_HAVE_VULKAN
+        {"vulkan", &makeVulkanBackend},
+#endif
     };
     return entries;
 }
@@ -57,7 +51,8 @@ std::unique_ptr<EvaluatorBackend> createBackend(const std::string& name) {
         throw far::Error("backend opencl: not in this build (hnuss was configured without OpenCL: "
                          "install ocl-icd-opencl-dev opencl-clhpp-headers pocl-opencl-icd)");
     if (name == "vulkan")
-        throw far::Error("backend vulkan: not in this build (the viewer has no Vulkan backend yet)");
+        throw far::Error("backend vulkan: not in this build (hnuss was configured without Vulkan: "
+                         "install libvulkan-dev glslc mesa-vulkan-drivers)");
     std::string known;
     for (const auto& n : backendNames()) known += (known.empty() ? "" : ", ") + n;
     throw far::Error("unknown backend '" + name + "' (this build has: " + known + ")");
