@@ -277,6 +277,58 @@ void evalLimitRows(const Real* src, const BufferDescriptor& srcDesc, Real* dst, 
                       end);
 }
 
+template <class Real>
+int validateSecondDerivativeCall(const char* who, const Real* src, int64_t srcCount, const BufferDescriptor& srcDesc,
+                                 const Real* duu, int64_t duuCount, const BufferDescriptor& duuDesc, const Real* duv,
+                                 int64_t duvCount, const BufferDescriptor& duvDesc, const Real* dvv, int64_t dvvCount,
+                                 const BufferDescriptor& dvvDesc, const far::LimitStencilTable<Real>& table, int start,
+                                 int end) {
+    const int n = table.numStencils();
+    if (end == -1) end = n;
+    const std::string w = who;
+    if (start < 0 || start > end || end > n)
+        throw Error(w + ": stencil range [" + std::to_string(start) + ", " + std::to_string(end) +
+                    ") is not within [0, " + std::to_string(n) + "]");
+    if (table.offsets.size() != table.sizes.size() || table.indices.size() != table.weights.size() ||
+        table.numSources < 0)
+        throw Error(w + ": malformed stencil table");
+    checkBuffer(who, "source", src, srcCount, srcDesc, table.numSources);
+    auto output = [&](const char* which, const Real* p, int64_t count, const BufferDescriptor& d,
+                      const std::vector<Real>& weights) {
+        if (!p) return;
+        if (weights.size() != table.weights.size())
+            throw Error(w + ": the table has " + std::to_string(weights.size()) + " " + which + " weights for " +
+                        std::to_string(table.weights.size()) +
+                        " position weights (build it with LimitOptions::secondDerivatives)");
+        checkBuffer(who, which, p, count, d, n);
+        if (d.length != srcDesc.length)
+            throw Error(w + ": " + which + " length " + std::to_string(d.length) + " differs from source length " +
+                        std::to_string(srcDesc.length));
+    };
+    output("duu", duu, duuCount, duuDesc, table.duuWeights);
+    output("duv", duv, duvCount, duvDesc, table.duvWeights);
+    output("dvv", dvv, dvvCount, dvvDesc, table.dvvWeights);
+    return end;
+}
+
+template <class Real>
+void evalSecondDerivativeRows(const Real* src, const BufferDescriptor& srcDesc, Real* duu,
+                              const BufferDescriptor& duuDesc, Real* duv, const BufferDescriptor& duvDesc, Real* dvv,
+                              const BufferDescriptor& dvvDesc, const far::LimitStencilTable<Real>& table, int start,
+                              int end) {
+    if (start == end) return;
+    const Real* s = src + srcDesc.offset;
+    const struct {
+        Real* out;
+        const BufferDescriptor& desc;
+        const std::vector<Real>& weights;
+    } outputs[] = {{duu, duuDesc, table.duuWeights}, {duv, duvDesc, table.duvWeights}, {dvv, dvvDesc, table.dvvWeights}};
+    for (const auto& o : outputs)
+        if (o.out)
+            kernelGeneric(s, srcDesc.stride, o.out + o.desc.offset, o.desc.stride, srcDesc.length, table,
+                          o.weights.data(), start, end);
+}
+
 #define HNUSS_INSTANTIATE(Real)                                                                      \
     template int validateStencilCall<Real>(const char*, const Real*, int64_t, const BufferDescriptor&, \
                                            const Real*, int64_t, const BufferDescriptor&,             \
@@ -290,7 +342,15 @@ void evalLimitRows(const Real* src, const BufferDescriptor& srcDesc, Real* dst, 
                                          int, int);                                                   \
     template void evalLimitRows<Real>(const Real*, const BufferDescriptor&, Real*, const BufferDescriptor&, \
                                       Real*, const BufferDescriptor&, Real*, const BufferDescriptor&,      \
-                                      const far::LimitStencilTable<Real>&, int, int);
+                                      const far::LimitStencilTable<Real>&, int, int);                  \
+    template int validateSecondDerivativeCall<Real>(                                                   \
+        const char*, const Real*, int64_t, const BufferDescriptor&, const Real*, int64_t,              \
+        const BufferDescriptor&, const Real*, int64_t, const BufferDescriptor&, const Real*, int64_t,  \
+        const BufferDescriptor&, const far::LimitStencilTable<Real>&, int, int);                       \
+    template void evalSecondDerivativeRows<Real>(const Real*, const BufferDescriptor&, Real*,          \
+                                                 const BufferDescriptor&, Real*, const BufferDescriptor&, \
+                                                 Real*, const BufferDescriptor&,                        \
+                                                 const far::LimitStencilTable<Real>&, int, int);
 HNUSS_INSTANTIATE(float)
 HNUSS_INSTANTIATE(double)
 #undef HNUSS_INSTANTIATE
@@ -316,6 +376,26 @@ void CpuEvaluator::evalLimitStencils(const Real* src, int64_t srcCount, const Bu
                                     duDesc, dv, dvCount, dvDesc, table, start, end);
     detail::evalLimitRows(src, srcDesc, dst, dstDesc, du, duDesc, dv, dvDesc, table, start, end);
 }
+
+template <class Real>
+void CpuEvaluator::evalLimitSecondDerivatives(const Real* src, int64_t srcCount, const BufferDescriptor& srcDesc,
+                                              Real* duu, int64_t duuCount, const BufferDescriptor& duuDesc, Real* duv,
+                                              int64_t duvCount, const BufferDescriptor& duvDesc, Real* dvv,
+                                              int64_t dvvCount, const BufferDescriptor& dvvDesc,
+                                              const far::LimitStencilTable<Real>& table, int start, int end) {
+    end = detail::validateSecondDerivativeCall("CpuEvaluator", src, srcCount, srcDesc, duu, duuCount, duuDesc, duv,
+                                               duvCount, duvDesc, dvv, dvvCount, dvvDesc, table, start, end);
+    detail::evalSecondDerivativeRows(src, srcDesc, duu, duuDesc, duv, duvDesc, dvv, dvvDesc, table, start, end);
+}
+
+#define HNUSS_INSTANTIATE_SECOND(Real)                                                                          \
+    template void CpuEvaluator::evalLimitSecondDerivatives<Real>(                                              \
+        const Real*, int64_t, const BufferDescriptor&, Real*, int64_t, const BufferDescriptor&, Real*, int64_t, \
+        const BufferDescriptor&, Real*, int64_t, const BufferDescriptor&, const far::LimitStencilTable<Real>&,  \
+        int, int);
+HNUSS_INSTANTIATE_SECOND(float)
+HNUSS_INSTANTIATE_SECOND(double)
+#undef HNUSS_INSTANTIATE_SECOND
 
 template void CpuEvaluator::evalLimitStencils<float>(const float*, int64_t, const BufferDescriptor&, float*, int64_t,
                                                      const BufferDescriptor&, float*, int64_t, const BufferDescriptor&,

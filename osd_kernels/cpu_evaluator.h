@@ -27,6 +27,14 @@ struct CpuEvaluator {
                                   const BufferDescriptor& duDesc, Real* dv, int64_t dvCount,
                                   const BufferDescriptor& dvDesc, const far::LimitStencilTable<Real>& table,
                                   int start = 0, int end = -1);
+    // Second derivatives duu, duv, dvv (each its own buffer; null skips it) of a limit table built
+    // with LimitOptions::secondDerivatives (else an error names the missing weights).
+    template <class Real>
+    static void evalLimitSecondDerivatives(const Real* src, int64_t srcCount, const BufferDescriptor& srcDesc,
+                                           Real* duu, int64_t duuCount, const BufferDescriptor& duuDesc, Real* duv,
+                                           int64_t duvCount, const BufferDescriptor& duvDesc, Real* dvv,
+                                           int64_t dvvCount, const BufferDescriptor& dvvDesc,
+                                           const far::LimitStencilTable<Real>& table, int start = 0, int end = -1);
 };
 
 }  // namespace hnuss::osd

@@ -35,4 +35,20 @@ void evalLimitRows(const Real* src, const BufferDescriptor& srcDesc, Real* dst, 
                    Real* du, const BufferDescriptor& duDesc, Real* dv, const BufferDescriptor& dvDesc,
                    const far::LimitStencilTable<Real>& table, int start, int end);
 
+// Second derivatives (duu, duv, dvv; each may be null: skipped) from a limit table built with
+// LimitOptions::secondDerivatives. Checks range, source, outputs and weight arrays; returns the
+// resolved end.
+template <class Real>
+int validateSecondDerivativeCall(const char* who, const Real* src, int64_t srcCount, const BufferDescriptor& srcDesc,
+                                 const Real* duu, int64_t duuCount, const BufferDescriptor& duuDesc, const Real* duv,
+                                 int64_t duvCount, const BufferDescriptor& duvDesc, const Real* dvv, int64_t dvvCount,
+                                 const BufferDescriptor& dvvDesc, const far::LimitStencilTable<Real>& table, int start,
+                                 int end);
+
+template <class Real>
+void evalSecondDerivativeRows(const Real* src, const BufferDescriptor& srcDesc, Real* duu,
+                              const BufferDescriptor& duuDesc, Real* duv, const BufferDescriptor& duvDesc, Real* dvv,
+                              const BufferDescriptor& dvvDesc, const far::LimitStencilTable<Real>& table, int start,
+                              int end);
+
 }  // namespace hnuss::osd::detail

@@ -80,6 +80,28 @@ template void OmpEvaluator::evalLimitStencils<double>(const double*, int64_t, co
                                                       int, int);
 
 template <class Real>
+void OmpEvaluator::evalLimitSecondDerivatives(const Real* src, int64_t srcCount, const BufferDescriptor& srcDesc,
+                                              Real* duu, int64_t duuCount, const BufferDescriptor& duuDesc, Real* duv,
+                                              int64_t duvCount, const BufferDescriptor& duvDesc, Real* dvv,
+                                              int64_t dvvCount, const BufferDescriptor& dvvDesc,
+                                              const far::LimitStencilTable<Real>& table, int start, int end) {
+    end = detail::validateSecondDerivativeCall("OmpEvaluator", src, srcCount, srcDesc, duu, duuCount, duuDesc, duv,
+                                               duvCount, duvDesc, dvv, dvvCount, dvvDesc, table, start, end);
+    inBlocks(start, end, [&](int lo, int hi) {
+        detail::evalSecondDerivativeRows(src, srcDesc, duu, duuDesc, duv, duvDesc, dvv, dvvDesc, table, lo, hi);
+    });
+}
+
+#define HNUSS_INSTANTIATE_SECOND(Real)                                                                          \
+    template void OmpEvaluator::evalLimitSecondDerivatives<Real>(                                              \
+        const Real*, int64_t, const BufferDescriptor&, Real*, int64_t, const BufferDescriptor&, Real*, int64_t, \
+        const BufferDescriptor&, Real*, int64_t, const BufferDescriptor&, const far::LimitStencilTable<Real>&,  \
+        int, int);
+HNUSS_INSTANTIATE_SECOND(float)
+HNUSS_INSTANTIATE_SECOND(double)
+#undef HNUSS_INSTANTIATE_SECOND
+
+template <class Real>
 void OmpEvaluator::evalStencils(const Real* src, int64_t srcCount, const BufferDescriptor& srcDesc,
                                 Real* dst, int64_t dstCount, const BufferDescriptor& dstDesc,
                                 const far::StencilTable<Real>& table, int start, int end) {

@@ -23,6 +23,13 @@ struct OmpEvaluator {
                                   const BufferDescriptor& duDesc, Real* dv, int64_t dvCount,
                                   const BufferDescriptor& dvDesc, const far::LimitStencilTable<Real>& table,
                                   int start = 0, int end = -1);
+    // As CpuEvaluator::evalLimitSecondDerivatives.
+    template <class Real>
+    static void evalLimitSecondDerivatives(const Real* src, int64_t srcCount, const BufferDescriptor& srcDesc,
+                                           Real* duu, int64_t duuCount, const BufferDescriptor& duuDesc, Real* duv,
+                                           int64_t duvCount, const BufferDescriptor& duvDesc, Real* dvv,
+                                           int64_t dvvCount, const BufferDescriptor& dvvDesc,
+                                           const far::LimitStencilTable<Real>& table, int start = 0, int end = -1);
     // Threads an evaluation uses (omp_get_max_threads: OMP_NUM_THREADS or the cores).
     static int numThreads();
 };

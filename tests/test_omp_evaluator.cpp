@@ -6,6 +6,8 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <random>
 #include <string>
 #include <vector>
@@ -141,6 +143,72 @@ TEST(OmpEvaluator, LimitTablesMatchTheReferenceAndTheSerialEvaluator) {
                     else ASSERT_EQ(q[at], p[at]);
                 }
         }
+    }
+}
+
+// Second derivatives: each output against an independent long-double sum over the table's
+// duu / duv / dvv weights, threaded bit-identical to serial, interleaved outputs in one buffer, a
+// table without those weights refused.
+TEST(OmpEvaluator, SecondDerivativesMatchTheReferenceAndTheSerialEvaluator) {
+    omp_set_num_threads(4);
+    std::mt19937 rng(8);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    const hnuss::far::Mesh mesh =
+        hnuss::far::Mesh::fromDescriptor(hnuss::far::readObj(dataPath("closed_ep56.obj")).topology);
+    hnuss::far::LimitStencilFactory factory(mesh);
+    std::vector<hnuss::far::LimitLocation> locs;
+    for (int r = 0; r < 9000; ++r) locs.push_back({static_cast<int>(r % factory.numFaces()), unit(rng), unit(rng)});
+    hnuss::far::LimitOptions second;
+    second.secondDerivatives = true;
+    const hnuss::far::LimitStencilTable<double> t = factory.create(locs, second);
+    const int n = t.numStencils(), len = 3;
+    std::vector<double> src(static_cast<size_t>(t.numSources) * len);
+    for (double& x : src) x = unit(rng) * 4 - 2;
+    // duu, duv, dvv interleaved in one buffer: vertex r at 9r, 9r + 3, 9r + 6.
+    const int64_t count = int64_t(n) * 9;
+    const BufferDescriptor s(0, len, len), duu(0, len, 9), duv(3, len, 9), dvv(6, len, 9);
+    std::vector<double> a(count, -7.0), b(count, -7.0);
+    CpuEvaluator::evalLimitSecondDerivatives(src.data(), int64_t(src.size()), s, a.data(), count, duu, a.data(), count,
+                                             duv, a.data(), count, dvv, t);
+    OmpEvaluator::evalLimitSecondDerivatives(src.data(), int64_t(src.size()), s, b.data(), count, duu, b.data(), count,
+                                             duv, b.data(), count, dvv, t);
+    EXPECT_TRUE(a == b);
+    double worst = 0;
+    const std::vector<double>* weights[] = {&t.duuWeights, &t.duvWeights, &t.dvvWeights};
+    for (int r = 0; r < n; ++r)
+        for (int o = 0; o < 3; ++o)
+            for (int i = 0; i < len; ++i) {
+                long double ref = 0, mag = 0;
+                for (int k = 0; k < t.sizes[r]; ++k) {
+                    const int64_t e = t.offsets[r] + k;
+                    const long double term = (long double)(*weights[o])[size_t(e)] * src[size_t(t.indices[e]) * len + i];
+                    ref += term;
+                    mag += std::abs(term);
+                }
+                const double err = std::abs(a[size_t(r) * 9 + 3 * o + i] - double(ref));
+                worst = std::max(worst, err / (double(mag) * 1e-16 * (t.sizes[r] + 1) + 1e-300));
+                ASSERT_LE(err, double(mag) * 4e-16 * (t.sizes[r] + 1) + 1e-300) << "stencil " << r << " output " << o;
+            }
+    std::printf("  %d locations, worst error / (|terms| x 1e-16 x size) %.3f\n", n, worst);
+    // Only dvv, a subrange: nothing else written.
+    std::vector<double> c(count, -7.0);
+    OmpEvaluator::evalLimitSecondDerivatives(src.data(), int64_t(src.size()), s, static_cast<double*>(nullptr), 0, duu,
+                                             static_cast<double*>(nullptr), 0, duv, c.data(), count, dvv, t, n / 4,
+                                             n / 2);
+    for (int64_t i = 0; i < count; ++i) {
+        const int r = int(i / 9), o = int(i % 9) / 3;
+        if (o == 2 && r >= n / 4 && r < n / 2) ASSERT_EQ(c[size_t(i)], a[size_t(i)]);
+        else ASSERT_EQ(c[size_t(i)], -7.0) << "element " << i;
+    }
+    // A table built without second derivatives.
+    const hnuss::far::LimitStencilTable<double> firstOnly = factory.create(locs);
+    try {
+        CpuEvaluator::evalLimitSecondDerivatives(src.data(), int64_t(src.size()), s, a.data(), count, duu,
+                                                 static_cast<double*>(nullptr), 0, duv, static_cast<double*>(nullptr),
+                                                 0, dvv, firstOnly);
+        FAIL() << "no error";
+    } catch (const hnuss::far::Error& e) {
+        EXPECT_NE(std::string(e.what()).find("LimitOptions::secondDerivatives"), std::string::npos) << e.what();
     }
 }
 
