@@ -8,6 +8,7 @@
 #   HNUSS_HAVE_OPENSUBDIV=1  and OpenSubdiv::osdCPU linked, when OpenSubdiv is found
 #   HNUSS_HAVE_OPENCL=1 / HNUSS_HAVE_VULKAN=1  and hnuss::osd_opencl / hnuss::osd_vulkan linked,
 #                            when those backends are built
+#   test_poisson only: the Poisson example's solver (hnuss_poisson_lib), when the examples are built
 # and runs with the repository root as its working directory.
 include(GoogleTest)
 
@@ -22,8 +23,16 @@ file(MAKE_DIRECTORY "${PROJECT_BINARY_DIR}/pocl-cache")
 
 foreach(_src IN LISTS _test_sources)
     get_filename_component(_name "${_src}" NAME_WE)
+    # test_poisson runs the Poisson example's solver (examples/poisson): not without the examples.
+    if(_name STREQUAL "test_poisson" AND NOT TARGET hnuss_poisson_lib)
+        message(STATUS "hnuss: examples off: test_poisson is not built")
+        continue()
+    endif()
     add_executable(${_name} "${_src}")
     target_link_libraries(${_name} PRIVATE hnuss::osd hnuss::far GTest::gtest_main)
+    if(_name STREQUAL "test_poisson")
+        target_link_libraries(${_name} PRIVATE hnuss_poisson_lib)
+    endif()
     target_compile_definitions(${_name} PRIVATE
         HNUSS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
         HNUSS_BINARY_DIR="${PROJECT_BINARY_DIR}")

@@ -1,0 +1,96 @@
+// HNUSS basis of level k: the limit stencils over the level-k vertices (far::LimitStencilFactory,
+// LimitOptions::sourceLevel = k) are the level-k basis functions N_i^k and their (u, v)
+// derivatives, since the limit surface is sum_i N_i^k(u, v) P_i^k.
+#include <string>
+
+#include "discretization.h"
+#include "far/error.h"
+#include "far/refiner.h"
+
+namespace hnuss::poisson {
+
+const char* schemeName(Scheme s) { return s == Scheme::Hnuss ? "hnuss" : "catmark"; }
+
+void requirePlanar(const far::ObjData& obj) {
+    if (!obj.weights.empty())
+        throw far::Error(obj.topology.sourceName + ": rational control points are not supported by the Poisson solver");
+    for (size_t v = 0; 3 * v + 2 < obj.positions.size(); ++v)
+        if (obj.positions[3 * v + 2] != 0.0)
+            throw far::Error(obj.topology.sourceName + ": vertex " + std::to_string(v) + " has z = " +
+                             std::to_string(obj.positions[3 * v + 2]) + " (the Poisson domain is a planar mesh in z = 0)");
+}
+
+namespace {
+
+// Corner j of a face in its own (u, v): (0,0), (1,0), (1,1), (0,1) (design.md).
+constexpr double kCornerU[4] = {0, 1, 1, 0}, kCornerV[4] = {0, 0, 1, 1};
+
+class HnussDiscretization : public Discretization {
+public:
+    HnussDiscretization(far::LimitStencilFactory& factory, const far::Mesh& control,
+                        const std::vector<double>& positions, int level)
+        : Discretization(Scheme::Hnuss, level), factory_(factory) {
+        factory_.create({}, options());  // refines to `level` (and builds the EP schemes)
+        const far::Refiner& refiner = factory_.refiner();
+        const std::vector<double> points = far::refinePoints(refiner, level, positions, 3);
+        const far::Mesh& mesh = refiner.mesh(level);
+        controlPoints_.resize(2 * static_cast<size_t>(mesh.numVertices()));
+        boundaryDofs_.resize(mesh.numVertices());
+        for (int v = 0; v < mesh.numVertices(); ++v) {
+            controlPoints_[2 * v] = points[3 * v];
+            controlPoints_[2 * v + 1] = points[3 * v + 1];
+            boundaryDofs_[v] = mesh.isBoundaryVertex(v) ? 1 : 0;
+        }
+        elements_ = far::limitElements(control, level);
+        // Boundary: the control faces' boundary edges, cut at the knots of the level (the sides
+        // of the elements).
+        const int pieces = 1 << level;
+        for (int f = 0; f < control.numFaces(); ++f) {
+            if (control.edgeInterval(control.faceEdge(f, 0)) == 0.0 ||
+                control.edgeInterval(control.faceEdge(f, 1)) == 0.0)
+                continue;  // no area, no boundary length (limitElements skips it too)
+            for (int k = 0; k < 4; ++k) {
+                if (control.heTwin(control.faceOffset(f) + k) >= 0) continue;
+                const int k1 = (k + 1) % 4;
+                for (int p = 0; p < pieces; ++p) {
+                    const double t0 = static_cast<double>(p) / pieces, t1 = static_cast<double>(p + 1) / pieces;
+                    BoundarySegment s;
+                    s.face = f;
+                    s.u0 = kCornerU[k] + t0 * (kCornerU[k1] - kCornerU[k]);
+                    s.v0 = kCornerV[k] + t0 * (kCornerV[k1] - kCornerV[k]);
+                    s.u1 = kCornerU[k] + t1 * (kCornerU[k1] - kCornerU[k]);
+                    s.v1 = kCornerV[k] + t1 * (kCornerV[k1] - kCornerV[k]);
+                    boundary_.push_back(s);
+                }
+            }
+        }
+    }
+
+    far::LimitStencilTable<double> evaluate(const std::vector<far::LimitLocation>& locations) override {
+        return factory_.create(locations, options());
+    }
+
+private:
+    far::LimitOptions options() const {
+        far::LimitOptions o;
+        o.sourceLevel = level_;
+        return o;
+    }
+    far::LimitStencilFactory& factory_;
+};
+
+}  // namespace
+
+HnussBasisFamily::HnussBasisFamily(const far::ObjData& obj, far::RefineOptions options)
+    : control_(far::Mesh::fromDescriptor(obj.topology)), positions_(obj.positions) {
+    requirePlanar(obj);
+    factory_ = std::make_unique<far::LimitStencilFactory>(control_, options);
+}
+
+HnussBasisFamily::~HnussBasisFamily() = default;
+
+std::unique_ptr<Discretization> HnussBasisFamily::atLevel(int level) {
+    return std::make_unique<HnussDiscretization>(*factory_, control_, positions_, level);
+}
+
+}  // namespace hnuss::poisson

@@ -1,0 +1,46 @@
+#pragma once
+// Elements of the limit basis of a refinement level: the parameter squares on which the level-k
+// basis functions (the limit stencils over level k, LimitOptions::sourceLevel = k) are bicubic
+// polynomials, for integrating with them (isogeometric analysis, examples/poisson).
+//
+// Each split halves every knot interval (midpoint insertion), and a face's (u, v) maps linearly
+// onto its knot rectangle (limit_stencil_table.h), so the knot lines of level k cut control quad
+// f into the 2^k x 2^k squares of side 2^-k: the regular faces of level k, on each of which the
+// basis is one bicubic B-spline patch, except on the square at an EP corner of its control face:
+// that square touches the extraordinary zero n-gon, and there the basis is made of infinitely many
+// polynomial rings shrinking to the EP (Section 3, the stationary local scheme of the Appendix).
+// Such a square has its corner flagged: integrate it by subdividing towards that corner. This
+// holds at level 0 too: the level-1 points whose functions reach a face that does not touch an EP
+// are all knot insertions of the control points (only the n corners of a zero n-gon are not, and
+// their functions stay within the faces around the EP), so each level-0 function is one bicubic
+// there.
+// The zero-width strips and zero n-gons of the hybrid mesh have no parameter area and so no
+// elements. tests/test_limit_elements.cpp checks that the basis is polynomial on every square
+// that has no flagged corner (levels 0-2, non-uniform intervals too) and not on flagged ones.
+#include <vector>
+
+#include "mesh.h"
+
+namespace hnuss::far {
+
+struct LimitElement {
+    int face = 0;       // control quad (LimitLocation::face)
+    double u0 = 0.0;    // the square [u0, u0 + size] x [v0, v0 + size] of the face's (u, v)
+    double v0 = 0.0;
+    double size = 1.0;
+    // Bit j set: corner j of the square ((0,0), (1,0), (1,1), (0,1) in the face's frame, as the
+    // face's own corners) is an extraordinary point, where the basis is not polynomial.
+    int epCorners = 0;
+};
+
+// Elements of `level` (>= 0): per control face in order, the squares row by row (v outer, u
+// inner). Control faces with a zero knot interval span no area of the limit surface (a multiple
+// knot) and are skipped. Throws Error for a mesh with non-quad faces (its NURSS pre-step changes
+// the location faces) or a level out of range.
+std::vector<LimitElement> limitElements(const Mesh& control, int level);
+
+// Whether vertex v of a control mesh is an extraordinary point: interior with valence != 4 (EPs
+// on the boundary are refused by refinement).
+bool isExtraordinaryPoint(const Mesh& control, int v);
+
+}  // namespace hnuss::far

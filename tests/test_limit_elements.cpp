@@ -1,0 +1,118 @@
+// Elements of the limit basis (far/limit_elements.h): on every square without an EP corner the
+// level-k basis functions (limit stencils over level k) and their u, v derivatives are bicubic
+// polynomials, with non-uniform intervals too (the knot lines of a face are at u, v = j 2^-k:
+// its parameterization is affine in the knots), at level 0 next to EPs too; on squares at an EP
+// corner they are not.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "far/error.h"
+#include "far/limit_elements.h"
+#include "far/limit_stencil_table.h"
+#include "far/mesh.h"
+#include "far/obj_io.h"
+
+namespace far = hnuss::far;
+
+namespace {
+
+std::string dataPath(const std::string& name) { return std::string(HNUSS_SOURCE_DIR) + "/examples/data/" + name; }
+
+far::Mesh load(const std::string& name) { return far::Mesh::fromDescriptor(far::readObj(dataPath(name)).topology); }
+
+constexpr int kSamples = 6;  // per direction, at the centres of a 6 x 6 grid of the square
+
+// Largest residual of a least-squares bicubic fit, over all basis functions present on the
+// square and over value, du and dv, relative to the largest magnitude of each.
+double bicubicResidual(far::LimitStencilFactory& factory, const far::LimitElement& e, int level) {
+    std::vector<far::LimitLocation> locations;
+    Eigen::MatrixXd monomials(kSamples * kSamples, 16);
+    for (int j = 0; j < kSamples; ++j)
+        for (int i = 0; i < kSamples; ++i) {
+            const double s = (i + 0.5) / kSamples, t = (j + 0.5) / kSamples;
+            locations.push_back({e.face, e.u0 + s * e.size, e.v0 + t * e.size});
+            for (int b = 0; b < 4; ++b)
+                for (int a = 0; a < 4; ++a) monomials(j * kSamples + i, b * 4 + a) = std::pow(s, a) * std::pow(t, b);
+        }
+    far::LimitOptions options;
+    options.sourceLevel = level;
+    const far::LimitStencilTable<double> t = factory.create(locations, options);
+    // Per source vertex: samples of N, dN/du, dN/dv (absent entries are zero).
+    std::map<int, Eigen::MatrixXd> samples;
+    for (int p = 0; p < t.numStencils(); ++p)
+        for (int k = 0; k < t.sizes[p]; ++k) {
+            const int64_t x = t.offsets[p] + k;
+            auto it = samples.find(t.indices[x]);
+            if (it == samples.end()) it = samples.emplace(t.indices[x], Eigen::MatrixXd::Zero(kSamples * kSamples, 3)).first;
+            it->second(p, 0) = t.weights[x];
+            it->second(p, 1) = t.duWeights[x];
+            it->second(p, 2) = t.dvWeights[x];
+        }
+    const auto qr = monomials.colPivHouseholderQr();
+    double worst = 0;
+    for (const auto& [vertex, y] : samples)
+        for (int q = 0; q < 3; ++q) {
+            const Eigen::VectorXd c = qr.solve(y.col(q));
+            const double scale = std::max(1.0, y.col(q).cwiseAbs().maxCoeff());
+            worst = std::max(worst, (monomials * c - y.col(q)).cwiseAbs().maxCoeff() / scale);
+        }
+    return worst;
+}
+
+}  // namespace
+
+TEST(LimitElements, CountsAndEpFlags) {
+    const far::Mesh m = load("square_val5.obj");  // 20 quads, one EP of valence 5
+    for (int level : {0, 1, 2, 3}) {
+        const auto elements = far::limitElements(m, level);
+        const int perFace = 1 << (2 * level);
+        ASSERT_EQ(static_cast<int>(elements.size()), m.numFaces() * perFace) << "level " << level;
+        int flagged = 0;
+        for (const auto& e : elements) {
+            if (e.epCorners == 0) continue;
+            ++flagged;
+            // The flagged corner is the EP, vertex 0 of the mesh, at the face's own corner.
+            for (int j = 0; j < 4; ++j)
+                if (e.epCorners & (1 << j)) {
+                    EXPECT_EQ(m.faceVertex(e.face, j), 0);
+                }
+            EXPECT_DOUBLE_EQ(e.size, 1.0 / (1 << level));
+        }
+        EXPECT_EQ(flagged, 5) << "level " << level;  // one square per face around the EP
+    }
+    EXPECT_THROW(far::limitElements(load("nonquad.obj"), 1), far::Error);
+    EXPECT_THROW(far::limitElements(m, -1), far::Error);
+}
+
+TEST(LimitElements, BasisIsBicubicOnSquaresWithoutEp) {
+    for (const char* name : {"square_val5_nonuniform.obj", "square_val6_nonuniform.obj", "square_val7_nonuniform.obj",
+                             "square_val3.obj", "square_val8.obj", "grid_open_6x5.obj"}) {
+        const far::Mesh m = load(name);
+        far::LimitStencilFactory factory(m);
+        for (int level : {0, 1, 2}) {
+            double worst = 0;
+            for (const auto& e : far::limitElements(m, level))
+                if (e.epCorners == 0) worst = std::max(worst, bicubicResidual(factory, e, level));
+            EXPECT_LT(worst, 1e-10) << name << " level " << level;
+        }
+    }
+}
+
+TEST(LimitElements, BasisIsNotPolynomialOnSquaresAtEps) {
+    // The rings of the stationary scheme around the EP are not one polynomial: the flags matter.
+    for (const char* name : {"square_val5_nonuniform.obj", "square_val3.obj"}) {
+        const far::Mesh m = load(name);
+        far::LimitStencilFactory factory(m);
+        for (int level : {0, 1, 2}) {
+            double least = 1;
+            for (const auto& e : far::limitElements(m, level))
+                if (e.epCorners != 0) least = std::min(least, bicubicResidual(factory, e, level));
+            EXPECT_GT(least, 1e-6) << name << " level " << level;
+        }
+    }
+}

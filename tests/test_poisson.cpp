@@ -1,0 +1,248 @@
+// The Poisson example (examples/poisson): Galerkin solutions on HNUSS and Catmull–Clark bases.
+//  1. quadrature: Gauss rules, the EP sub-elements, and errors that do not change with more of them;
+//  2. patch test u = x + y on every bundled square mesh, both schemes: exact (isoparametric);
+//     the functions of interior vertices vanish on the boundary;
+//  3. regular mesh: both schemes are the same bicubic B-splines; sin converges at the optimal 4 / 3;
+//     exp only at 2.5 / 1.5, limited by the boundary's end condition (see the comment there);
+//  4. valence 6-8: HNUSS rates against Catmull–Clark's, and the paper's claim (disabled: it fails
+//     on these meshes, see the comments).
+// Measured values are in examples/poisson/README.md.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "discretization.h"
+#include "far/obj_io.h"
+#include "poisson.h"
+
+namespace far = hnuss::far;
+namespace poisson = hnuss::poisson;
+
+namespace {
+
+std::string dataPath(const std::string& name) { return std::string(HNUSS_SOURCE_DIR) + "/examples/data/" + name; }
+
+std::vector<const poisson::Solution*> solutions(const std::vector<std::string>& names) {
+    std::vector<const poisson::Solution*> s;
+    for (const auto& n : names) s.push_back(&poisson::manufacturedSolution(n));
+    return s;
+}
+
+// Results of levels first..last of one mesh and scheme.
+std::vector<poisson::LevelResult> study(const std::string& mesh, poisson::Scheme scheme, int first, int last,
+                                        const std::vector<std::string>& names, poisson::SolveOptions o = {}) {
+    const far::ObjData obj = far::readObj(dataPath(mesh));
+    std::vector<poisson::LevelResult> out;
+    std::unique_ptr<poisson::HnussBasisFamily> family;
+    if (scheme == poisson::Scheme::Hnuss) family = std::make_unique<poisson::HnussBasisFamily>(obj);
+    for (int l = first; l <= last; ++l) {
+        auto d = scheme == poisson::Scheme::Hnuss ? family->atLevel(l) : poisson::catmarkDiscretization(obj, l);
+        out.push_back(poisson::solvePoisson(*d, solutions(names), o));
+    }
+    return out;
+}
+
+// Observed rates between the last two levels.
+double rateL2(const std::vector<poisson::LevelResult>& r, int s) {
+    return std::log2(r[r.size() - 2].errors[s].l2 / r.back().errors[s].l2);
+}
+double rateH1(const std::vector<poisson::LevelResult>& r, int s) {
+    return std::log2(r[r.size() - 2].errors[s].h1 / r.back().errors[s].h1);
+}
+
+const std::vector<std::string> kMeshes = {"square_val3.obj", "square_val4.obj", "square_val5.obj",
+                                          "square_val6.obj", "square_val7.obj", "square_val8.obj",
+                                          "square_val5_nonuniform.obj", "square_val6_nonuniform.obj",
+                                          "square_val7_nonuniform.obj"};
+
+std::vector<poisson::Scheme> schemes() {
+    std::vector<poisson::Scheme> s{poisson::Scheme::Hnuss};
+    if (poisson::haveCatmark()) s.push_back(poisson::Scheme::Catmark);
+    return s;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// 1. Quadrature
+
+TEST(PoissonQuadrature, GaussLegendreIsExactToDegreeTwoNMinusOne) {
+    for (int n = 1; n <= 8; ++n) {
+        std::vector<double> x, w;
+        poisson::gaussLegendre01(n, x, w);
+        for (int degree = 0; degree <= 2 * n - 1; ++degree) {
+            double sum = 0;
+            for (int i = 0; i < n; ++i) sum += w[i] * std::pow(x[i], degree);
+            EXPECT_NEAR(sum, 1.0 / (degree + 1), 1e-15) << "n " << n << " degree " << degree;
+        }
+    }
+}
+
+TEST(PoissonQuadrature, ElementAtAnEpHasThreeSPlusOneSubElements) {
+    for (int s : {0, 1, 4}) {
+        std::vector<far::LimitLocation> loc;
+        std::vector<double> w;
+        const far::LimitElement e{3, 0.25, 0.5, 0.25, 1};  // EP at its corner 0, (0.25, 0.5)
+        poisson::elementQuadrature(e, 4, s, loc, w);
+        ASSERT_EQ(loc.size(), 16u * (3 * s + 1));
+        double sum = 0, nearest = 1;
+        for (size_t i = 0; i < loc.size(); ++i) {
+            sum += w[i];
+            EXPECT_EQ(loc[i].face, 3);
+            EXPECT_TRUE(loc[i].u > 0.25 && loc[i].u < 0.5 && loc[i].v > 0.5 && loc[i].v < 0.75);
+            nearest = std::min(nearest, std::max(loc[i].u - 0.25, loc[i].v - 0.5));
+        }
+        EXPECT_NEAR(sum, 0.25 * 0.25, 1e-16);
+        // The innermost sub-element has side 0.25 / 2^s.
+        EXPECT_NEAR(nearest, 0.25 * std::ldexp(1.0, -s) * 0.0694318442029737, 1e-15);
+    }
+}
+
+// The error at an EP does not change with more sub-elements than the default (16), and does
+// without them (so the subdivision is needed and enough).
+TEST(PoissonQuadrature, EpSubdivisionsDoNotLimitTheError) {
+    for (poisson::Scheme scheme : schemes()) {
+        auto with = [&](int s) {
+            poisson::SolveOptions o;
+            o.epSubdivisions = s;
+            return study("square_val8.obj", scheme, 3, 3, {"sin", "bubble"}, o)[0];
+        };
+        const auto none = with(0), standard = with(16), more = with(22);
+        for (int k = 0; k < 2; ++k) {
+            EXPECT_NEAR(standard.errors[k].l2, more.errors[k].l2, 1e-7 * more.errors[k].l2) << schemeName(scheme);
+            EXPECT_NEAR(standard.errors[k].h1, more.errors[k].h1, 1e-9 * more.errors[k].h1) << schemeName(scheme);
+            EXPECT_GT(std::abs(none.errors[k].l2 - more.errors[k].l2), 1e-2 * more.errors[k].l2) << schemeName(scheme);
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// 2. Patch test
+
+// HNUSS to the bounds (measured: below 5e-14 in L2 and 5e-13 in H1). Catmull–Clark to
+// 1e-9 in L2 (measured up to 1.9e-10 at valence 8, level 0): OpenSubdiv's Bfr ends its exact
+// refinement at an EP at depth 15 (the most Far allows) with a Gregory patch, which is not exactly
+// the limit nor exactly conforming; the residual falls with that depth (3.7e-9 at depth 12), not
+// with more sub-elements, and grows with the valence (lambda > 1/2 amplifies derivatives there).
+TEST(PoissonPatchTest, LinearSolutionIsExactOnEveryMeshAndScheme) {
+    for (const std::string& mesh : kMeshes)
+        for (poisson::Scheme scheme : schemes())
+            for (const auto& r : study(mesh, scheme, 0, 2, {"linear"})) {
+                const std::string where = mesh + " " + schemeName(scheme) + " level " + std::to_string(r.level);
+                EXPECT_LT(r.errors[0].l2, scheme == poisson::Scheme::Hnuss ? 1e-10 : 1e-9) << where;
+                EXPECT_LT(r.errors[0].h1, 1e-8) << where;
+                // Only boundary vertices' functions are nonzero on the boundary (so fixing their
+                // coefficients imposes the Dirichlet data and nothing else).
+                EXPECT_LT(r.maxInteriorTrace, 1e-12) << where;
+            }
+}
+
+// ---------------------------------------------------------------------------------------------
+// 3. Regular mesh
+
+TEST(PoissonRegular, BothSchemesAreTheSameBSplinesAndSinIsOptimal) {
+    const auto h = study("square_val4.obj", poisson::Scheme::Hnuss, 3, 5, {"sin"});
+    EXPECT_NEAR(rateL2(h, 0), 4.0, 0.3);
+    EXPECT_NEAR(rateH1(h, 0), 3.0, 0.3);
+    if (!poisson::haveCatmark()) GTEST_SKIP() << "no OpenSubdiv: Catmull-Clark not compared";
+    const auto c = study("square_val4.obj", poisson::Scheme::Catmark, 3, 5, {"sin"});
+    for (size_t l = 0; l < h.size(); ++l) {
+        EXPECT_EQ(h[l].dofs, c[l].dofs);
+        // Equal up to the rounding of two different evaluations and solves.
+        EXPECT_NEAR(h[l].errors[0].l2, c[l].errors[0].l2, 1e-6 * c[l].errors[0].l2);
+        EXPECT_NEAR(h[l].errors[0].h1, c[l].errors[0].h1, 1e-6 * c[l].errors[0].h1);
+    }
+}
+
+// Why exp is not optimal: at an open boundary both schemes extend the net by the mirrored phantom
+// P_-1 = 2 P_0 - P_1 (README "Open boundaries"; OpenSubdiv's boundary patches do the same), so
+// every function of the space has a zero second derivative across the boundary in the parameter:
+// the natural end condition. exp has u_nn = u / 4 there, which no function of the space matches:
+// a layer of width h with an O(1) second-derivative error, O(h^2.5) in L2 and O(h^1.5) in H1.
+// sin(pi x) sin(pi y) has u_nn = 0 on the square's sides and is optimal on this grid; on the EP
+// meshes the sectors meet the boundary obliquely, u_nt != 0 enters the parameter's second
+// derivative, and sin is limited the same way (examples/poisson/README.md).
+TEST(PoissonRegular, ExpIsLimitedByTheNaturalEndConditionAtTheBoundary) {
+    for (poisson::Scheme scheme : schemes()) {
+        const auto r = study("square_val4.obj", scheme, 3, 5, {"exp", "bubble"});
+        EXPECT_NEAR(rateL2(r, 0), 2.5, 0.1) << schemeName(scheme);
+        EXPECT_NEAR(rateH1(r, 0), 1.5, 0.1) << schemeName(scheme);
+        // A solution that vanishes to second order on the boundary is not limited.
+        EXPECT_GT(rateL2(r, 1), 3.8) << schemeName(scheme);
+        EXPECT_GT(rateH1(r, 1), 2.9) << schemeName(scheme);
+    }
+}
+
+// The claim, which the boundary above contradicts for exp: kept as it was stated.
+TEST(PoissonRegular, DISABLED_PaperClaimExpRatesApproachTheOptimalOnes) {
+    const auto r = study("square_val4.obj", poisson::Scheme::Hnuss, 3, 5, {"exp"});
+    EXPECT_NEAR(rateL2(r, 0), 4.0, 0.3);
+    EXPECT_NEAR(rateH1(r, 0), 3.0, 0.3);
+}
+
+// ---------------------------------------------------------------------------------------------
+// 4. Valence 6-8: HNUSS against Catmull–Clark
+
+class PoissonHighValence : public ::testing::TestWithParam<int> {};
+
+namespace {
+// Catmull–Clark's subdominant eigenvalue at an interior vertex of valence n.
+double catmarkLambda(int n) {
+    const double pi = std::acos(-1.0), c = std::cos(2 * pi / n), h = std::cos(pi / n);
+    return (5 + c + h * std::sqrt(18 + 2 * c)) / 16;
+}
+}  // namespace
+
+// Rates at levels 4 -> 5 (examples/poisson/README.md has levels 0-6). With the bubble, which no
+// boundary limits, the rates are those of the EP: an O(h^2) pointwise error (linear precision
+// only) on the EP's rings, whose size is h for HNUSS (subdominant eigenvalue 1/2 at every
+// valence, Lemma 1) and h^e for Catmull–Clark, e = log2(1 / lambda_n) < 1 (0.787, 0.741, 0.711
+// for n = 6, 7, 8): HNUSS tends to 3 (L2) / 2 (H1), Catmull–Clark to 3 e / 2 e (measured to 0.01).
+// With sin and exp the boundary caps both at 2.5 / 1.5 (above): HNUSS is at that cap, Catmull–
+// Clark's L2 rate falls below it as 3 e < 2.5 takes over; in H1 both stay at the cap (2 e > 1.5
+// for n <= 6, 2 e = 1.48 and 1.42 for n = 7, 8: barely below).
+TEST_P(PoissonHighValence, HnussRatesExceedCatmullClarks) {
+    if (!poisson::haveCatmark()) GTEST_SKIP() << "no OpenSubdiv: Catmull-Clark not compared";
+    const int n = GetParam();
+    const std::string mesh = "square_val" + std::to_string(n) + ".obj";
+    const std::vector<std::string> names = {"sin", "exp", "bubble"};
+    const auto h = study(mesh, poisson::Scheme::Hnuss, 4, 5, names);
+    const auto c = study(mesh, poisson::Scheme::Catmark, 4, 5, names);
+    for (int s = 0; s < 3; ++s) {
+        const std::string where = mesh + " " + names[s];
+        EXPECT_GT(rateL2(h, s), rateL2(c, s)) << where;
+        EXPECT_LT(h.back().errors[s].l2, c.back().errors[s].l2) << where;
+        EXPECT_LT(h.back().errors[s].h1, c.back().errors[s].h1) << where;
+    }
+    for (int s = 0; s < 2; ++s) {  // sin, exp: at the boundary's cap
+        EXPECT_NEAR(rateL2(h, s), 2.5, 0.05) << mesh << " " << names[s];
+        EXPECT_NEAR(rateH1(h, s), 1.5, 0.05) << mesh << " " << names[s];
+        EXPECT_GT(rateH1(h, s), rateH1(c, s) - 0.01) << mesh << " " << names[s];  // equal, or better
+    }
+    // Boundary-free: the EP rates, HNUSS well above Catmull–Clark's, which match 3 e and 2 e.
+    const double e = std::log2(1 / catmarkLambda(n));
+    EXPECT_GT(rateL2(h, 2), 2.7) << mesh;
+    EXPECT_GT(rateH1(h, 2), 1.85) << mesh;
+    EXPECT_NEAR(rateL2(c, 2), 3 * e, 0.05) << mesh;
+    EXPECT_NEAR(rateH1(c, 2), 2 * e, 0.05) << mesh;
+    EXPECT_GT(rateL2(h, 2), rateL2(c, 2) + 0.4) << mesh;
+    EXPECT_GT(rateH1(h, 2), rateH1(c, 2) + 0.3) << mesh;
+}
+
+// The paper: "HNUSS converges one order faster than Catmull–Clark" at valence 6-8 with Eqs (14)
+// and (15). Not what these meshes give (the boundary caps both schemes); kept as stated.
+TEST_P(PoissonHighValence, DISABLED_PaperClaimOneOrderFasterWithSinAndExp) {
+    if (!poisson::haveCatmark()) GTEST_SKIP() << "no OpenSubdiv: Catmull-Clark not compared";
+    const std::string mesh = "square_val" + std::to_string(GetParam()) + ".obj";
+    const auto h = study(mesh, poisson::Scheme::Hnuss, 4, 5, {"sin", "exp"});
+    const auto c = study(mesh, poisson::Scheme::Catmark, 4, 5, {"sin", "exp"});
+    for (int s = 0; s < 2; ++s) {
+        EXPECT_GT(rateL2(h, s), rateL2(c, s) + 0.8) << mesh;
+        EXPECT_GT(rateH1(h, s), rateH1(c, s) + 0.8) << mesh;
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Valence, PoissonHighValence, ::testing::Values(6, 7, 8));
