@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <string>
 #include <vector>
@@ -447,6 +448,63 @@ TEST(BSplineReference, UniformMasks) {
     for (int i = 0; i + 1 < m; ++i) EXPECT_NEAR(open[2 * i + 1], (p[i] + p[i + 1]) / 2, 1e-14);
 }
 
+// Interval 0 on the first and last edge of an open polygon (d_1 = 0) with the mirrored phantom is
+// the clamped cubic B-spline: the same curve as P_0..P_{m-1} on the open knot vector
+// [0, 0, 0, 0, d_2, d_2 + d_3, ..., T, T, T, T] (no phantom), by a Cox-de Boor recursion written
+// here on that knot vector. (The phantom's basis function vanishes on the domain; the knot at the
+// end is triple, and the fourth copy of the clamped vector does not change the functions there.)
+TEST(BSplineReference, ZeroEndIntervalIsTheClampedSpline) {
+    std::mt19937 rng(17);
+    const int m = 8;
+    std::vector<double> iv = randomIntervals(rng, m - 1, {0, m - 2});
+    const std::vector<double> pts = randomPoints(rng, m, 3);
+    const bspline_ref::Curve curve = bspline_ref::extendOpen(pts, m, 3, iv);
+    // Open knot vector, m + 4 knots.
+    std::vector<double> u(4, 0.0);
+    for (int e = 1; e <= m - 3; ++e) u.push_back(u.back() + iv[e]);
+    const double T = u.back();
+    for (int r = 0; r < 3; ++r) u.push_back(T);
+    ASSERT_EQ(static_cast<int>(u.size()), m + 4);
+    const double t0 = curve.knots[2];  // the reference's domain is [t0, t0 + T]
+    ASSERT_EQ(curve.knots[1], t0);    // triple knot: K_1 = K_2 = K_3
+    ASSERT_EQ(curve.knots[3], t0);
+    ASSERT_NEAR(curve.knots[curve.numPoints() - 1] - t0, T, 1e-12);
+    auto clamped = [&](double t) {
+        const int nb = m + 3;
+        std::vector<double> B(static_cast<size_t>(nb), 0.0);
+        for (int q = 0; q < nb; ++q) B[q] = (u[q] <= t && t < u[q + 1]) ? 1.0 : 0.0;
+        for (int p = 1; p <= 3; ++p)
+            for (int q = 0; q + p < nb; ++q) {
+                double v = 0.0;
+                if (u[q + p] > u[q]) v += (t - u[q]) / (u[q + p] - u[q]) * B[q];
+                if (u[q + p + 1] > u[q + 1]) v += (u[q + p + 1] - t) / (u[q + p + 1] - u[q + 1]) * B[q + 1];
+                B[q] = v;
+            }
+        std::vector<double> out(3, 0.0);
+        for (int j = 0; j < m; ++j)
+            for (int d = 0; d < 3; ++d) out[d] += B[j] * pts[j * 3 + d];
+        return out;
+    };
+    double worst = 0;
+    for (int s = 0; s < 400; ++s) {
+        const double t = T * s / 400.0;  // t = 0 included: P_0 interpolated
+        const std::vector<double> a = bspline_ref::evaluate(curve, t0 + t), b = clamped(t);
+        for (int d = 0; d < 3; ++d) worst = std::max(worst, std::abs(a[d] - b[d]));
+    }
+    EXPECT_LE(worst, 1e-13 * (1 + maxAbs(pts)));
+    std::printf("d_1 = 0 against the clamped spline: max |difference| %.3g over 400 samples\n", worst);
+    const std::vector<double> p0 = bspline_ref::evaluate(curve, t0);
+    for (int d = 0; d < 3; ++d) EXPECT_NEAR(p0[d], pts[d], 1e-14 * (1 + maxAbs(pts)));
+    // The natural end condition is gone: the second derivative at t = 0 is not 0 (it is
+    // 6 (P_0 - (1 + d_2/d_3) P_1 + (d_2/d_3) P_2) / d_2^2 for the clamped spline).
+    const double h = 1e-3 * iv[1];
+    const std::vector<double> f0 = bspline_ref::evaluate(curve, t0), f1 = bspline_ref::evaluate(curve, t0 + h),
+                              f2 = bspline_ref::evaluate(curve, t0 + 2 * h);
+    double second = 0;
+    for (int d = 0; d < 3; ++d) second = std::max(second, std::abs(f0[d] - 2 * f1[d] + f2[d]) / (h * h));
+    EXPECT_GT(second, 1e-2);
+}
+
 // ---------------------------------------------------------------------------------------------
 // The library against the reference.
 
@@ -472,6 +530,19 @@ TEST(NurbsReproduction, OpenGridWithZeroIntervals) {
     runCase(openGrid(rng, {1, 3}, {2}), 22, "open 6x5 zeros u{1,3} v{2}");
     std::mt19937 rng2(203);
     runCase(openGrid(rng2, {2}, {1}), 23, "open 6x5 zeros u{2} v{1}");
+}
+
+// Clamped (open knot vector) boundary: interval 0 on the first and last strip in both directions,
+// so every boundary edge and corner carries a triple knot (the corner faces have zero area).
+TEST(NurbsReproduction, OpenGridClampedAtTheBoundary) {
+    std::mt19937 rng(204);
+    runCase(openGrid(rng, {0, 4}, {0, 3}), 24, "open 6x5 clamped u{0,4} v{0,3}");
+    Grid g;  // uniform interior, as the clamped Poisson meshes
+    g.mu = 6;
+    g.mv = 6;
+    g.ivU = {0, 1, 1, 1, 0};
+    g.ivV = {0, 1, 1, 1, 0};
+    runCase(g, 25, "open 6x6 uniform clamped");
 }
 
 TEST(NurbsReproduction, CylinderNonUniform) {

@@ -3,9 +3,10 @@
 //  2. patch test u = x + y on every bundled square mesh, both schemes: exact (isoparametric);
 //     the functions of interior vertices vanish on the boundary;
 //  3. regular mesh: both schemes are the same bicubic B-splines; sin converges at the optimal 4 / 3;
-//     exp only at 2.5 / 1.5, limited by the boundary's end condition (see the comment there);
+//     exp only at 2.5 / 1.5, limited by the boundary's end condition (see the comment there), and
+//     at the optimal rates with a clamped boundary (interval 0 across the outer ring);
 //  4. valence 6-8: HNUSS rates against Catmull–Clark's, and the paper's claim (disabled: it fails
-//     on these meshes, see the comments).
+//     on these meshes, see the comments); clamped HNUSS against Catmull–Clark's natural boundary.
 // Measured values are in examples/poisson/README.md.
 #include <gtest/gtest.h>
 
@@ -140,6 +141,20 @@ TEST(PoissonPatchTest, LinearSolutionIsExactOnEveryMeshAndScheme) {
             }
 }
 
+// The clamped meshes (interval 0 across the outer ring; HNUSS only: Catmull–Clark has no knot
+// intervals). The ring's faces have no area; the boundary is the side of the next faces in.
+TEST(PoissonPatchTest, LinearSolutionIsExactOnTheClampedMeshes) {
+    for (int n = 3; n <= 8; ++n) {
+        const std::string mesh = "square_val" + std::to_string(n) + "_clamped.obj";
+        for (const auto& r : study(mesh, poisson::Scheme::Hnuss, 0, 2, {"linear"})) {
+            const std::string where = mesh + " level " + std::to_string(r.level);
+            EXPECT_LT(r.errors[0].l2, 1e-10) << where;
+            EXPECT_LT(r.errors[0].h1, 1e-8) << where;
+            EXPECT_LT(r.maxInteriorTrace, 1e-12) << where;
+        }
+    }
+}
+
 // ---------------------------------------------------------------------------------------------
 // 3. Regular mesh
 
@@ -176,11 +191,18 @@ TEST(PoissonRegular, ExpIsLimitedByTheNaturalEndConditionAtTheBoundary) {
     }
 }
 
-// The claim, which the boundary above contradicts for exp: kept as it was stated.
-TEST(PoissonRegular, DISABLED_PaperClaimExpRatesApproachTheOptimalOnes) {
-    const auto r = study("square_val4.obj", poisson::Scheme::Hnuss, 3, 5, {"exp"});
-    EXPECT_NEAR(rateL2(r, 0), 4.0, 0.3);
-    EXPECT_NEAR(rateH1(r, 0), 3.0, 0.3);
+// The claim (exp within 0.3 of the optimal 4 / 3 on the regular mesh) holds with a
+// clamped boundary: square_val4_clamped.obj is square_val4.obj with interval 0 on the strips that
+// cross the outer ring of faces, so d_1 = 0 and the mirrored phantom gives a triple knot at the
+// boundary, i.e. the open-knot (clamped) cubic B-spline of standard NURBS IGA, with no natural end
+// condition (tests/test_nurbs_reproduction.cpp: ZeroEndIntervalIsTheClampedSpline,
+// OpenGridClampedAtTheBoundary). Measured at levels 4 -> 5: exp 3.95 / 2.97, sin 3.90 / 2.94.
+TEST(PoissonRegular, ClampedBoundaryGivesOptimalExpAndSinRates) {
+    const auto r = study("square_val4_clamped.obj", poisson::Scheme::Hnuss, 3, 5, {"exp", "sin"});
+    for (int s = 0; s < 2; ++s) {
+        EXPECT_NEAR(rateL2(r, s), 4.0, 0.3) << s;
+        EXPECT_NEAR(rateH1(r, s), 3.0, 0.3) << s;
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -242,6 +264,30 @@ TEST_P(PoissonHighValence, DISABLED_PaperClaimOneOrderFasterWithSinAndExp) {
     for (int s = 0; s < 2; ++s) {
         EXPECT_GT(rateL2(h, s), rateL2(c, s) + 0.8) << mesh;
         EXPECT_GT(rateH1(h, s), rateH1(c, s) + 0.8) << mesh;
+    }
+}
+
+// Clamped boundary (square_val<n>_clamped.obj, HNUSS) against Catmull–Clark on square_val<n>.obj:
+// a comparison of different boundary treatments (Catmull–Clark has no knot intervals, so no
+// clamped variant: OpenSubdiv keeps its natural, crease-rule boundary), levels 4 -> 5, sin and exp.
+// With the boundary's cap gone HNUSS reaches its EP rates 3 / 2 (measured 2.83-2.97 / 1.92-1.99),
+// Catmull–Clark stays at its boundary / EP cap (L2 min(2.5, 3 e), H1 1.5): HNUSS ahead by about
+// 0.45-0.7 in L2 and 0.45-0.5 in H1, still not "one order".
+TEST_P(PoissonHighValence, ClampedHnussRatesExceedCatmullClarksOnTheNaturalBoundary) {
+    if (!poisson::haveCatmark()) GTEST_SKIP() << "no OpenSubdiv: Catmull-Clark not compared";
+    const int n = GetParam();
+    const std::string mesh = "square_val" + std::to_string(n);
+    const std::vector<std::string> names = {"sin", "exp"};
+    const auto h = study(mesh + "_clamped.obj", poisson::Scheme::Hnuss, 4, 5, names);
+    const auto c = study(mesh + ".obj", poisson::Scheme::Catmark, 4, 5, names);
+    for (int s = 0; s < 2; ++s) {
+        const std::string where = mesh + " " + names[s];
+        EXPECT_GT(rateL2(h, s), 2.75) << where;
+        EXPECT_GT(rateH1(h, s), 1.85) << where;
+        EXPECT_GT(rateL2(h, s), rateL2(c, s) + 0.3) << where;
+        EXPECT_GT(rateH1(h, s), rateH1(c, s) + 0.3) << where;
+        EXPECT_LT(h.back().errors[s].l2, c.back().errors[s].l2) << where;
+        EXPECT_LT(h.back().errors[s].h1, c.back().errors[s].h1) << where;
     }
 }
 

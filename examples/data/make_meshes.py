@@ -616,7 +616,7 @@ def square_layout(n):
     return ps, bs
 
 
-def make_square(n, k=2, nonuniform=None):
+def make_square(n, k=2, nonuniform=None, clamped=False):
     ps, bs = square_layout(n)
     C = (0.5, 0.5, 0.0)
     P = [border_point(s) for s in ps]
@@ -653,6 +653,13 @@ def make_square(n, k=2, nonuniform=None):
     tags = []
     if nonuniform is not None:
         tags = [(0, spoke[0][1], float(nonuniform))]
+    if clamped:
+        # Interval 0 on the strips that cross the outermost ring of faces: the strip of the outer
+        # spoke segment spoke[i][k-1]-spoke[i][k] runs from the border through sector i's faces
+        # (k-1, *) and sector i-1's faces (*, k-1) back to the border; these n strips hold every
+        # edge from a boundary vertex into the mesh.  None of them reaches the EP (k >= 2).
+        assert k >= 2
+        tags += [(spoke[i][k - 1], spoke[i][k], 0.0) for i in range(n)]
 
     corners = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)]
 
@@ -682,6 +689,16 @@ def make_square(n, k=2, nonuniform=None):
         for c in corners:
             if not any((Vv[v][0], Vv[v][1]) == c for v in bnd):
                 errs.append("square corner %s missing" % (c,))
+        if clamped:  # every edge into the mesh from the border is in a zero strip, no EP spoke is
+            topo = Topo(len(Vv), F)
+            strip_of = topo.strips()
+            zero = set(strip_of[ekey(i, j)] for (i, j, d) in tags if d == 0)
+            for e, s in strip_of.items():
+                into = (e[0] in bnd) != (e[1] in bnd)
+                if into and s not in zero:
+                    errs.append("edge %s into the mesh from the border has interval 1" % (e,))
+                if 0 in e and s in zero:
+                    errs.append("EP spoke %s has interval 0" % (e,))
         return errs
 
     nv = len(V)
@@ -689,6 +706,8 @@ def make_square(n, k=2, nonuniform=None):
         name = "square_val%d.obj" % n
     else:
         name = "square_val%d_nonuniform.obj" % n
+    if clamped:
+        name = name.replace(".obj", "_clamped.obj")
     mid2 = [b for b in B if (b[0], b[1]) not in corners]
     header = [
         "%s: open planar mesh covering the unit square [0,1]^2 (z = 0), normals +z" % name,
@@ -718,7 +737,18 @@ def make_square(n, k=2, nonuniform=None):
             "(For a quad disk, sum_interior(4 - val) + sum_boundary(3 - val) = 4, so an interior EP of"
             " valence n",
             " needs boundary vertices with sum(3 - val) = n, while 4 corners of valence 2 give 4.)"]
-    if nonuniform is None:
+    if clamped:
+        header += [
+            "Clamped (open knot vector) boundary: interval 0 on the %d strips crossing the outermost"
+            " ring of faces" % n,
+            "(one tag each, on the outer spoke segments); with the mirrored phantom the boundary then"
+            " carries a",
+            "triple knot: boundary vertices interpolated, the clamped cubic B-spline basis there, no"
+            " natural end",
+            "condition. The ring faces have zero parameter area. Same vertices and faces as %s."
+            % name.replace("_clamped", ""),
+            "Other knot intervals: all 1."]
+    elif nonuniform is None:
         header += ["Knot intervals: all 1 (no tags)."]
     else:
         header += [
@@ -823,6 +853,7 @@ def all_meshes():
     ms += [make_square(n) for n in (3, 4, 5, 6, 7, 8)]
     ms += [make_square(5, nonuniform=10), make_square(6, nonuniform=10),
            make_square(7, nonuniform=7)]
+    ms += [make_square(n, clamped=True) for n in (3, 4, 5, 6, 7, 8)]
     ms += [make_nonquad(), make_grid_open()]
     return ms
 

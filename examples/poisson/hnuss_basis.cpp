@@ -25,6 +25,22 @@ namespace {
 // Corner j of a face in its own (u, v): (0,0), (1,0), (1,1), (0,1) (design.md).
 constexpr double kCornerU[4] = {0, 1, 1, 0}, kCornerV[4] = {0, 0, 1, 1};
 
+// Whether the side of a face along half-edge h lies on the boundary of the surface: h is a boundary
+// edge, or the faces beyond it are quads of zero width across (interval 0 on their sides that cross
+// h's strip) up to a boundary edge. The latter is a clamped boundary (examples/data/
+// square_val*_clamped.obj): the strip crossing the outer ring has interval 0, the ring's faces
+// have no area, and the boundary is the side of the next face in.
+bool sideOnBoundary(const far::Mesh& m, int h) {
+    for (int steps = 0; steps < m.numFaces(); ++steps) {
+        const int t = m.heTwin(h);
+        if (t < 0) return true;
+        const int g = m.heFace(t);
+        if (m.faceSize(g) != 4 || m.heInterval(m.heNext(t)) != 0.0) return false;
+        h = m.heNext(m.heNext(t));  // the opposite side of g
+    }
+    return false;
+}
+
 class HnussDiscretization : public Discretization {
 public:
     HnussDiscretization(far::LimitStencilFactory& factory, const far::Mesh& control,
@@ -50,7 +66,7 @@ public:
                 control.edgeInterval(control.faceEdge(f, 1)) == 0.0)
                 continue;  // no area, no boundary length (limitElements skips it too)
             for (int k = 0; k < 4; ++k) {
-                if (control.heTwin(control.faceOffset(f) + k) >= 0) continue;
+                if (!sideOnBoundary(control, control.faceOffset(f) + k)) continue;
                 const int k1 = (k + 1) % 4;
                 for (int p = 0; p < pieces; ++p) {
                     const double t0 = static_cast<double>(p) / pieces, t1 = static_cast<double>(p + 1) / pieces;
