@@ -29,6 +29,36 @@ option(HNUSS_VULKAN "Build the Vulkan evaluator (when Vulkan and glslc are found
 option(HNUSS_EXAMPLES "Build the examples (the hnuss command-line tool)" ON)
 option(HNUSS_TESTS "Build the GoogleTest suites (when GTest is found)" ON)
 option(HNUSS_BENCHMARKS "Build the benchmarks (when google-benchmark and OpenSubdiv are found)" ON)
+option(HNUSS_FUZZ "Build the libFuzzer targets of fuzz/ (clang only; instruments everything with -fsanitize=fuzzer-no-link,address,undefined)" OFF)
+
+# Sanitizers for a whole build (.ci/run: address,undefined for the test suite; thread for
+# test_concurrency). UB is fatal, so that UBSan fails a test instead of printing a warning.
+set(HNUSS_SANITIZE "" CACHE STRING "Build everything with -fsanitize=<list>, e.g. address,undefined or thread")
+if(HNUSS_SANITIZE)
+    add_compile_options(-fsanitize=${HNUSS_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+    add_link_options(-fsanitize=${HNUSS_SANITIZE})
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+        # gcc 12 with sanitizers at -O1 warns falsely inside libstdc++ (std::function in
+        # std::regex, test_limit / test_viewer); the normal build keeps the warning.
+        add_compile_options(-Wno-maybe-uninitialized)
+    endif()
+    if(HNUSS_SANITIZE MATCHES "thread")
+        add_compile_definitions(HNUSS_TSAN=1)  # tests/test_concurrency.cpp: fewer repetitions
+    endif()
+endif()
+
+# Fuzzing: every target of the build gets coverage instrumentation and ASan + UBSan (UB aborts),
+# so that the fuzzer sees the library's branches and its sanitizers catch the library's bugs;
+# fuzz/ links the fuzzer's main. Configure a separate build directory for it (.ci/run does).
+if(HNUSS_FUZZ)
+    if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+        message(FATAL_ERROR "hnuss: HNUSS_FUZZ needs clang++ (libFuzzer is part of clang): "
+                            "configure with -DCMAKE_CXX_COMPILER=clang++ (apt-get install clang libclang-rt-14-dev)")
+    endif()
+    add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                        -fno-omit-frame-pointer -gline-tables-only)
+    add_link_options(-fsanitize=address,undefined)
+endif()
 
 # ---------------------------------------------------------------------------------------------
 # Dependencies
@@ -88,6 +118,10 @@ if(HNUSS_EXAMPLES OR HNUSS_BENCHMARKS)
     add_subdirectory(examples)
 endif()
 
+if(HNUSS_FUZZ)
+    add_subdirectory(fuzz)
+endif()
+
 set(HNUSS_BUILD_TESTS OFF)
 if(HNUSS_TESTS)
     find_package(GTest QUIET)
@@ -144,3 +178,5 @@ message(STATUS "  OpenSubdiv  : ${OpenSubdivDebian_FOUND} ${OpenSubdivDebian_VER
 message(STATUS "  examples    : ${HNUSS_EXAMPLES}")
 message(STATUS "  tests       : ${HNUSS_BUILD_TESTS}")
 message(STATUS "  benchmarks  : ${HNUSS_BUILD_BENCHMARKS}")
+message(STATUS "  fuzzers     : ${HNUSS_FUZZ}")
+message(STATUS "  sanitizers  : ${HNUSS_SANITIZE}")

@@ -8,7 +8,7 @@ set -euo pipefail
 
 # Installed with --no-install-recommends: what they need at build and run time are dependencies.
 PACKAGES=(
-    # toolchain
+    # toolchain (g++ brings gcc's ASan, UBSan, LSan and TSan runtimes, used by .ci/run)
     cmake g++ make ninja-build python3
     # far: linear algebra
     libeigen3-dev
@@ -20,6 +20,9 @@ PACKAGES=(
     pocl-opencl-icd ocl-icd-opencl-dev opencl-headers opencl-clhpp-headers clinfo
     # Vulkan backend (lavapipe on the CPU) and shader tools
     mesa-vulkan-drivers libvulkan-dev vulkan-validationlayers glslang-tools glslc spirv-tools
+    # fuzzing (fuzz/, .ci/run): clang with libFuzzer and the sanitizer runtimes (libclang-rt,
+    # only recommended by clang), and LLVM's OpenMP runtime, which clang's -fopenmp links
+    clang libclang-rt-14-dev libomp-dev
     # viewer (examples/viewer): GL entry points without a generated loader (libepoxy); the panel
     # (Dear ImGui 1.86: a static libimgui.a with its GLFW and OpenGL 3 backends, needs libstb);
     # PNG screenshots, read back by tests/test_viewer.cpp (libpng)

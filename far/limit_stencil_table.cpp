@@ -4,6 +4,7 @@
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <array>
+#include <climits>
 #include <cmath>
 #include <complex>
 #include <map>
@@ -15,6 +16,7 @@
 
 #include "error.h"
 #include "local_submesh.h"
+#include "memory_estimate.h"
 #include "nurss_step.h"
 #include "patch_basis.h"
 
@@ -954,6 +956,20 @@ LimitStencilTable<Real> LimitStencilFactory::createAs(const std::vector<LimitLoc
         if (!(l.u >= 0.0 && l.u <= 1.0) || !(l.v >= 0.0 && l.v <= 1.0))
             throw Error("location " + std::to_string(i) + ": (u, v) = (" + std::to_string(l.u) + ", " +
                         std::to_string(l.v) + ") is not in [0, 1]^2");
+    }
+    // Before allocating: 16 sources per location (a regular patch; near EPs more), each with its
+    // index and one weight per quantity. Row indices are int.
+    if (locations.size() > static_cast<size_t>(INT32_MAX))
+        throw Error(std::to_string(locations.size()) + " limit locations, more than 2^31-1 stencils");
+    {
+        const int64_t n = static_cast<int64_t>(locations.size());
+        const int64_t bytes =
+            tableBytes(n, 16 * n, static_cast<int>(sizeof(Real)), options.secondDerivatives ? 6 : 3);
+        const int64_t budget = impl_->refiner.options().memoryBudgetBytes;
+        if (bytes > budget)
+            throw Error("limit stencils at " + std::to_string(n) + " locations need an estimated " +
+                        formatBytes(bytes) + ", above the memory budget of " + formatBytes(budget) +
+                        " (RefineOptions::memoryBudgetBytes, hnuss --memory-budget GIB)");
     }
     impl_->refiner.refineTo(options.sourceLevel);
     // Locations on irregular faces go to the submesh factory first (one call for all of them);

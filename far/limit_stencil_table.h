@@ -50,7 +50,8 @@ struct LimitOptions {
     int sourceLevel = 0;  // stencils over the vertices of this refinement level
 };
 
-// Builds and owns the refinement it needs; create() may be called many times.
+// Builds and owns the refinement it needs; create() may be called many times, from one thread at
+// a time (it refines and caches on demand). The tables it returns can be evaluated from any.
 class LimitStencilFactory {
 public:
     // With localRefinement (the default), locations on faces whose 4x4 block is not a regular

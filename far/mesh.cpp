@@ -1,7 +1,9 @@
 #include "mesh.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <numeric>
 #include <sstream>
 #include <string>
@@ -21,6 +23,14 @@ std::string facePlace(int f, const std::vector<int>* faceLines, const std::strin
     return s.str();
 }
 
+// "mesh.obj:12: " where vertex v's OBJ line is known, else "mesh.obj: " or "" (no source).
+std::string vertexPrefix(int v, const std::vector<int>* vertexLines, const std::string& sourceName) {
+    if (vertexLines && v < static_cast<int>(vertexLines->size()) && (*vertexLines)[v] > 0)
+        return (sourceName.empty() ? std::string("input") : sourceName) + ":" +
+               std::to_string((*vertexLines)[v]) + ": ";
+    return sourceName.empty() ? std::string() : sourceName + ": ";
+}
+
 struct UnionFind {
     std::vector<int> parent;
     explicit UnionFind(int n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
@@ -34,6 +44,21 @@ struct UnionFind {
 void checkInterval(double d, const std::string& where) {
     if (!std::isfinite(d)) throw Error(where + ": knot interval is not finite");
     if (d < 0) throw Error(where + ": negative knot interval " + std::to_string(d));
+}
+
+// Intervals given by the user: zero, or within [kMinInterval, kMaxInterval]. Only ratios of
+// intervals matter to the scheme, but its rules multiply up to about eight of them (and refinement
+// halves them, up to 18 times with limit evaluation's extra levels): within this range every such
+// product stays a normal double; 1e300 or 4e-320 gave infinite and NaN weights (fuzz_pipeline).
+constexpr double kMinInterval = 1e-30, kMaxInterval = 1e30;
+void checkInputInterval(double d, const std::string& where) {
+    checkInterval(d, where);
+    if (d != 0.0 && !(d >= kMinInterval && d <= kMaxInterval)) {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%.6g", d);
+        throw Error(where + ": knot interval " + buf +
+                    " is outside [1e-30, 1e30] (a nonzero interval must be within that range)");
+    }
 }
 
 }  // namespace
@@ -54,6 +79,13 @@ std::array<int, 2> Mesh::edgeVertices(int e) const {
 int Mesh::otherVertex(int e, int v) const {
     const auto ends = edgeVertices(e);
     return ends[0] == v ? ends[1] : ends[0];
+}
+
+int64_t Mesh::memoryBytes() const {
+    auto bytes = [](const auto& v) { return static_cast<int64_t>(v.capacity() * sizeof(v[0])); };
+    return bytes(faceOffsets_) + bytes(heVertex_) + bytes(heFace_) + bytes(heEdge_) + bytes(heTwin_) +
+           bytes(heNext_) + bytes(edgeHalfEdge_) + bytes(edgeInterval_) + bytes(vertexOffsets_) +
+           bytes(vertexCorner_) + bytes(vertexNeighbor_) + bytes(vertexEdge_) + bytes(vertexIsBoundary_);
 }
 
 int Mesh::vertexEdgeSlot(int v, int e) const {
@@ -78,20 +110,27 @@ double Mesh::intervalBeyond(int w, int e) const {
 }
 
 void Mesh::build(int numVertices, const std::vector<int>& counts, const std::vector<int>& indices,
-                 const std::vector<int>* faceLines, const std::string& sourceName) {
+                 const std::vector<int>* faceLines, const std::vector<int>* vertexLines,
+                 const std::string& sourceName) {
     if (numVertices < 0) throw Error("negative vertex count");
     numVertices_ = numVertices;
     const int64_t total = std::accumulate(counts.begin(), counts.end(), int64_t{0});
     if (total != static_cast<int64_t>(indices.size()))
         throw Error("face-vertex index count " + std::to_string(indices.size()) +
                     " does not match the sum of face sizes " + std::to_string(total));
-    if (total >= INT32_MAX) throw Error("too many face corners for 32-bit indices");
+    // Vertex slots (one per corner, plus one per boundary vertex) are indexed by int too.
+    if (total >= INT32_MAX || total + numVertices >= INT32_MAX)
+        throw Error(std::to_string(total) + " face corners and " + std::to_string(numVertices) +
+                    " vertices: too many for 32-bit indices");
     if (counts.empty()) throw Error((sourceName.empty() ? std::string("input") : sourceName) +
                                     ": the mesh has no faces");
 
     faceOffsets_.assign(1, 0);
     faceOffsets_.reserve(counts.size() + 1);
     heFace_.resize(indices.size());
+    // seenIn[v] == f: v already is a corner of face f. Linear in the face size (a pairwise check
+    // took seconds on one face of 200000 corners, which the OBJ reader accepts).
+    std::vector<int> seenIn(static_cast<size_t>(numVertices), -1);
     for (int f = 0; f < static_cast<int>(counts.size()); ++f) {
         const int n = counts[f];
         if (n < 3)
@@ -103,18 +142,20 @@ void Mesh::build(int numVertices, const std::vector<int>& counts, const std::vec
             if (v < 0 || v >= numVertices)
                 throw Error(facePlace(f, faceLines, sourceName) + " uses vertex " + std::to_string(v) +
                             " out of range (" + std::to_string(numVertices) + " vertices)");
-            for (int j = 0; j < k; ++j)
-                if (indices[off + j] == v)
-                    throw Error(facePlace(f, faceLines, sourceName) + " is degenerate: vertex " +
-                                std::to_string(v) + " appears twice");
+            if (seenIn[v] == f)
+                throw Error(facePlace(f, faceLines, sourceName) + " is degenerate: vertex " +
+                            std::to_string(v) + " appears twice");
+            seenIn[v] = f;
             heFace_[off + k] = f;
         }
         faceOffsets_.push_back(off + n);
     }
     heVertex_ = indices;
 
-    // Outgoing half-edges bucketed by origin (CSR). Twins are found in the short bucket of the tip
-    // vertex; a repeated directed edge means inconsistent orientation or a non-manifold edge.
+    // Outgoing half-edges bucketed by origin (CSR), each bucket sorted by tip vertex: a repeated
+    // directed edge (inconsistent orientation or a non-manifold edge) is two neighbours, and the
+    // twin of a->b is a binary search in b's bucket. O(H log valence): pairwise scans of a bucket
+    // took minutes on one vertex of valence 200000.
     const int numHe = static_cast<int>(indices.size());
     heNext_.resize(numHe);
     for (int f = 0; f < static_cast<int>(counts.size()); ++f) {
@@ -128,22 +169,34 @@ void Mesh::build(int numVertices, const std::vector<int>& counts, const std::vec
         std::vector<int> fill(bucketStart.begin(), bucketStart.end() - 1);
         for (int h = 0; h < numHe; ++h) bucket[fill[heVertex_[h]]++] = h;
     }
+    // Each vertex's first outgoing half-edge in file order starts its fan (numbering depends on it).
+    std::vector<int> firstOutgoing(static_cast<size_t>(numVertices), -1);
     for (int v = 0; v < numVertices; ++v)
-        for (int i = bucketStart[v]; i < bucketStart[v + 1]; ++i)
-            for (int j = bucketStart[v]; j < i; ++j)
-                if (heTip(bucket[i]) == heTip(bucket[j]))
-                    throw Error("edge " + std::to_string(v) + "-" + std::to_string(heTip(bucket[i])) +
-                                " is used in the same direction by " +
-                                facePlace(heFace_[bucket[j]], faceLines, sourceName) + " and " +
-                                facePlace(heFace_[bucket[i]], faceLines, sourceName) +
-                                ": inconsistent orientation or non-manifold edge");
+        if (bucketStart[v + 1] > bucketStart[v]) firstOutgoing[v] = bucket[bucketStart[v]];
+    // (tip, half-edge) order: ties keep file order, so messages name the earlier face first.
+    auto byTip = [&](int x, int y) {
+        const int tx = heTip(x), ty = heTip(y);
+        return tx != ty ? tx < ty : x < y;
+    };
+    for (int v = 0; v < numVertices; ++v) {
+        const auto first = bucket.begin() + bucketStart[v], last = bucket.begin() + bucketStart[v + 1];
+        std::sort(first, last, byTip);
+        for (auto it = first; it + 1 < last; ++it)
+            if (heTip(it[0]) == heTip(it[1]))
+                throw Error("edge " + std::to_string(v) + "-" + std::to_string(heTip(it[1])) +
+                            " is used in the same direction by " +
+                            facePlace(heFace_[it[0]], faceLines, sourceName) + " and " +
+                            facePlace(heFace_[it[1]], faceLines, sourceName) +
+                            ": inconsistent orientation or non-manifold edge");
+    }
     heTwin_.assign(numHe, -1);
     heEdge_.assign(numHe, -1);
     edgeHalfEdge_.clear();
     for (int h = 0; h < numHe; ++h) {
         const int a = heVertex_[h], b = heTip(h);
-        for (int i = bucketStart[b]; i < bucketStart[b + 1]; ++i)
-            if (heTip(bucket[i]) == a) heTwin_[h] = bucket[i];
+        const auto first = bucket.begin() + bucketStart[b], last = bucket.begin() + bucketStart[b + 1];
+        const auto it = std::partition_point(first, last, [&](int x) { return heTip(x) < a; });
+        if (it != last && heTip(*it) == a) heTwin_[h] = *it;
     }
     for (int h = 0; h < numHe; ++h) {
         if (heEdge_[h] >= 0) continue;
@@ -159,12 +212,12 @@ void Mesh::build(int numVertices, const std::vector<int>& counts, const std::vec
     for (int h = 0; h < numHe; ++h) {
         if (heTwin_[h] < 0) {
             if (boundaryStart[heVertex_[h]] >= 0)
-                throw Error("non-manifold vertex " + std::to_string(heVertex_[h]) +
-                            ": it lies on more than one boundary loop");
+                throw Error(vertexPrefix(heVertex_[h], vertexLines, sourceName) + "non-manifold vertex " +
+                            std::to_string(heVertex_[h]) + ": it lies on more than one boundary loop");
             boundaryStart[heVertex_[h]] = h;
         }
     }
-    auto anyOutgoing = [&](int v) { return outgoingCount(v) > 0 ? bucket[bucketStart[v]] : -1; };
+    auto anyOutgoing = [&](int v) { return firstOutgoing[v]; };
 
     vertexOffsets_.assign(1, 0);
     vertexOffsets_.reserve(static_cast<size_t>(numVertices) + 1);
@@ -177,7 +230,9 @@ void Mesh::build(int numVertices, const std::vector<int>& counts, const std::vec
     vertexEdge_.reserve(slots);
     vertexIsBoundary_.assign(numVertices, 0);
     for (int v = 0; v < numVertices; ++v) {
-        if (anyOutgoing(v) < 0) throw Error("vertex " + std::to_string(v) + " is used by no face");
+        if (anyOutgoing(v) < 0)
+            throw Error(vertexPrefix(v, vertexLines, sourceName) + "vertex " + std::to_string(v) +
+                        " is used by no face");
         const bool boundary = boundaryStart[v] >= 0;
         vertexIsBoundary_[v] = boundary;
         int h = boundary ? boundaryStart[v] : anyOutgoing(v);
@@ -201,8 +256,8 @@ void Mesh::build(int numVertices, const std::vector<int>& counts, const std::vec
             if (visited > outgoingCount(v)) break;
         }
         if (visited != outgoingCount(v))
-            throw Error("non-manifold vertex " + std::to_string(v) +
-                        ": its faces form more than one fan");
+            throw Error(vertexPrefix(v, vertexLines, sourceName) + "non-manifold vertex " +
+                        std::to_string(v) + ": its faces form more than one fan");
         vertexOffsets_.push_back(static_cast<int>(vertexEdge_.size()));
     }
 }
@@ -210,7 +265,7 @@ void Mesh::build(int numVertices, const std::vector<int>& counts, const std::vec
 Mesh Mesh::fromDescriptor(const TopologyDescriptor& desc, double defaultInterval) {
     Mesh mesh;
     mesh.build(desc.numVertices, desc.faceVertexCounts, desc.faceVertexIndices, &desc.faceSourceLines,
-               desc.sourceName);
+               &desc.vertexSourceLines, desc.sourceName);
     const std::string src = desc.sourceName.empty() ? "input" : desc.sourceName;
 
     // Quad strips: opposite edges of every quad are one class (the paper assumes equal intervals
@@ -222,11 +277,25 @@ Mesh Mesh::fromDescriptor(const TopologyDescriptor& desc, double defaultInterval
             strips.unite(mesh.faceEdge(f, 0), mesh.faceEdge(f, 2));
             strips.unite(mesh.faceEdge(f, 1), mesh.faceEdge(f, 3));
         }
+    // Edges keyed by their vertex pair, sorted, for the tags: a scan of a vertex's neighbours per
+    // tag would be quadratic in its valence.
+    std::vector<std::pair<uint64_t, int>> edgeKeys;
+    auto key = [](int a, int b) {
+        return (static_cast<uint64_t>(std::min(a, b)) << 32) | static_cast<uint32_t>(std::max(a, b));
+    };
+    if (!desc.intervals.empty()) {
+        edgeKeys.reserve(static_cast<size_t>(numEdges));
+        for (int e = 0; e < numEdges; ++e) {
+            const auto ends = mesh.edgeVertices(e);
+            edgeKeys.emplace_back(key(ends[0], ends[1]), e);
+        }
+        std::sort(edgeKeys.begin(), edgeKeys.end());
+    }
     auto edgeBetween = [&](int a, int b) {
-        if (a < 0 || a >= mesh.numVertices()) return -1;
-        for (int k = 0; k < mesh.valence(a); ++k)
-            if (mesh.vertexNeighbor(a, k) == b) return mesh.vertexEdge(a, k);
-        return -1;
+        if (a < 0 || a >= mesh.numVertices() || b < 0 || b >= mesh.numVertices()) return -1;
+        const uint64_t k = key(a, b);
+        const auto it = std::lower_bound(edgeKeys.begin(), edgeKeys.end(), std::make_pair(k, -1));
+        return it != edgeKeys.end() && it->first == k ? it->second : -1;
     };
     std::vector<double> stripValue(numEdges, -1.0);
     std::vector<int> stripTag(numEdges, -1);
@@ -236,7 +305,7 @@ Mesh Mesh::fromDescriptor(const TopologyDescriptor& desc, double defaultInterval
     };
     for (int i = 0; i < static_cast<int>(desc.intervals.size()); ++i) {
         const IntervalTag& t = desc.intervals[i];
-        checkInterval(t.value, tagPlace(t));
+        checkInputInterval(t.value, tagPlace(t));
         const int edge = edgeBetween(t.vertex0, t.vertex1);
         if (edge < 0) throw Error(tagPlace(t) + ": these vertices share no edge");
         const int root = strips.find(edge);
@@ -249,7 +318,7 @@ Mesh Mesh::fromDescriptor(const TopologyDescriptor& desc, double defaultInterval
         stripValue[root] = t.value;
         stripTag[root] = i;
     }
-    checkInterval(defaultInterval, "default interval");
+    checkInputInterval(defaultInterval, "default interval");
     mesh.edgeInterval_.assign(numEdges, defaultInterval);
     for (int e = 0; e < numEdges; ++e) {
         const int root = strips.find(e);
@@ -265,7 +334,7 @@ Mesh Mesh::fromFaceList(const FaceList& faces) {
     if (faces.faceIntervals.size() != 2 * faces.counts.size())
         throw Error("face interval count does not match face count");
     Mesh mesh;
-    mesh.build(faces.numVertices, faces.counts, faces.indices, nullptr, "");
+    mesh.build(faces.numVertices, faces.counts, faces.indices, nullptr, nullptr, "");
     mesh.edgeInterval_.assign(mesh.numEdges(), -1.0);
     for (int f = 0; f < mesh.numFaces(); ++f) {
         const bool quad = mesh.faceSize(f) == 4;
@@ -287,7 +356,7 @@ Mesh Mesh::fromFacesAndIntervals(int numVertices, const std::vector<int>& faceVe
                                  const std::vector<int>& faceVertexIndices,
                                  const std::vector<double>& cornerIntervals) {
     Mesh mesh;
-    mesh.build(numVertices, faceVertexCounts, faceVertexIndices, nullptr, "");
+    mesh.build(numVertices, faceVertexCounts, faceVertexIndices, nullptr, nullptr, "");
     if (cornerIntervals.size() != faceVertexIndices.size())
         throw Error("corner interval count does not match face-vertex count");
     mesh.edgeInterval_.assign(mesh.numEdges(), -1.0);

@@ -90,6 +90,9 @@ public:
     // The vertex at the other end of edge e from v.
     int otherVertex(int e, int v) const;
 
+    // Bytes held by this mesh's arrays (capacities), for memory accounting.
+    int64_t memoryBytes() const;
+
 private:
     int numVertices_ = 0;
     std::vector<int> faceOffsets_{0};
@@ -103,7 +106,8 @@ private:
     std::vector<char> vertexIsBoundary_;
 
     void build(int numVertices, const std::vector<int>& counts, const std::vector<int>& indices,
-               const std::vector<int>* faceLines, const std::string& sourceName);
+               const std::vector<int>* faceLines, const std::vector<int>* vertexLines,
+               const std::string& sourceName);
 };
 
 }  // namespace hnuss::far

@@ -288,6 +288,7 @@ private:
             }
         }
         if (haveWeights_) data_.weights.push_back(w);
+        data_.topology.vertexSourceLines.push_back(line_);
         ++numVertices_;
     }
 

@@ -30,18 +30,18 @@ inline CubicBasis cubicBasis(const double intervals[5], double s, bool second = 
         b.value[2] = 1.0 - wl;
         return b;
     }
-    double U[7];
-    U[0] = 0.0;  // unused: the recursion below reads U[1..6]
-    U[1] = 0.0;
-    for (int k = 0; k < 5; ++k) U[k + 2] = U[k + 1] + intervals[k];
-    const int p = 3, span = 3;
-    const double x = U[3] + s * d;
-    // ndu[r][j] (r <= j): N_{span-j+r, j}(x); ndu[j][r] (r < j): t_{span+r+1} - t_{span+1-j+r}.
-    double ndu[4][4], left[4], right[4];
+    const int p = 3;
+    // left[j] = x - t_{4-j}, right[j] = t_{3+j} - x for x = t3 + s d, as sums of non-negative
+    // intervals: differences of absolute knots lost an interval below the rounding of its
+    // neighbours' knots (1 next to 1e16: a zero denominator, non-finite weights; found by
+    // fuzz_pipeline).
+    const double sl = s * d, sr = (1.0 - s) * d;
+    double left[4] = {0.0, sl, sl + intervals[1], sl + intervals[1] + intervals[0]};
+    double right[4] = {0.0, sr, sr + intervals[3], sr + intervals[3] + intervals[4]};
+    // ndu[r][j] (r <= j): N_{3-j+r, j}(x); ndu[j][r] (r < j): t_{r+4} - t_{4-j+r}.
+    double ndu[4][4];
     ndu[0][0] = 1.0;
     for (int j = 1; j <= p; ++j) {
-        left[j] = x - U[span + 1 - j];
-        right[j] = U[span + j] - x;
         double saved = 0.0;
         for (int r = 0; r < j; ++r) {
             ndu[j][r] = right[r + 1] + left[j - r];

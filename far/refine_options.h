@@ -1,5 +1,6 @@
 #pragma once
 // Scheme options shared by the API and every CLI command.
+#include <cstdint>
 
 namespace hnuss::far {
 
@@ -19,6 +20,18 @@ struct RefineOptions {
     // A level with more vertices than this is refused before it is allocated (about 230 bytes
     // per vertex of tables and topology were measured on a 256x256 grid at level 3).
     long long maxVertices = 50'000'000;
+    // Refinement (all levels a Refiner keeps), a factorized table or a limit table whose estimated
+    // memory (memory_estimate.h) exceeds this is refused before it is allocated. Default: a fixed
+    // 8 GiB rather than a fraction of this machine's memory, so that a command is accepted or
+    // refused the same way everywhere (tests, CI, users' reports); `hnuss --memory-budget GIB`.
+    int64_t memoryBudgetBytes = int64_t(8) << 30;
+    // Refinement refuses a vertex of higher valence and a face with more corners (whose NURSS
+    // face point would have that valence). An EP of valence n builds dense local matrices of
+    // order ~10 n (2n x 2n for the Section 4.2 rule, the stationary local scheme of limit
+    // evaluation): measured on one EP of a fan, limit evaluation took 1.1 s at n = 64, 10 s at
+    // 128 and 135 s (0.9 GB) at 256, refinement to level 2 0.8 s at 256 and 10 s at 512.
+    // 64 keeps one EP around a second; real meshes rarely exceed valence 10-20.
+    int maxValence = 64;
 };
 
 }  // namespace hnuss::far

@@ -1,10 +1,12 @@
 #include "refiner.h"
 
+#include <algorithm>
 #include <climits>
 #include <string>
 
 #include "error.h"
 #include "hybrid_step.h"
+#include "memory_estimate.h"
 #include "nurss_step.h"
 
 namespace hnuss::far {
@@ -25,11 +27,81 @@ Refiner::Level Refiner::makeLevel(SplitResult&& s) {
     return l;
 }
 
+namespace {
+
+std::string budgetHint() {
+    return "RefineOptions::memoryBudgetBytes, hnuss --memory-budget GIB";
+}
+
+template <class V>
+int64_t capacityBytes(const V& v) {
+    return static_cast<int64_t>(v.capacity() * sizeof(v[0]));
+}
+
+template <class Real>
+int64_t tableCapacityBytes(const StencilTable<Real>& t) {
+    return capacityBytes(t.sizes) + capacityBytes(t.offsets) + capacityBytes(t.indices) +
+           capacityBytes(t.weights);
+}
+
+}  // namespace
+
+void Refiner::checkRefinable() {
+    if (refinableChecked_) return;
+    // Valence and face-size limits (RefineOptions::maxValence says why): before any step, so that
+    // an enormous fan or polygon is refused at once instead of after minutes of dense algebra.
+    const Mesh& m = mesh(0);
+    const int limit = options_.maxValence;
+    for (int v = 0; v < m.numVertices(); ++v)
+        if (m.valence(v) > limit)
+            throw Error("vertex " + std::to_string(v) + " has valence " + std::to_string(m.valence(v)) +
+                        ", above the maximum valence " + std::to_string(limit) +
+                        " for refinement (RefineOptions::maxValence)");
+    for (int f = 0; f < m.numFaces(); ++f)
+        if (m.faceSize(f) > limit)
+            throw Error("face " + std::to_string(f) + " has " + std::to_string(m.faceSize(f)) +
+                        " corners, above the maximum valence " + std::to_string(limit) +
+                        " for refinement (its face point would have that valence; "
+                        "RefineOptions::maxValence)");
+    refinableChecked_ = true;
+}
+
+void Refiner::checkEstimate(const Mesh& parent, int parentLevel, int level, bool nurss) const {
+    const RefinementEstimate e = estimateRefinement(countsOf(parent), parentLevel, level, nurss);
+    if (!e.overflow.empty())
+        throw Error("refining to level " + std::to_string(level) + ": level " +
+                    std::to_string(e.overflowLevel) + " would have more than 2^31-1 " + e.overflow +
+                    " (up to " + std::to_string(e.overflowCount) + "), beyond 32-bit indices");
+    const int64_t held = memoryBytes();
+    const int64_t total = e.bytes > INT64_MAX - held ? INT64_MAX : e.bytes + held;
+    if (total > options_.memoryBudgetBytes)
+        throw Error("refining to level " + std::to_string(level) + " needs an estimated " +
+                    formatBytes(total) + " (up to " + std::to_string(e.finest.vertices) +
+                    " vertices at level " + std::to_string(level) + "), above the memory budget of " +
+                    formatBytes(options_.memoryBudgetBytes) + " (" + budgetHint() + ")");
+}
+
+int64_t Refiner::memoryBytes() const {
+    int64_t bytes = 0;
+    auto level = [&](const Level& l) {
+        if (l.mesh) bytes += l.mesh->memoryBytes();
+        bytes += capacityBytes(l.faces.counts) + capacityBytes(l.faces.indices) +
+                 capacityBytes(l.faces.cornerIntervals) + capacityBytes(l.faces.faceIntervals);
+        bytes += tableCapacityBytes(l.fromPrevious) + capacityBytes(l.origins) +
+                 capacityBytes(l.childFaceOffsets);
+    };
+    for (const Level& l : levels_) level(l);
+    if (hybrid_) level(*hybrid_);
+    return bytes + capacityBytes(hybridParents_);
+}
+
 void Refiner::refineTo(int level) {
     if (level < 0) throw Error("negative refinement level " + std::to_string(level));
     if (level > kMaxLevel)
         throw Error("refinement level " + std::to_string(level) + " exceeds the maximum " +
                     std::to_string(kMaxLevel));
+    if (maxLevel() >= level) return;
+    checkRefinable();
     while (maxLevel() < level) {
         // Each split adds at most one vertex per edge and per face: check before allocating.
         auto checkBudget = [&](const Mesh& parent) {
@@ -43,6 +115,7 @@ void Refiner::refineTo(int level) {
         };
         if (maxLevel() == 0 && needsNurssStep(mesh(0))) {
             // Non-quad faces: level 1 is one NURSS step, HNUSS starts from its all-quad mesh.
+            checkEstimate(mesh(0), 0, level, true);
             checkBudget(mesh(0));
             levels_.push_back(makeLevel(nurssStep(mesh(0))));
             continue;
@@ -50,6 +123,7 @@ void Refiner::refineTo(int level) {
         refineHybrid();
         const bool first = maxLevel() == hybridBaseLevel_;
         const Mesh& parent = first ? *hybrid_->mesh : mesh(maxLevel());
+        checkEstimate(parent, maxLevel(), level, false);
         checkBudget(parent);
         Level next = makeLevel(splitStep(parent, options_));
         // Without EPs the hybrid step changes nothing and its table is the identity.
@@ -60,6 +134,7 @@ void Refiner::refineTo(int level) {
 
 void Refiner::refineHybrid() {
     if (hybrid_) return;
+    checkRefinable();
     if (maxLevel() == 0 && needsNurssStep(mesh(0))) refineTo(1);  // the NURSS level only
     hybridBaseLevel_ = maxLevel();
     HybridResult h = hybridStep(mesh(maxLevel()), options_);
@@ -100,9 +175,27 @@ const StencilTable<double>& Refiner::levelTable(int level) const {
 }
 
 StencilTable<double> Refiner::factorizedTable(int level) const {
+    if (level < 0 || level > maxLevel())
+        throw Error("no factorized table for level " + std::to_string(level) + " (refined to level " +
+                    std::to_string(maxLevel()) + ")");
     if (level == 0) return identityTable(mesh(0).numVertices());
     StencilTable<double> t = levelTable(1);
-    for (int k = 2; k <= level; ++k) t = composeTables(levelTable(k), t);
+    for (int k = 2; k <= level; ++k) {
+        // Before allocating: the product's estimated size (and its scratch rows over the control
+        // vertices) next to what is held, the previous product included.
+        const StencilTable<double>& outer = levelTable(k);
+        const int64_t entries = estimateComposedEntries(outer, t);
+        const int64_t product = tableBytes(outer.numStencils(), entries, 8) +
+                                int64_t(t.numSources) * (8 + 4);
+        const int64_t held = memoryBytes() + tableCapacityBytes(t);
+        if (product > options_.memoryBudgetBytes - std::min(held, options_.memoryBudgetBytes))
+            throw Error("the factorized table of level " + std::to_string(level) + " needs an estimated " +
+                        formatBytes(product) + " at level " + std::to_string(k) + " (" +
+                        std::to_string(entries) + " weights) besides the " + formatBytes(held) +
+                        " held, above the memory budget of " + formatBytes(options_.memoryBudgetBytes) +
+                        " (" + budgetHint() + ")");
+        t = composeTables(outer, t);
+    }
     return t;
 }
 
@@ -128,6 +221,9 @@ const std::vector<int>& Refiner::hybridParents() const {
 
 std::vector<double> refinePoints(const Refiner& refiner, int level, const std::vector<double>& points,
                                  int stride) {
+    if (level < 0 || level > refiner.maxLevel())
+        throw Error("refinePoints: level " + std::to_string(level) + " has not been refined (max " +
+                    std::to_string(refiner.maxLevel()) + ")");
     std::vector<double> p = points;
     for (int k = 1; k <= level; ++k) p = applyTable(refiner.levelTable(k), p, stride);
     return p;

@@ -19,6 +19,8 @@
 
 namespace hnuss::far {
 
+// Not thread-safe, not even its const calls (levels' meshes and composed tables are built on
+// first use): refine and build tables on one thread; the tables can then be shared read-only.
 class Refiner {
 public:
     // Each level has about 4x the vertices of the previous one; 12 levels of even one quad is
@@ -28,6 +30,11 @@ public:
     explicit Refiner(Mesh control, RefineOptions options = {});
 
     // Refines until `level` exists (throws Error on a configuration the rules cannot handle).
+    // Before each step the memory of the whole remaining request is estimated from the current
+    // level's counts (memory_estimate.h): above RefineOptions::memoryBudgetBytes, or with a level
+    // beyond 32-bit indices, it throws Error naming the estimate, the budget and the level before
+    // allocating. A vertex of valence, or a face with more corners, above
+    // RefineOptions::maxValence is refused (naming it) before the first step.
     void refineTo(int level);
     // The hybrid step alone (after the NURSS step if the mesh needs one), without the first
     // split: validates what the first level needs and gives hybridMesh().
@@ -43,6 +50,8 @@ public:
     // Stencils of level `level` (>= 1) from level-1.
     const StencilTable<double>& levelTable(int level) const;
     // Vertices of level `level` from the control vertices (product of the per-level tables).
+    // Each product is estimated first (estimateComposedEntries) and refused above the memory
+    // budget, counting what the Refiner holds.
     StencilTable<double> factorizedTable(int level) const;
     // Origins of level `level`'s vertices in level-1's mesh; for level hybridBaseLevel()+1 the
     // parent is the hybrid mesh (hybridMesh()), whose vertices are wedges of hybridParents().
@@ -62,6 +71,9 @@ public:
 
     const RefineOptions& options() const { return options_; }
 
+    // Bytes held now: every level's mesh or face list, tables and origins, and the hybrid level.
+    int64_t memoryBytes() const;
+
 private:
     struct Level {
         mutable std::unique_ptr<Mesh> mesh;  // built from `faces` on first use
@@ -74,6 +86,9 @@ private:
         std::vector<int> childFaceOffsets;  // in the parent mesh's faces (hybrid for the first split)
     };
     static Level makeLevel(SplitResult&& s);
+    void checkRefinable();
+    void checkEstimate(const Mesh& parent, int parentLevel, int level, bool nurss) const;
+    bool refinableChecked_ = false;
     RefineOptions options_;
     std::vector<Level> levels_;
     std::unique_ptr<Level> hybrid_;

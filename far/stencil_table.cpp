@@ -37,7 +37,52 @@ void validateTable(const StencilTable<Real>& t, const char* what) {
     }
 }
 
+// Entries of outer ∘ inner (tables already validated): the unmerged count is an exact upper
+// bound but can overshoot several-fold (merging is the point of factorizing), so estimate from a
+// symbolic pass over evenly spaced rows (with a 1/16 margin); `stamp` (inner.numSources entries,
+// all -1) is scratch and left all -1.
+int64_t composedEntries(const StencilTable<double>& outer, const StencilTable<double>& inner,
+                        std::vector<int>& stamp) {
+    const int rows = outer.numStencils();
+    int64_t upper = 0;
+    for (int r = 0; r < rows; ++r) {
+        const int64_t b = outer.offsets[r], e = b + outer.sizes[r];
+        for (int64_t k = b; k < e; ++k) upper += inner.sizes[outer.indices[k]];
+    }
+    const int samples = std::min(rows, 512);
+    if (samples == 0 || rows <= samples) return upper;
+    int64_t sampled = 0;
+    for (int s = 0; s < samples; ++s) {
+        const int r = static_cast<int>(static_cast<int64_t>(s) * rows / samples);
+        const int64_t b = outer.offsets[r], e = b + outer.sizes[r];
+        for (int64_t k = b; k < e; ++k) {
+            const int j = outer.indices[k];
+            const int64_t ib = inner.offsets[j], ie = ib + inner.sizes[j];
+            for (int64_t m = ib; m < ie; ++m) {
+                const int i = inner.indices[m];
+                if (stamp[i] != r) {
+                    stamp[i] = r;
+                    ++sampled;
+                }
+            }
+        }
+    }
+    std::fill(stamp.begin(), stamp.end(), -1);
+    return std::min(upper, sampled * rows / samples + sampled * rows / samples / 16 + 64);
+}
+
 }  // namespace
+
+int64_t estimateComposedEntries(const StencilTable<double>& outer, const StencilTable<double>& inner) {
+    if (outer.numSources != inner.numStencils())
+        throw Error("estimateComposedEntries: outer table reads " + std::to_string(outer.numSources) +
+                    " sources but inner table has " + std::to_string(inner.numStencils()) +
+                    " stencils");
+    validateTable(outer, "estimateComposedEntries (outer)");
+    validateTable(inner, "estimateComposedEntries (inner)");
+    std::vector<int> stamp(static_cast<size_t>(inner.numSources), -1);
+    return composedEntries(outer, inner, stamp);
+}
 
 template <class Real>
 int64_t StencilTable<Real>::byteSize() const {
@@ -84,36 +129,7 @@ StencilTable<double> composeTables(const StencilTable<double>& outer,
     std::vector<int> stamp(static_cast<size_t>(n), -1);
     std::vector<int> touched;
 
-    // Reserve: the unmerged count is an exact upper bound but can overshoot several-fold (merging
-    // is the point of factorizing), so estimate from a symbolic pass over evenly spaced rows and
-    // let the vectors grow if the estimate is short.
-    int64_t upper = 0;
-    for (int r = 0; r < rows; ++r) {
-        const int64_t b = outer.offsets[r], e = b + outer.sizes[r];
-        for (int64_t k = b; k < e; ++k) upper += inner.sizes[outer.indices[k]];
-    }
-    int64_t estimate = upper;
-    const int samples = std::min(rows, 512);
-    if (samples > 0 && rows > samples) {
-        int64_t sampled = 0;
-        for (int s = 0; s < samples; ++s) {
-            const int r = static_cast<int>(static_cast<int64_t>(s) * rows / samples);
-            const int64_t b = outer.offsets[r], e = b + outer.sizes[r];
-            for (int64_t k = b; k < e; ++k) {
-                const int j = outer.indices[k];
-                const int64_t ib = inner.offsets[j], ie = ib + inner.sizes[j];
-                for (int64_t m = ib; m < ie; ++m) {
-                    const int i = inner.indices[m];
-                    if (stamp[i] != r) {
-                        stamp[i] = r;
-                        ++sampled;
-                    }
-                }
-            }
-        }
-        std::fill(stamp.begin(), stamp.end(), -1);
-        estimate = std::min(upper, sampled * rows / samples + sampled * rows / samples / 16 + 64);
-    }
+    const int64_t estimate = composedEntries(outer, inner, stamp);
     out.indices.reserve(static_cast<size_t>(estimate));
     out.weights.reserve(static_cast<size_t>(estimate));
 

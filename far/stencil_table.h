@@ -31,6 +31,11 @@ StencilTable<Real> convertTable(const StencilTable<double>& table);
 StencilTable<double> composeTables(const StencilTable<double>& outer,
                                    const StencilTable<double>& inner);
 
+// Estimated number of entries of composeTables(outer, inner), from a symbolic pass over up to
+// 512 evenly spaced rows (exact for smaller tables, sampled with a 1/16 margin otherwise): the
+// memory check before a factorized table is composed.
+int64_t estimateComposedEntries(const StencilTable<double>& outer, const StencilTable<double>& inner);
+
 // Identity over n vertices (each stencil one weight 1).
 StencilTable<double> identityTable(int n);
 // True if stencil i is exactly vertex i with weight 1 for every i (composing with it is a copy).

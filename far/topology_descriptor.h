@@ -22,6 +22,7 @@ struct TopologyDescriptor {
     std::vector<int> faceVertexIndices;  // concatenated, 0-based, counter-clockwise
     std::vector<IntervalTag> intervals;  // edges reached by no tag (directly or along a strip) get 1
     std::vector<int> faceSourceLines;    // optional, one per face: OBJ line, for messages
+    std::vector<int> vertexSourceLines;  // optional, one per vertex: OBJ line, for messages
     std::string sourceName;              // optional: file name used in messages
 };
 

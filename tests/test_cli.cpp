@@ -3,9 +3,7 @@
 // (0 ok, 1 input/computation error, 2 bad usage), one-line messages that name the problem, and
 // that `refine` and `limit` output reloads; `eval` and `limit` are checked for line counts,
 // finite numbers, the rational quotient rule, and boundaries shared by two faces.
-//
-// The binary: HNUSS_CLI_PATH if defined, else HNUSS_CLI (tests/CMakeLists.txt defines it when
-// the tool is built), else "${HNUSS_SOURCE_DIR}/build/hnuss" (skipped if that does not exist).
+// The binary and the Cli fixture: cli_support.h.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -21,66 +19,13 @@
 #include <string>
 #include <vector>
 
-#ifndef _WIN32
-#include <sys/wait.h>
-#include <unistd.h>
-#endif
+#include "cli_support.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-#ifdef HNUSS_SOURCE_DIR
-const std::string kSourceDir = HNUSS_SOURCE_DIR;
-#else
-const std::string kSourceDir = ".";
-#endif
-
-#if defined(HNUSS_CLI_PATH)
-const std::string kCli = HNUSS_CLI_PATH;
-const bool kCliConfigured = true;
-#elif defined(HNUSS_CLI)
-const std::string kCli = HNUSS_CLI;
-const bool kCliConfigured = true;
-#else
-const std::string kCli = kSourceDir + "/build/hnuss";
-const bool kCliConfigured = false;
-#endif
-
-std::string dataMesh(const std::string& name) { return kSourceDir + "/examples/data/" + name; }
-
-// Single-quoted for /bin/sh.
-std::string sh(const std::string& s) {
-    std::string out = "'";
-    for (char c : s) {
-        if (c == '\'')
-            out += "'\\''";
-        else
-            out += c;
-    }
-    return out + "'";
-}
-
-std::string readFile(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-void writeFile(const fs::path& p, const std::string& text) {
-    std::ofstream out(p, std::ios::binary);
-    out << text;
-}
-
-bool contains(const std::string& haystack, const std::string& needle) {
-    return haystack.find(needle) != std::string::npos;
-}
-
-struct Result {
-    int status = -1;      // exit status; -1 if the process did not exit normally (signal)
-    std::string out, err;
-};
+using namespace hnuss::test;
 
 // The value of `"key": <number>` in flat JSON text (first occurrence after `from`), or NaN.
 double jsonValue(const std::string& json, const std::string& key, size_t from = 0) {
@@ -202,73 +147,8 @@ std::string withWeights(const std::string& obj) {
     return out;
 }
 
-class Cli : public ::testing::Test {
-protected:
-    fs::path dir;
 
-    void SetUp() override {
-#ifdef _WIN32
-        GTEST_SKIP() << "the CLI tests use /bin/sh redirection";
-#else
-        if (!fs::exists(kCli)) {
-            if (kCliConfigured) FAIL() << "hnuss tool not found at " << kCli;
-            GTEST_SKIP() << "hnuss tool not built (" << kCli << ")";
-        }
-        std::random_device rd;
-        dir = fs::temp_directory_path() /
-              ("hnuss_test_cli_" + std::to_string(::getpid()) + "_" + std::to_string(rd()));
-        fs::create_directories(dir);
-#endif
-    }
-
-    void TearDown() override {
-        std::error_code ec;
-        if (!dir.empty()) fs::remove_all(dir, ec);
-    }
-
-    std::string tmp(const std::string& name) const { return (dir / name).string(); }
-
-    // Runs `hnuss ARGS` (ARGS already quoted for the shell where needed).
-    Result run(const std::string& args) {
-        Result r;
-#ifndef _WIN32
-        const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-        const std::string cmd =
-            sh(kCli) + " " + args + " >" + sh(out.string()) + " 2>" + sh(err.string()) + " </dev/null";
-        const int w = std::system(cmd.c_str());
-        r.status = (w != -1 && WIFEXITED(w)) ? WEXITSTATUS(w) : -1;
-        r.out = readFile(out);
-        r.err = readFile(err);
-#else
-        (void)args;
-#endif
-        return r;
-    }
-
-    // A failure: the given status, nothing on stdout, exactly one line "hnuss: ..." on stderr
-    // that contains every one of `names`.
-    static void checkFailure(const Result& r, int status, const std::vector<std::string>& names) {
-        EXPECT_EQ(r.status, status) << "stderr: " << r.err;
-        EXPECT_EQ(r.out, "");
-        EXPECT_EQ(r.err.compare(0, 7, "hnuss: "), 0) << "stderr: " << r.err;
-        ASSERT_FALSE(r.err.empty());
-        EXPECT_EQ(r.err.back(), '\n');
-        EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "more than one line: " << r.err;
-        for (const auto& n : names) EXPECT_TRUE(contains(r.err, n)) << "'" << n << "' not in: " << r.err;
-    }
-    void expectFailure(const std::string& args, int status, const std::vector<std::string>& names) {
-        SCOPED_TRACE("hnuss " + args);
-        checkFailure(run(args), status, names);
-    }
-
-    Result expectSuccess(const std::string& args) {
-        SCOPED_TRACE("hnuss " + args);
-        Result r = run(args);
-        EXPECT_EQ(r.status, 0) << "stderr: " << r.err;
-        EXPECT_EQ(r.err, "");
-        return r;
-    }
-};
+using Cli = CliTest;
 
 // --- help -----------------------------------------------------------------------------------
 
@@ -1014,6 +894,28 @@ TEST_F(Cli, MalformedObjNamesLine) {
     const std::string nonManifold = tmp("nm.obj");
     writeFile(nonManifold, "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\nf 1 2 3 4\n");
     expectFailure("info " + sh(nonManifold), 1, {"nm.obj"});
+}
+
+TEST_F(Cli, MemoryBudgetFlag) {
+    const std::string cube = sh(dataMesh("cube.obj")), out = sh(tmp("x.obj"));
+    EXPECT_TRUE(contains(expectSuccess("--help").out, "--memory-budget GIB"));
+    EXPECT_TRUE(contains(expectSuccess("refine --help").out, "default 8"));
+    // Refused before allocating, naming the estimate, the budget and the level.
+    expectFailure("refine " + cube + " --level 7 -o " + out + " --memory-budget 0.01", 1,
+                  {"cube.obj", "refining to level 7", "needs an estimated", "MiB", "memory budget of 10.2 MiB",
+                   "--memory-budget"});
+    EXPECT_FALSE(fs::exists(tmp("x.obj")));
+    expectFailure("stencils " + cube + " --level 6 --factorize --memory-budget 0.003", 1,
+                  {"memory budget of 3.1 MiB"});
+    expectFailure("limit " + cube + " --tess 64 -o " + out + " --memory-budget 0.001", 1,
+                  {"limit stencils at", "locations need an estimated"});
+    expectSuccess("refine " + cube + " --level 2 -o " + out + " --memory-budget 0.5");
+    for (const char* bad : {"0", "-1", "abc", "1e3", "inf", "nan", "2000000", ".", "1..2"})
+        expectFailure("refine " + cube + " --level 1 -o " + out + " --memory-budget " + sh(bad), 2,
+                      {"--memory-budget"});
+    // The default (8 GiB) refuses what would need more, whatever the vertex limit says.
+    expectFailure("refine " + sh(dataMesh("torus_nonuniform.obj")) + " --level 11 -o " + out, 1,
+                  {"refining to level 11"});
 }
 
 TEST_F(Cli, UnwritableOutput) {

@@ -288,7 +288,7 @@ struct OsdSide {
     double buildMs = 0;
     int64_t buildPeakBytes = -1;
 #ifdef HNUSS_HAVE_OPENSUBDIV
-    std::unique_ptr<const OpenSubdiv::Far::StencilTable> table;
+    std::unique_ptr<const OpenSubdiv::Far::StencilTableReal<float>> table;
 #endif
 };
 
@@ -307,12 +307,14 @@ OsdSide buildOsd(const far::TopologyDescriptor& topology, int level) {
             bench::osdDescriptor(topology), Factory::Options(OpenSubdiv::Sdc::SCHEME_CATMARK, sdc)));
         if (!refiner) return;
         refiner->RefineUniform(OFar::TopologyRefiner::UniformOptions(level));
-        OFar::StencilTableFactory::Options options;
+        // The Real<float> factory: StencilTableFactory::Create downcasts its StencilTableReal<float>
+        // to StencilTable, an object of another type (UB, reported by UBSan in the sanitizer build).
+        OFar::StencilTableFactoryReal<float>::Options options;
         options.generateIntermediateLevels = false;
         options.factorizeIntermediateLevels = true;
         options.generateOffsets = true;
         options.maxLevel = static_cast<unsigned>(level);
-        o.table.reset(OFar::StencilTableFactory::Create(*refiner, options));
+        o.table.reset(OFar::StencilTableFactoryReal<float>::Create(*refiner, options));
     });
     o.buildMs = msSince(t0);
     if (!o.table) {
@@ -336,7 +338,7 @@ void osdRows(const OsdSide& o, const std::vector<int>& lengths, int repeat, std:
     }
 #ifdef HNUSS_HAVE_OPENSUBDIV
     namespace Osd = OpenSubdiv::Osd;
-    const OpenSubdiv::Far::StencilTable& s = *o.table;
+    const OpenSubdiv::Far::StencilTableReal<float>& s = *o.table;
     for (int L : lengths) {
         std::vector<float> src(size_t(o.shape.sources) * L, 1.0f), dst(size_t(o.shape.stencils) * L);
         const Osd::BufferDescriptor d(0, L, L);

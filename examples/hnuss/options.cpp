@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 
 #include "far/refiner.h"
 
@@ -11,6 +12,9 @@ namespace {
 
 const char* const kAlphaFlag = "--alpha";
 const char* const kFirstLevelFlag = "--first-level";
+const char* const kMemoryBudgetFlag = "--memory-budget";
+// Largest --memory-budget: 2^20 GiB (1 PiB) keeps the byte count far inside int64.
+constexpr double kMaxBudgetGib = 1048576.0;
 
 }  // namespace
 
@@ -119,6 +123,7 @@ ParsedArgs parseArgs(const std::string& command, const std::vector<std::string>&
     for (const auto& f : flags) specs[f.name] = Spec{!f.value.empty()};
     specs[kAlphaFlag] = Spec{true};
     specs[kFirstLevelFlag] = Spec{true};
+    specs[kMemoryBudgetFlag] = Spec{true};
 
     bool flagsDone = false;
     for (size_t i = 0; i < args.size(); ++i) {
@@ -171,6 +176,24 @@ far::RefineOptions schemeOptions(const ParsedArgs& args) {
     it = args.values.find(kFirstLevelFlag);
     if (it != args.values.end())
         o.firstLevelRule = parseEnum(firstLevelValues(), args.command, kFirstLevelFlag, it->second);
+    it = args.values.find(kMemoryBudgetFlag);
+    if (it != args.values.end()) {
+        // GiB, fractions allowed ("0.5"); digits and one '.' only (no exponents, signs, inf, nan).
+        const std::string& text = it->second;
+        bool ok = !text.empty() && text.size() <= 20;
+        int dots = 0, digits = 0;
+        for (char c : text) {
+            if (c == '.') ++dots;
+            else if (c >= '0' && c <= '9') ++digits;
+            else ok = false;
+        }
+        const double gib = ok && dots <= 1 && digits > 0 ? std::strtod(text.c_str(), nullptr) : -1.0;
+        if (!(gib > 0.0) || gib > kMaxBudgetGib)
+            throw UsageError(args.command + ": " + kMemoryBudgetFlag + " must be a number of GiB above 0 and at most " +
+                             std::to_string(static_cast<int64_t>(kMaxBudgetGib)) + ", got " + quoted(text));
+        o.memoryBudgetBytes = static_cast<int64_t>(gib * double(int64_t(1) << 30));
+        if (o.memoryBudgetBytes < 1) o.memoryBudgetBytes = 1;
+    }
     return o;
 }
 
@@ -191,8 +214,15 @@ int ParsedArgs::level(const std::string& flag) const {
 }
 
 std::string schemeFlagsHelp() {
+    const far::RefineOptions defaults;
     return enumHelp(kAlphaFlag, alphaValues(), "alpha_j of the zero-face rule") +
-           enumHelp(kFirstLevelFlag, firstLevelValues(), "rule for the EP points of level 1");
+           enumHelp(kFirstLevelFlag, firstLevelValues(), "rule for the EP points of level 1") +
+           "  " + kMemoryBudgetFlag + " GIB\n"
+           "      memory budget in GiB (default " + std::to_string(defaults.memoryBudgetBytes >> 30) +
+           "): refinement, factorized and limit tables whose\n"
+           "      estimated memory is larger are refused before they are allocated\n"
+           "  (refinement also refuses a vertex of valence, or a face with more corners, above " +
+           std::to_string(defaults.maxValence) + ")\n";
 }
 
 std::string flagsHelp(const std::vector<FlagSpec>& flags) {

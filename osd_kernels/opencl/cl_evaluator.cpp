@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <map>
+#include <mutex>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -41,6 +42,11 @@ struct ClDevice::Impl {
     // (double, length, derivatives): derivatives -1 is evalStencils, 0..3 evalLimitStencils with
     // bit 0 = du, bit 1 = dv.
     std::map<std::tuple<bool, int, int>, cl::Kernel> kernels;
+    // Held from the kernel lookup through the last enqueue of an evaluation: the cache is shared,
+    // and so is each cl::Kernel, whose arguments (clSetKernelArg, the one OpenCL call that is not
+    // thread-safe) are captured by the enqueue. Evaluations from several threads gave wrong
+    // results, CL_INVALID_KERNEL_ARGS and crashes without it (tests/test_concurrency.cpp).
+    std::mutex launchMutex;
 
     cl::Kernel& kernel(bool isDouble, int length, int derivatives = -1) {
         const auto key = std::make_tuple(isDouble, length, derivatives);
@@ -136,8 +142,9 @@ ClBuffer<Real>::ClBuffer(std::shared_ptr<ClDevice> device, int64_t count) : coun
     if (sizeof(Real) == 8 && !device->supportsDouble())
         throw Error("OpenCL: " + device->description() + " has no double precision (cl_khr_fp64)");
     if (count > device->maxAllocationBytes() / static_cast<int64_t>(sizeof(Real)))
-        throw Error("OpenCL: a buffer of " + std::to_string(count) + " elements (" +
-                    std::to_string(count * static_cast<int64_t>(sizeof(Real))) + " bytes) exceeds " +
+        // No byte count in the message: count * sizeof(Real) can exceed INT64_MAX here.
+        throw Error("OpenCL: a buffer of " + std::to_string(count) + " elements of " +
+                    std::to_string(sizeof(Real)) + " bytes exceeds " +
                     device->description() + "'s largest allocation of " +
                     std::to_string(device->maxAllocationBytes()) + " bytes");
     impl_->device = std::move(device);
@@ -335,8 +342,9 @@ int checkCall(const ClBuffer<Real>& src, const BufferDescriptor& srcDesc, const 
     return end;
 }
 
-// Launches one kernel per chunk that meets [start, end); `setChunkArgs(kernel, chunk)` sets the
-// table arguments that differ per chunk, the last three arguments are (first, start, end).
+// Enqueues one kernel per chunk that meets [start, end) (the caller holds launchMutex and then
+// waits for the queue); `setChunkArgs(kernel, chunk)` sets the table arguments that differ per
+// chunk, the last three arguments are (first, start, end).
 template <class SetChunkArgs>
 void launchChunks(ClDevice::Impl& dev, cl::Kernel& k, const std::vector<ClChunk>& chunks, int start, int end,
                   SetChunkArgs setChunkArgs) {
@@ -353,7 +361,6 @@ void launchChunks(ClDevice::Impl& dev, cl::Kernel& k, const std::vector<ClChunk>
         dev.queue.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange((items + group - 1) / group * group),
                                        cl::NDRange(group));
     }
-    dev.queue.finish();
 }
 
 }  // namespace
@@ -366,6 +373,7 @@ void ClEvaluator::evalStencils(const ClBuffer<Real>& src, const BufferDescriptor
     if (start == end) return;
     ClDevice::Impl& dev = table.impl().device->impl();
     try {
+        std::unique_lock<std::mutex> lock(dev.launchMutex);
         cl::Kernel& k = dev.kernel(sizeof(Real) == 8, srcDesc.length);
         k.setArg(0, src.impl().buffer);
         k.setArg(1, static_cast<cl_long>(srcDesc.offset));
@@ -379,6 +387,8 @@ void ClEvaluator::evalStencils(const ClBuffer<Real>& src, const BufferDescriptor
             kk.setArg(8, c.indices);
             kk.setArg(9, c.weights);
         });
+        lock.unlock();
+        dev.queue.finish();
     } catch (const cl::Error& e) {
         fail("evaluating " + std::to_string(end - start) + " stencils", e);
     }
@@ -403,6 +413,7 @@ void ClEvaluator::evalLimitStencils(const ClBuffer<Real>& src, const BufferDescr
     if (start == end) return;
     ClDevice::Impl& dev = table.impl().device->impl();
     try {
+        std::unique_lock<std::mutex> lock(dev.launchMutex);
         cl::Kernel& k = dev.kernel(sizeof(Real) == 8, srcDesc.length, (du ? 1 : 0) | (dv ? 2 : 0));
         // An output that is not computed is never touched: dst stands in for its buffer argument.
         k.setArg(0, src.impl().buffer);
@@ -423,6 +434,8 @@ void ClEvaluator::evalLimitStencils(const ClBuffer<Real>& src, const BufferDescr
             kk.setArg(16, c.duWeights);
             kk.setArg(17, c.dvWeights);
         });
+        lock.unlock();
+        dev.queue.finish();
     } catch (const cl::Error& e) {
         fail("evaluating " + std::to_string(end - start) + " limit stencils", e);
     }

@@ -6,6 +6,10 @@
 // per (element type, length, kernel) and cached in the ClDevice. Float everywhere, double where the
 // device has cl_khr_fp64. Failures throw far::Error naming what is missing or wrong.
 //
+// Threads: one device, its tables and buffers may be used from several threads at once (each
+// evaluation into its own destination); launches are serialised on the device's kernels, the
+// evaluations then run on its one in-order queue (tests/test_concurrency.cpp).
+//
 // Big tables: a table goes to the device in chunks of consecutive stencils, each of its arrays
 // within the device's largest allocation (CL_DEVICE_MAX_MEM_ALLOC_SIZE), one kernel launch per
 // chunk; vertex buffers are single allocations, so a ClBuffer larger than that limit is an error

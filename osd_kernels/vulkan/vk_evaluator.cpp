@@ -686,6 +686,11 @@ struct VulkanBuffer<Real>::Impl {
 template <class Real>
 VulkanBuffer<Real>::VulkanBuffer(std::shared_ptr<VulkanDevice> device, int64_t count) : count_(count), impl_(new Impl) {
     if (count < 0) throw Error("VulkanBuffer: negative size " + std::to_string(count));
+    // The byte count below is 64-bit unsigned: 2^62 + 1 floats wrapped to 4 bytes, a tiny buffer
+    // that claimed 2^62 + 1 elements to every size check.
+    if (count > INT64_MAX / static_cast<int64_t>(sizeof(Real)))
+        throw Error("VulkanBuffer: " + std::to_string(count) + " elements of " + std::to_string(sizeof(Real)) +
+                    " bytes are more bytes than a 64-bit size holds");
     requireDouble(*device, sizeof(Real));
     impl_->device = std::move(device);
     impl_->buffer = DeviceBuffer(impl_->device->impl(), static_cast<VkDeviceSize>(count) * sizeof(Real),
