@@ -1,62 +1,24 @@
-// The OpenCL backend (osd::ClEvaluator; PoCL on the CPU in CI). Device buffers are made once per
-// table; every frame writes the control points into the source buffer and reads the three
-// results back (blocking), which is what a renderer without CL-GL sharing does.
-#include <algorithm>
+// The OpenCL backend (osd::ClEvaluator; PoCL on the CPU in CI). See device_backend.h.
 #include <memory>
-#include <string>
 
-#include "evaluator_backend.h"
+#include "device_backend.h"
 #include "osd_kernels/opencl/cl_evaluator.h"
 
 namespace hnuss::viewer {
 
 namespace {
 
-class OpenClBackend final : public EvaluatorBackend {
-public:
-    OpenClBackend() : device_(osd::ClDevice::create()) {}
-    std::string name() const override { return "opencl"; }
-    std::string description() const override { return "OpenCL, " + device_->description(); }
-
-    void setTable(std::shared_ptr<const LimitTable> table, int numSources, int stride) override {
-        // Build everything first, so that a failure leaves the previous table in use.
-        auto deviceTable = std::make_unique<osd::ClLimitStencilTable<float>>(device_, *table);
-        const int64_t outCount = int64_t(table->numStencils()) * stride;
-        auto src = std::make_unique<osd::ClBuffer<float>>(device_, std::max<int64_t>(1, int64_t(numSources) * stride));
-        std::unique_ptr<osd::ClBuffer<float>> results[3];
-        for (auto& r : results) r = std::make_unique<osd::ClBuffer<float>>(device_, std::max<int64_t>(1, outCount));
-        table_ = std::move(deviceTable);
-        src_ = std::move(src);
-        for (int i = 0; i < 3; ++i) results_[i] = std::move(results[i]);
-        numSources_ = numSources;
-        numStencils_ = table->numStencils();
-        stride_ = stride;
-    }
-
-    void evaluate(const float* sources, LimitSamples& out) override {
-        const int64_t count = int64_t(numStencils_) * stride_;
-        for (auto* v : {&out.position, &out.du, &out.dv})
-            if (int64_t(v->size()) != count) v->resize(size_t(count));
-        if (count == 0) return;
-        src_->write(sources, int64_t(numSources_) * stride_);
-        const osd::BufferDescriptor desc(0, stride_, stride_);
-        osd::ClEvaluator::evalLimitStencils(*src_, desc, *results_[0], desc, results_[1].get(), desc,
-                                            results_[2].get(), desc, *table_);
-        results_[0]->read(out.position.data(), count);
-        results_[1]->read(out.du.data(), count);
-        results_[2]->read(out.dv.data(), count);
-    }
-
-private:
-    std::shared_ptr<osd::ClDevice> device_;
-    std::unique_ptr<osd::ClLimitStencilTable<float>> table_;
-    std::unique_ptr<osd::ClBuffer<float>> src_;
-    std::unique_ptr<osd::ClBuffer<float>> results_[3];
-    int numSources_ = 0, numStencils_ = 0, stride_ = 3;
+struct OpenCLApi {
+    static constexpr const char* name = "opencl";
+    static constexpr const char* label = "OpenCL";
+    using Device = osd::ClDevice;
+    using Buffer = osd::ClBuffer<float>;
+    using LimitTable = osd::ClLimitStencilTable<float>;
+    using Evaluator = osd::ClEvaluator;
 };
 
 }  // namespace
 
-std::unique_ptr<EvaluatorBackend> makeOpenClBackend() { return std::make_unique<OpenClBackend>(); }
+std::unique_ptr<EvaluatorBackend> makeOpenClBackend() { return std::make_unique<DeviceBackend<OpenCLApi>>(); }
 
 }  // namespace hnuss::viewer
