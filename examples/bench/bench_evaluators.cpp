@@ -177,58 +177,30 @@ void osdEval(benchmark::State& state) {
         state.iterations() * evalBytes(s.GetNumStencils(), static_cast<int64_t>(s.GetWeights().size()), nsrc, 4, L)));
 }
 
-#ifdef HNUSS_HAVE_OPENCL
-// The table and source buffer on the device made once; per iteration one evaluation (the call
-// returns when the results are on the device; no read-back).
-void openclEval(benchmark::State& state) {
+// A GPU evaluator (OpenCL or Vulkan): the table and source buffer on the device made once; per
+// iteration one evaluation (the call returns when the results are on the device; no read-back).
+template <class Device, template <class> class Table, template <class> class Buffer, class Evaluator>
+void deviceEval(benchmark::State& state) {
     const Tables& t = tables();
     const int L = static_cast<int>(state.range(0));
-    std::shared_ptr<hnuss::osd::ClDevice> device;
+    std::shared_ptr<Device> device;
     try {
-        device = hnuss::osd::ClDevice::create();
+        device = Device::create();
     } catch (const std::exception& e) {
         state.SkipWithError(e.what());
         return;
     }
-    const hnuss::osd::ClStencilTable<float> table(device, t.hnuss);
-    hnuss::osd::ClBuffer<float> src(device, int64_t(t.hnuss.numSources) * L),
-        dst(device, int64_t(t.hnuss.numStencils()) * L);
+    const Table<float> table(device, t.hnuss);
+    Buffer<float> src(device, int64_t(t.hnuss.numSources) * L), dst(device, int64_t(t.hnuss.numStencils()) * L);
     const std::vector<float> ones(static_cast<size_t>(src.count()), 1.0f);
     src.write(ones.data(), src.count());
     const hnuss::osd::BufferDescriptor d(0, L, L);
-    hnuss::osd::ClEvaluator::evalStencils(src, d, dst, d, table);  // compile the kernel untimed
-    for (auto _ : state) hnuss::osd::ClEvaluator::evalStencils(src, d, dst, d, table);
-    state.SetBytesProcessed(static_cast<int64_t>(state.iterations() *
-                                                 evalBytes(t.hnuss.numStencils(), t.hnuss.numWeights(), t.hnuss.numSources, 8, L)));
-    state.SetLabel(device->description());
-}
-#endif
-
-#ifdef HNUSS_HAVE_VULKAN
-// As openclEval, on the Vulkan evaluator (lavapipe here).
-void vulkanEval(benchmark::State& state) {
-    const Tables& t = tables();
-    const int L = static_cast<int>(state.range(0));
-    std::shared_ptr<hnuss::osd::VulkanDevice> device;
-    try {
-        device = hnuss::osd::VulkanDevice::create();
-    } catch (const std::exception& e) {
-        state.SkipWithError(e.what());
-        return;
-    }
-    const hnuss::osd::VulkanStencilTable<float> table(device, t.hnuss);
-    hnuss::osd::VulkanBuffer<float> src(device, int64_t(t.hnuss.numSources) * L),
-        dst(device, int64_t(t.hnuss.numStencils()) * L);
-    const std::vector<float> ones(static_cast<size_t>(src.count()), 1.0f);
-    src.write(ones.data(), src.count());
-    const hnuss::osd::BufferDescriptor d(0, L, L);
-    hnuss::osd::VulkanEvaluator::evalStencils(src, d, dst, d, table);  // build the pipeline untimed
-    for (auto _ : state) hnuss::osd::VulkanEvaluator::evalStencils(src, d, dst, d, table);
+    Evaluator::evalStencils(src, d, dst, d, table);  // build the kernel / pipeline untimed
+    for (auto _ : state) Evaluator::evalStencils(src, d, dst, d, table);
     state.SetBytesProcessed(static_cast<int64_t>(
         state.iterations() * evalBytes(t.hnuss.numStencils(), t.hnuss.numWeights(), t.hnuss.numSources, 8, L)));
     state.SetLabel(device->description());
 }
-#endif
 
 // Real-time limit evaluation: positions and both derivatives (the normal is du x dv) of the
 // limit surface at 1 048 576 locations (8 x 8 cell centres per face of the 128 x 128 grid; float
@@ -308,10 +280,14 @@ int main(int argc, char** argv) {
     benchmark::RegisterBenchmark("hnuss_tbb", tbbEval)->Arg(3)->Arg(4)->UseRealTime();
 #endif
 #ifdef HNUSS_HAVE_OPENCL
-    benchmark::RegisterBenchmark("hnuss_opencl", openclEval)->Arg(3)->Arg(4)->UseRealTime();
+    benchmark::RegisterBenchmark(
+        "hnuss_opencl", deviceEval<hnuss::osd::ClDevice, hnuss::osd::ClStencilTable, hnuss::osd::ClBuffer,
+                                   hnuss::osd::ClEvaluator>)->Arg(3)->Arg(4)->UseRealTime();
 #endif
 #ifdef HNUSS_HAVE_VULKAN
-    benchmark::RegisterBenchmark("hnuss_vulkan", vulkanEval)->Arg(3)->Arg(4)->UseRealTime();
+    benchmark::RegisterBenchmark(
+        "hnuss_vulkan", deviceEval<hnuss::osd::VulkanDevice, hnuss::osd::VulkanStencilTable,
+                                   hnuss::osd::VulkanBuffer, hnuss::osd::VulkanEvaluator>)->Arg(3)->Arg(4)->UseRealTime();
 #endif
     benchmark::RegisterBenchmark("osd_cpu", osdEval<false>)->Arg(3)->Arg(4)->UseRealTime();
     benchmark::RegisterBenchmark("osd_omp", osdEval<true>)->Arg(3)->Arg(4)->UseRealTime();
