@@ -106,7 +106,14 @@ int Mesh::continuationEdge(int v, int e) const {
 
 double Mesh::intervalBeyond(int w, int e) const {
     const int next = continuationEdge(w, e);
-    return next >= 0 ? edgeInterval_[next] : edgeInterval_[e];
+    if (next >= 0) return edgeInterval_[next];
+    if (isBoundaryVertex(w)) return edgeInterval_[e];  // the mirrored phantom
+    // An EP: the line of spoke i ends here. Eq 5 puts (d_{i-2} + d_{i+2}) / 2 in this place of its
+    // ω_i; taking it for every rule keeps the two ends of an edge between EPs on compatible knot
+    // vectors (docs/shape.md measures the choices: the edge's own interval folds the cube with
+    // intervals 1, 2, 4).
+    const int n = valence(w), i = vertexEdgeSlot(w, e);
+    return 0.5 * (edgeInterval_[vertexEdge(w, (i + n - 2) % n)] + edgeInterval_[vertexEdge(w, (i + 2) % n)]);
 }
 
 void Mesh::build(int numVertices, const std::vector<int>& counts, const std::vector<int>& indices,

@@ -83,9 +83,9 @@ public:
     // vertex, or along the boundary through a valence-3 boundary vertex. -1 where the line ends
     // (EP, corner, or an interior edge arriving at the boundary).
     int continuationEdge(int v, int e) const;
-    // Interval of continuationEdge(w, e); where the line ends at w (an EP, a corner, or the
-    // boundary) the interval of e itself: at the boundary this is the mirrored phantom interval of
-    // the open end condition (README, "Open boundaries"), at an EP a choice the paper leaves open.
+    // Interval of continuationEdge(w, e). Where the line ends at w: on the boundary the interval of
+    // e itself (the mirrored phantom of the open end condition, README "Open boundaries"); at an EP,
+    // where e is spoke i, (d_{i-2} + d_{i+2}) / 2, the average Eq 5 uses in ω_i (docs/shape.md).
     double intervalBeyond(int w, int e) const;
     // The vertex at the other end of edge e from v.
     int otherVertex(int e, int v) const;

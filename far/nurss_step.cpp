@@ -16,16 +16,8 @@ namespace {
 
 using Row = std::vector<std::pair<int, double>>;
 
-// Interval beyond vertex w along edge e: the next edge of the line; at an EP (spoke i) the average
-// (d_{i-2} + d_{i+2}) / 2 of Eq 5's ω_i; at the boundary the mirrored phantom (the edge's own).
-double beyond(const Mesh& m, int w, int e) {
-    if (m.continuationEdge(w, e) < 0 && !m.isBoundaryVertex(w) && m.valence(w) != 4) {
-        const int n = m.valence(w), i = m.vertexEdgeSlot(w, e);
-        return 0.5 * (m.edgeInterval(m.vertexEdge(w, (i + n - 2) % n)) +
-                      m.edgeInterval(m.vertexEdge(w, (i + 2) % n)));
-    }
-    return m.intervalBeyond(w, e);
-}
+// Interval beyond vertex w along edge e (Mesh::intervalBeyond: at an EP Eq 5's average).
+double beyond(const Mesh& m, int w, int e) { return m.intervalBeyond(w, e); }
 
 void validate(const Mesh& m) {
     for (int e = 0; e < m.numEdges(); ++e)
