@@ -42,4 +42,11 @@ EpCornerWeights epCornerWeights(FirstLevelRule rule, AlphaVariant alpha, const s
     return section3EpCornerWeights(d, a);
 }
 
+EpCornerWeights blendEpCornerWeights(const EpCornerWeights& rule, const EpCornerWeights& other,
+                                     double weight) {
+    EpCornerWeights w(rule.size());
+    for (size_t k = 0; k < rule.size(); ++k) w[k] = weight * rule[k] + (1 - weight) * other[k];
+    return w;
+}
+
 }  // namespace hnuss::far

@@ -31,4 +31,9 @@ EpCornerWeights section3EpCornerWeights(const std::vector<double>& d, const std:
 EpCornerWeights epCornerWeights(FirstLevelRule rule, AlphaVariant alpha, const std::vector<double>& d,
                                 const std::vector<double>& a, std::string* fallback = nullptr);
 
+// weight * rule + (1 - weight) * other, entry by entry (both n x (2n+1)). Affine combinations of
+// affine rules: the rows still sum to 1.
+EpCornerWeights blendEpCornerWeights(const EpCornerWeights& rule, const EpCornerWeights& other,
+                                     double weight);
+
 }  // namespace hnuss::far

@@ -1,6 +1,7 @@
 #include "hybrid_step.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <string>
 
 #include "error.h"
@@ -13,6 +14,12 @@ namespace hnuss::far {
 namespace {
 
 bool isExtraordinary(const Mesh& m, int v) { return !m.isBoundaryVertex(v) && m.valence(v) != 4; }
+
+std::string number(double x) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", x);
+    return buf;
+}
 
 
 void validate(const Mesh& m) {
@@ -109,6 +116,16 @@ HybridResult hybridStep(const Mesh& m, const RefineOptions& options) {
     // Geometry: one stencil per wedge, in wedge order.
     StencilBuilder rows(m.numVertices(), static_cast<int>(parents.size()));
     std::vector<FirstLevelFallback> fallbacks;
+    std::vector<const FirstLevelBlend*> blendOf(m.numVertices(), nullptr);
+    for (const FirstLevelBlend& b : options.firstLevelBlends) {
+        if (b.vertex < 0 || b.vertex >= m.numVertices() || !isExtraordinary(m, b.vertex))
+            throw Error("first-level blend for vertex " + std::to_string(b.vertex) +
+                        ", which is not an extraordinary point of the mesh the hybrid step is applied to");
+        if (!(b.weight >= 0.0 && b.weight <= 1.0))
+            throw Error("first-level blend for vertex " + std::to_string(b.vertex) +
+                        ": weight " + number(b.weight) + " is outside [0, 1]");
+        blendOf[b.vertex] = &b;
+    }
     auto fail = [](int v, const std::string& what) {
         throw Error("vertex " + std::to_string(v) + ": " + what + " (a knot of multiplicity 4)");
     };
@@ -139,9 +156,13 @@ HybridResult hybridStep(const Mesh& m, const RefineOptions& options) {
                 aa[k] = beyond(k);
             }
             std::string fallback;
-            const EpCornerWeights w =
-                epCornerWeights(options.firstLevelRule, options.alpha, dd, aa, &fallback);
-            if (!fallback.empty()) fallbacks.push_back({v, fallback});
+            EpCornerWeights w = epCornerWeights(options.firstLevelRule, options.alpha, dd, aa, &fallback);
+            if (!fallback.empty()) {
+                fallbacks.push_back({v, fallback});
+            } else if (const FirstLevelBlend* b = blendOf[v]; b && b->weight < 1.0) {
+                w = blendEpCornerWeights(w, section3EpCornerWeights(dd, aa), b->weight);
+                fallbacks.push_back({v, b->reason});
+            }
             const int cols = 2 * n + 1;
             for (int i = 0; i < n; ++i) {  // wedge i is face i (all n slots are virtual)
                 const double* row = &w[static_cast<size_t>(i) * cols];

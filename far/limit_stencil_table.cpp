@@ -734,8 +734,22 @@ void LimitStencilFactory::Impl::setUpLocalRefinement(const RefineOptions& option
     if (!any) return;
     std::optional<LocalSubmesh> sub = makeLocalSubmesh(m, seed, kRings, 0.5);
     if (!sub) return;  // irregular faces everywhere: refine the whole mesh
+    // Per-EP blends name control vertices: give the submesh factory its own numbering (every EP
+    // is inside the submesh).
+    RefineOptions localOptions = options;
+    if (!options.firstLevelBlends.empty()) {
+        std::vector<int> localVertex(m.numVertices(), -1);
+        for (size_t v = 0; v < sub->controlVertex.size(); ++v) localVertex[sub->controlVertex[v]] = static_cast<int>(v);
+        std::vector<FirstLevelBlend> mapped;
+        for (const FirstLevelBlend& b : options.firstLevelBlends)
+            if (b.vertex >= 0 && b.vertex < m.numVertices() && localVertex[b.vertex] >= 0) {
+                mapped.push_back(b);
+                mapped.back().vertex = localVertex[b.vertex];
+            }
+        localOptions.firstLevelBlends = std::move(mapped);
+    }
     try {
-        local = std::make_unique<LimitStencilFactory>(sub->mesh, options, false);
+        local = std::make_unique<LimitStencilFactory>(sub->mesh, localOptions, false);
     } catch (const Error&) {
         // The rules refuse the submesh: if the whole mesh is refused as well this throws the
         // error for it here; otherwise the cut made the problem and the whole mesh is refined.

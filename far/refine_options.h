@@ -1,6 +1,8 @@
 #pragma once
 // Scheme options shared by the API and every CLI command.
 #include <cstdint>
+#include <string>
+#include <vector>
 
 namespace hnuss::far {
 
@@ -13,6 +15,15 @@ enum class FirstLevelRule { Section42, Section3 };
 // alpha_j of the zero-face rule (Section 3, after Eq 4). Corrected: d_j d_{j+1} in the numerator,
 // which reproduces bicubic NURBS at n = 4 (math.md §3); Printed: d_{j-1} d_{j+2} as printed.
 enum class AlphaVariant { Corrected, Printed };
+
+// A per-EP mixture of the selected first-level rule with Section 3's: the EP's points are
+// weight * (selected rule) + (1 - weight) * (Section 3). Made by guardFirstLevel (fold_guard.h)
+// where the selected rule would fold the surface around that EP.
+struct FirstLevelBlend {
+    int vertex = 0;       // the EP, a vertex of the level the hybrid step is applied to
+    double weight = 1.0;  // in [0, 1]
+    std::string reason;   // reported by Refiner::firstLevelFallbacks
+};
 
 struct RefineOptions {
     FirstLevelRule firstLevelRule = FirstLevelRule::Section42;
@@ -32,6 +43,9 @@ struct RefineOptions {
     // 128 and 135 s (0.9 GB) at 256, refinement to level 2 0.8 s at 256 and 10 s at 512.
     // 64 keeps one EP around a second; real meshes rarely exceed valence 10-20.
     int maxValence = 64;
+    // Per-EP blends of the first-level rule towards Section 3 (guardFirstLevel makes them from
+    // the control points; empty: the selected rule everywhere).
+    std::vector<FirstLevelBlend> firstLevelBlends;
 };
 
 }  // namespace hnuss::far
