@@ -9,6 +9,7 @@
 #include <string>
 
 #include "error.h"
+#include "knot_multiplicity.h"
 
 namespace hnuss::far {
 
@@ -331,6 +332,7 @@ Mesh Mesh::fromDescriptor(const TopologyDescriptor& desc, double defaultInterval
         const int root = strips.find(e);
         if (stripTag[root] >= 0) mesh.edgeInterval_[e] = stripValue[root];
     }
+    checkKnotMultiplicity(mesh, desc.sourceName);
     return mesh;
 }
 

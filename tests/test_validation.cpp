@@ -206,3 +206,42 @@ TEST(Validation, RefusesALevelAboveTheVertexBudgetBeforeAllocating) {
     expectError([&] { r.refineTo(2); }, {"level 2", "above the limit of 20000", "maxVertices"});
     EXPECT_EQ(r.maxLevel(), 1);
 }
+
+// Knots of multiplicity 5 or more (far/knot_multiplicity.h): four zero strips in a row, two at an
+// open boundary (the mirrored phantom repeats them), on open and on closed (periodic) lines. One
+// fewer is a valid B-spline (multiplicity 4 inside, a clamped end at the boundary).
+TEST(Validation, KnotMultiplicityAboveFourIsRefused) {
+    auto withZeros = [](TopologyDescriptor d, std::initializer_list<std::pair<int, int>> edges) {
+        for (const auto& e : edges) d.intervals.push_back({e.first, e.second, 0.0, 0});
+        return d;
+    };
+    // Row 0 of an 8 x 2 grid: vertex i at x = i.
+    const TopologyDescriptor g = grid(8, 2);
+    EXPECT_NO_THROW(build(withZeros(g, {{2, 3}, {3, 4}, {4, 5}})));
+    expectError([&] { build(withZeros(g, {{2, 3}, {3, 4}, {4, 5}, {5, 6}})); },
+                {"edge 2-3", "4 zero intervals in a row", "multiplicity 5"});
+    EXPECT_NO_THROW(build(withZeros(g, {{0, 1}})));                           // clamped end
+    EXPECT_NO_THROW(build(withZeros(g, {{0, 1}, {7, 8}, {3, 4}, {4, 5}})));   // both ends, 2 inside
+    expectError([&] { build(withZeros(g, {{7, 8}, {6, 7}})); },
+                {"2 zero intervals in a row", "2 more from the mirrored phantom beyond boundary vertex 8",
+                 "multiplicity 5"});
+    expectError([&] { build(withZeros(g, {{0, 1}, {1, 2}, {2, 3}})); }, {"edge 0-1", "multiplicity 6"});
+    // A closed line: the strips around a torus of 6 x 3 quads (test::makeQuadSphere is closed
+    // too, but its lines end at EPs).
+    TopologyDescriptor torus;
+    const int nu = 6, nv = 3;
+    torus.numVertices = nu * nv;
+    for (int j = 0; j < nv; ++j)
+        for (int i = 0; i < nu; ++i) {
+            auto at = [&](int a, int b) { return ((b + nv) % nv) * nu + (a + nu) % nu; };
+            torus.faceVertexCounts.push_back(4);
+            torus.faceVertexIndices.insert(torus.faceVertexIndices.end(),
+                                           {at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)});
+        }
+    // Around u: edges (i, i+1) of ring 0, i = 0..5; runs wrap around the end of the numbering.
+    EXPECT_NO_THROW(build(withZeros(torus, {{5, 0}, {0, 1}, {1, 2}})));
+    expectError([&] { build(withZeros(torus, {{4, 5}, {5, 0}, {0, 1}, {1, 2}})); },
+                {"4 zero intervals in a row", "multiplicity 5"});
+    expectError([&] { build(withZeros(torus, {{0, 6}, {6, 12}, {12, 0}})); },
+                {"every interval of its closed line of 3 edges is 0"});
+}

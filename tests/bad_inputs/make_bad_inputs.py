@@ -94,6 +94,13 @@ text("extreme_interval_ratio.obj", "# 1e20 next to the default 1: within range, 
 text("malformed_interval.obj", join(grid(2, 2) + ["t interval 2/1/0 0 1 2,5"]))
 text("conflicting_intervals.obj", "# edges 0-1 and 6-7 are opposite edges of one strip (x from 0 to 1)\n" + join(grid(2, 2) + ["t interval 2/1/0 0 1 2", "t interval 2/1/0 6 7 3"]))
 text("zero_spoke_at_ep.obj", "# valence-5 EP (vertex 0) with a zero interval on spoke 0-1\n" + join(fan(5) + ["t interval 2/1/0 0 1 0"]))
+# Knots of multiplicity 5 (the control points between them have identically zero basis functions):
+# four zero strips in a row inside (x = 1..5 of a 7 x 2 grid; vertex i of row 0 is i), and two
+# zero strips at an open boundary (the mirrored phantom repeats them). Three inside, or one at the
+# boundary (a clamped end), are fine: zero_strips_allowed.obj.
+text("knot_multiplicity5.obj", "# four zero strips in a row: a knot of multiplicity 5\n" + join(grid(7, 2) + ["t interval 2/1/0 %d %d 0" % (i, i + 1) for i in range(1, 5)]))
+text("knot_multiplicity5_boundary.obj", "# two zero strips at the open boundary x = 0: with the mirrored phantom a knot of multiplicity 5\n" + join(grid(5, 2) + ["t interval 2/1/0 0 1 0", "t interval 2/1/0 1 2 0"]))
+text("zero_strips_allowed.obj", "# three zero strips in a row inside, one at each open boundary of the other direction: multiplicity 4 and clamped ends\n" + join(grid(7, 6) + ["t interval 2/1/0 %d %d 0" % (i, i + 1) for i in range(2, 5)] + ["t interval 2/1/0 0 8 0", "t interval 2/1/0 40 48 0"]))
 text("nonquad_zero_interval.obj", join(["v 0 0 0", "v 1 0 0", "v 0.5 1 0", "v 1.5 1 0", "f 1 2 3", "f 2 4 3", "t interval 2/1/0 0 1 0"]))
 
 # --- topology -----------------------------------------------------------------------------
