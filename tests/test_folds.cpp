@@ -1,6 +1,6 @@
 // Folds made by the scheme's own rules (issue 13, docs/shape.md), measured on the limit surface
-// (tests/fold_measure.h: normals of neighbouring samples that point apart, and normals against the
-// outside of the surface) over generated meshes (tests/shape_corpus.h):
+// (examples/shape/fold_measure.h: normals of neighbouring samples that point apart, and normals
+// against the outside of the surface) over generated meshes (examples/shape/shape_corpus.h):
 // - the interval beyond a spoke's end at an EP is Eq 5's average, which unfolds the cubes with
 //   per-axis intervals (the edge's own interval folded them from 1:2:4 on);
 // - the fold guard (far/fold_guard.h) blends the Section 4.2 rule towards Section 3 at EPs whose
@@ -21,8 +21,8 @@
 #include "far/refiner.h"
 #include "far/vertex_limit.h"
 #include "bspline_reference.h"
-#include "fold_measure.h"
-#include "shape_corpus.h"
+#include "examples/shape/fold_measure.h"
+#include "examples/shape/shape_corpus.h"
 
 using namespace hnuss;
 using far::FirstLevelRule;

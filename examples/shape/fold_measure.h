@@ -14,7 +14,6 @@
 
 #include "far/limit_stencil_table.h"
 #include "far/mesh.h"
-#include "shape_corpus.h"
 
 namespace hnuss::test {
 

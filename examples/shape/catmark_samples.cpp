@@ -1,0 +1,108 @@
+#include "catmark_samples.h"
+
+#include <memory>
+#include <stdexcept>
+#include <vector>
+
+#ifdef HNUSS_HAVE_OPENSUBDIV
+#include <opensubdiv/bfr/refinerSurfaceFactory.h>
+#include <opensubdiv/bfr/surface.h>
+#include <opensubdiv/far/primvarRefiner.h>
+#include <opensubdiv/far/topologyDescriptor.h>
+#include <opensubdiv/far/topologyRefinerFactory.h>
+#endif
+
+namespace hnuss::shape {
+
+#ifndef HNUSS_HAVE_OPENSUBDIV
+
+bool haveCatmark() { return false; }
+
+test::LimitSamples sampleCatmark(const test::CorpusMesh&, int) {
+    throw std::runtime_error("this build has no OpenSubdiv (install libosd-dev and reconfigure)");
+}
+
+#else
+
+namespace {
+
+namespace Osd = OpenSubdiv;
+using RefinerFactory = Osd::Far::TopologyRefinerFactory<Osd::Far::TopologyDescriptor>;
+
+struct Point {
+    double p[3];
+    void Clear(void* = nullptr) { p[0] = p[1] = p[2] = 0; }
+    void AddWithWeight(const Point& s, double w) {
+        for (int c = 0; c < 3; ++c) p[c] += w * s.p[c];
+    }
+};
+
+std::unique_ptr<Osd::Far::TopologyRefiner> makeRefiner(int numVertices, const std::vector<int>& counts,
+                                                       const std::vector<int>& indices) {
+    Osd::Sdc::Options sdc;
+    sdc.SetVtxBoundaryInterpolation(Osd::Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER);
+    Osd::Far::TopologyDescriptor d;
+    d.numVertices = numVertices;
+    d.numFaces = static_cast<int>(counts.size());
+    d.numVertsPerFace = counts.data();
+    d.vertIndicesPerFace = indices.data();
+    std::unique_ptr<Osd::Far::TopologyRefiner> r(
+        RefinerFactory::Create(d, RefinerFactory::Options(Osd::Sdc::SCHEME_CATMARK, sdc)));
+    if (!r) throw std::runtime_error("OpenSubdiv refused the mesh");
+    return r;
+}
+
+}  // namespace
+
+bool haveCatmark() { return true; }
+
+test::LimitSamples sampleCatmark(const test::CorpusMesh& mesh, int perSide) {
+    const far::TopologyDescriptor& t = mesh.topology;
+    auto control = makeRefiner(t.numVertices, t.faceVertexCounts, t.faceVertexIndices);
+    control->RefineUniform(Osd::Far::TopologyRefiner::UniformOptions(1));
+    std::vector<Point> points(static_cast<size_t>(control->GetNumVerticesTotal()));
+    for (int v = 0; v < t.numVertices; ++v)
+        for (int c = 0; c < 3; ++c) points[v].p[c] = mesh.positions[3 * static_cast<size_t>(v) + c];
+    Point* src = points.data();
+    Point* dst = src + t.numVertices;
+    Osd::Far::PrimvarRefinerReal<double>(*control).Interpolate(1, src, dst);
+
+    const Osd::Far::TopologyLevel& level1 = control->GetLevel(1);
+    std::vector<int> counts, indices;
+    for (int f = 0; f < level1.GetNumFaces(); ++f) {
+        const auto fv = level1.GetFaceVertices(f);
+        counts.push_back(fv.size());
+        for (int k = 0; k < fv.size(); ++k) indices.push_back(fv[k]);
+    }
+    auto quads = makeRefiner(level1.GetNumVertices(), counts, indices);
+    Osd::Bfr::RefinerSurfaceFactory<> factory(*quads);
+    const Osd::Bfr::Surface<double>::PointDescriptor desc(3);
+
+    test::LimitSamples s;
+    s.faces = static_cast<int>(counts.size());
+    s.perSide = perSide;
+    const size_t n = static_cast<size_t>(s.faces) * (perSide + 1) * (perSide + 1) * 3;
+    s.points.position.reserve(n);
+    s.points.du.reserve(n);
+    s.points.dv.reserve(n);
+    for (int f = 0; f < s.faces; ++f) {
+        Osd::Bfr::Surface<double> surface;
+        if (!factory.InitVertexSurface(f, &surface)) throw std::runtime_error("Bfr: no surface for a face");
+        std::vector<double> patch(3 * static_cast<size_t>(surface.GetNumPatchPoints()));
+        surface.PreparePatchPoints(&dst[0].p[0], desc, patch.data(), desc);
+        for (int j = 0; j <= perSide; ++j)
+            for (int i = 0; i <= perSide; ++i) {
+                const double uv[2] = {static_cast<double>(i) / perSide, static_cast<double>(j) / perSide};
+                double x[3], du[3], dv[3];
+                surface.Evaluate(uv, patch.data(), desc, x, du, dv);
+                s.points.position.insert(s.points.position.end(), x, x + 3);
+                s.points.du.insert(s.points.du.end(), du, du + 3);
+                s.points.dv.insert(s.points.dv.end(), dv, dv + 3);
+            }
+    }
+    return s;
+}
+
+#endif
+
+}  // namespace hnuss::shape

@@ -1,0 +1,19 @@
+#pragma once
+// Catmull–Clark limit samples from OpenSubdiv, the reference the fold study compares with on
+// meshes with uniform knot intervals (where HNUSS's regular parts are Catmull–Clark's).
+#include <string>
+
+#include "examples/shape/fold_measure.h"
+#include "examples/shape/shape_corpus.h"
+
+namespace hnuss::shape {
+
+// False when this build has no OpenSubdiv.
+bool haveCatmark();
+
+// The limit of Catmull–Clark (boundary EDGE_AND_CORNER, like hnuss's mirrored phantoms for
+// uniform intervals) on the mesh refined once by OpenSubdiv (so every face is a quad), sampled
+// (perSide + 1)^2 times per level-1 quad with Bfr. Throws std::runtime_error without OpenSubdiv.
+test::LimitSamples sampleCatmark(const test::CorpusMesh& mesh, int perSide);
+
+}  // namespace hnuss::shape
