@@ -9,7 +9,6 @@
 
 #include "error.h"
 #include "local_submesh.h"
-#include "nurss_step.h"
 #include "refiner.h"
 #include "vertex_limit.h"
 
@@ -180,61 +179,16 @@ std::string weightText(double w) {
     return buf;
 }
 
-}  // namespace
-
-FoldGuardResult guardFirstLevel(const Mesh& control, const std::vector<double>& points, int stride,
-                                const RefineOptions& options) {
-    FoldGuardResult result;
-    if (options.firstLevelRule != FirstLevelRule::Section42) return result;
-    if (stride != 3 && stride != 4) throw Error("fold guard: stride " + std::to_string(stride) + " (3 or 4)");
-    if (points.size() != static_cast<size_t>(control.numVertices()) * stride)
-        throw Error("fold guard: " + std::to_string(points.size()) + " values for " +
-                    std::to_string(control.numVertices()) + " vertices of stride " + std::to_string(stride));
-
-    // The level the hybrid step is applied to.
-    std::optional<Mesh> nurssMesh;
-    std::vector<double> basePoints;
-    if (needsNurssStep(control)) {
-        SplitResult s = nurssStep(control);
-        nurssMesh.emplace(Mesh::fromFaceList(s.faces));
-        basePoints = applyTable(s.table, points, stride);
-    }
-    const Mesh& base = nurssMesh ? *nurssMesh : control;
-    const std::vector<double>& bp = nurssMesh ? basePoints : points;
-
-    std::vector<char> seed(base.numFaces(), 0);
-    bool any = false;
-    for (int v = 0; v < base.numVertices(); ++v)
-        if (isExtraordinary(base, v)) {
-            any = true;
-            for (int j = 0; j < base.vertexFaceCount(v); ++j) seed[base.vertexFace(v, j)] = 1;
-        }
-    if (!any) return result;
-
-    // The check reads the level-2 net over the EPs' 2-rings, which depends on the control points
-    // two rings further out; two more rings keep the submesh's cut (with its boundary rules) away.
-    Region region;
-    if (std::optional<LocalSubmesh> sub = makeLocalSubmesh(base, seed, 5, 1.0)) {
-        region.mesh = std::move(sub->mesh);
-        region.baseVertex = std::move(sub->controlVertex);
-    } else {
-        region.mesh = base;
-        for (int v = 0; v < base.numVertices(); ++v) region.baseVertex.push_back(v);
-    }
-    region.points.resize(region.baseVertex.size() * stride);
-    for (size_t v = 0; v < region.baseVertex.size(); ++v)
-        for (int c = 0; c < stride; ++c)
-            region.points[v * stride + c] = bp[static_cast<size_t>(region.baseVertex[v]) * stride + c];
-    for (int v = 0; v < region.mesh.numVertices(); ++v)
-        if (isExtraordinary(region.mesh, v)) region.eps.push_back(v);
+// The weights of the region's EPs (fold_guard.h: the largest of 1, 3/4, 1/2, 1/4, 0 without a
+// fold around it, where Section 3 folds less than the selected rule), into result.
+void searchWeights(const Region& region, int stride, const RefineOptions& options, FoldGuardResult& result) {
     const size_t n = region.eps.size();
     const std::vector<std::vector<int>> rings = ringFaces(region);
-
     std::vector<double> weight(n, 1.0);
     const std::vector<int> before = countFolds(region, rings, stride, options, weight);
     for (int x : before) result.foldedBefore += x;
     result.foldedAfter = result.foldedBefore;
-    if (result.foldedBefore == 0) return result;
+    if (result.foldedBefore == 0) return;
 
     // Section 3 at every EP that folds: where that does not fold less, the control points fold.
     std::vector<char> candidate(n, 0);
@@ -249,15 +203,14 @@ FoldGuardResult guardFirstLevel(const Mesh& control, const std::vector<double>& 
     }
     // Lower the weight of the candidates step by step; each keeps the first that unfolds it.
     std::vector<char> settled(n, 0);
-    std::vector<int> last = before;
     for (double w : {0.75, 0.5, 0.25}) {
         bool open = false;
         for (size_t k = 0; k < n; ++k)
             if (candidate[k] && !settled[k]) weight[k] = w, open = true;
         if (!open) break;
-        last = countFolds(region, rings, stride, options, weight);
+        const std::vector<int> folds = countFolds(region, rings, stride, options, weight);
         for (size_t k = 0; k < n; ++k)
-            if (candidate[k] && !settled[k] && last[k] == 0) settled[k] = 1;
+            if (candidate[k] && !settled[k] && folds[k] == 0) settled[k] = 1;
     }
     for (size_t k = 0; k < n; ++k)
         if (candidate[k] && !settled[k]) weight[k] = 0.0;
@@ -266,13 +219,75 @@ FoldGuardResult guardFirstLevel(const Mesh& control, const std::vector<double>& 
     for (int x : after) result.foldedAfter += x;
     for (size_t k = 0; k < n; ++k) {
         if (!candidate[k]) continue;
-        const int v = region.baseVertex[region.eps[k]];
         result.blends.push_back(
-            {v, weight[k],
-             "the Section 4.2 rule folds the level-2 net in " + std::to_string(before[k]) +
-                 " faces around it (" + std::to_string(after[k]) + " with weight " + weightText(weight[k]) +
-                 "): blended, weight " + weightText(weight[k]) + " of it and " + weightText(1 - weight[k]) +
-                 " of the Section 3 rule"});
+            {region.baseVertex[region.eps[k]], weight[k],
+             "the Section 4.2 rule folds the level-2 net at " + std::to_string(before[k]) +
+                 " places around it (" + std::to_string(after[k]) + " with weight " + weightText(weight[k]) +
+                 " of it and " + weightText(1 - weight[k]) + " of the Section 3 rule)"});
+    }
+}
+
+}  // namespace
+
+FoldGuardResult guardFirstLevel(const Mesh& control, const std::vector<double>& points, int stride,
+                                const RefineOptions& options) {
+    FoldGuardResult result;
+    if (options.firstLevelRule != FirstLevelRule::Section42) return result;
+    if (stride != 3 && stride != 4) throw Error("fold guard: stride " + std::to_string(stride) + " (3 or 4)");
+    if (points.size() != static_cast<size_t>(control.numVertices()) * stride)
+        throw Error("fold guard: " + std::to_string(points.size()) + " values for " +
+                    std::to_string(control.numVertices()) + " vertices of stride " + std::to_string(stride));
+
+    // The level the hybrid step is applied to, validated as refinement validates it (the same
+    // errors, and the EPs where the selected rule does not apply at all).
+    RefineOptions plain = options;
+    plain.firstLevelBlends.clear();
+    Refiner whole(control, plain);
+    whole.refineHybrid();
+    const Mesh& base = whole.mesh(whole.hybridBaseLevel());
+    std::vector<double> basePoints;
+    if (whole.hybridBaseLevel() == 1) basePoints = applyTable(whole.levelTable(1), points, stride);
+    const std::vector<double>& bp = whole.hybridBaseLevel() == 1 ? basePoints : points;
+    std::vector<char> notApplicable(base.numVertices(), 0);
+    for (const FirstLevelFallback& f : whole.firstLevelFallbacks()) notApplicable[f.vertex] = 1;
+
+    std::vector<char> seed(base.numFaces(), 0);
+    bool any = false;
+    for (int v = 0; v < base.numVertices(); ++v)
+        if (isExtraordinary(base, v)) {
+            any = true;
+            for (int j = 0; j < base.vertexFaceCount(v); ++j) seed[base.vertexFace(v, j)] = 1;
+        }
+    if (!any) return result;
+
+    // The check reads the level-2 net over the EPs' 2-rings, which depends on the control points
+    // two rings further out; two more rings keep the submesh's cut (with its boundary rules) away.
+    // Where the submesh cannot be refined (its cut), the whole mesh is; where that cannot be
+    // refined to level 2 either, there is nothing to check (refinement reports why).
+    for (bool submesh : {true, false}) {
+        Region region;
+        std::optional<LocalSubmesh> sub;
+        if (submesh) sub = makeLocalSubmesh(base, seed, 5, 1.0);
+        if (sub) {
+            region.mesh = std::move(sub->mesh);
+            region.baseVertex = std::move(sub->controlVertex);
+        } else {
+            region.mesh = base;
+            for (int v = 0; v < base.numVertices(); ++v) region.baseVertex.push_back(v);
+        }
+        region.points.resize(region.baseVertex.size() * stride);
+        for (size_t v = 0; v < region.baseVertex.size(); ++v)
+            for (int c = 0; c < stride; ++c)
+                region.points[v * stride + c] = bp[static_cast<size_t>(region.baseVertex[v]) * stride + c];
+        for (int v = 0; v < region.mesh.numVertices(); ++v)
+            if (isExtraordinary(region.mesh, v) && !notApplicable[region.baseVertex[v]]) region.eps.push_back(v);
+        try {
+            searchWeights(region, stride, plain, result);
+            return result;
+        } catch (const Error& e) {
+            result = FoldGuardResult();
+            result.skipped = e.what();
+        }
     }
     return result;
 }

@@ -18,6 +18,7 @@
 // folded face. An EP whose 1-ring folds as much with Section 3 is left alone: the fold is in the
 // control points, not in the rule. The limit point and the G1 continuity at the EP are those of
 // HNUSS either way (the later levels do not depend on the first-level rule).
+#include <string>
 #include <vector>
 
 #include "mesh.h"
@@ -30,14 +31,19 @@ struct FoldGuardResult {
     std::vector<FirstLevelBlend> blends;
     // EPs whose 1-ring folds at level 2 with both rules (a fold of the control points).
     std::vector<int> foldsWithEitherRule;
-    // Folded level-2 faces around all EPs, before and after the blends.
+    // Folds of the level-2 net around all EPs (faces, and limit normals at their regular
+    // corners, against the control faces), before and after the blends.
     int foldedBefore = 0, foldedAfter = 0;
+    // Why nothing was checked (the EPs' neighbourhood cannot be refined to level 2), else empty.
+    std::string skipped;
 };
 
 // `points`: stride values per control vertex, (x, y, z) or homogeneous (w x, w y, w z, w) with
 // stride 4. Vertices of the result are those of the level the hybrid step is applied to (the NURSS
 // level of a mesh with non-quad faces). Only the Section 4.2 rule is guarded: with
-// options.firstLevelRule == Section3 the result is empty. Throws Error as refinement does.
+// options.firstLevelRule == Section3 the result is empty. Throws Error where the hybrid step would
+// (the same message); where only the check's level 2 fails, returns no blends and says why in
+// `skipped`.
 FoldGuardResult guardFirstLevel(const Mesh& control, const std::vector<double>& points, int stride,
                                 const RefineOptions& options);
 

@@ -158,10 +158,10 @@ HybridResult hybridStep(const Mesh& m, const RefineOptions& options) {
             std::string fallback;
             EpCornerWeights w = epCornerWeights(options.firstLevelRule, options.alpha, dd, aa, &fallback);
             if (!fallback.empty()) {
-                fallbacks.push_back({v, fallback});
+                fallbacks.push_back({v, fallback, 0.0, false});
             } else if (const FirstLevelBlend* b = blendOf[v]; b && b->weight < 1.0) {
                 w = blendEpCornerWeights(w, section3EpCornerWeights(dd, aa), b->weight);
-                fallbacks.push_back({v, b->reason});
+                fallbacks.push_back({v, b->reason, b->weight, true});
             }
             const int cols = 2 * n + 1;
             for (int i = 0; i < n; ++i) {  // wedge i is face i (all n slots are virtual)

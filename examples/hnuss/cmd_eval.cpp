@@ -163,7 +163,7 @@ int runEval(const ParsedArgs& args) {
     std::unique_ptr<far::LimitStencilFactory> factory;
     int numFaces = 0;
     try {
-        factory = std::make_unique<far::LimitStencilFactory>(m.mesh, schemeOptions(args));
+        factory = std::make_unique<far::LimitStencilFactory>(m.mesh, meshOptions(args, path, m));
         numFaces = factory->numFaces();
     } catch (const far::Error& e) {
         rethrowWithMesh(path, e);

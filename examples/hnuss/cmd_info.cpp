@@ -9,7 +9,10 @@
 #include <string>
 
 #include "commands.h"
+
 #include "far/error.h"
+#include "far/fold_guard.h"
+#include "far/nurss_step.h"
 #include "json.h"
 #include "osd_kernels/omp_evaluator.h"
 #ifdef HNUSS_HAVE_OPENCL
@@ -232,10 +235,47 @@ void rethrowWithMesh(const std::string& path, const far::Error& e) {
 }
 
 void warnFirstLevelFallbacks(const std::string& path, const far::Refiner& refiner) {
-    for (const far::FirstLevelFallback& f : refiner.firstLevelFallbacks())
-        std::cerr << "hnuss: warning: " << meshName(path) << ": vertex " << f.vertex
-                  << ": first-level rule section42 not applicable (" << f.reason
-                  << "); section3 used there\n";
+    // After a NURSS step the EPs are vertices of level 1, not of the file.
+    const std::string vertex = refiner.hybridBaseLevel() == 1 ? "level-1 vertex " : "vertex ";
+    for (const far::FirstLevelFallback& f : refiner.firstLevelFallbacks()) {
+        std::cerr << "hnuss: warning: " << meshName(path) << ": " << vertex << f.vertex;
+        if (f.foldGuard)
+            std::cerr << ": fold guard: " << f.reason << "\n";
+        else
+            std::cerr << ": first-level rule section42 not applicable (" << f.reason << "); section3 used there\n";
+    }
+}
+
+far::RefineOptions meshOptions(const ParsedArgs& args, const std::string& path, const LoadedMesh& m) {
+    far::RefineOptions options = schemeOptions(args);
+    if (!foldGuardEnabled(args) || options.firstLevelRule != far::FirstLevelRule::Section42) return options;
+    // Rational control points are refined in homogeneous coordinates: guard those.
+    std::vector<double> points = m.obj.positions;
+    int stride = 3;
+    if (!m.obj.weights.empty()) {
+        stride = 4;
+        points.assign(m.obj.weights.size() * 4, 0.0);
+        for (size_t v = 0; v < m.obj.weights.size(); ++v) {
+            const double w = m.obj.weights[v];
+            for (int c = 0; c < 3; ++c) points[4 * v + c] = w * m.obj.positions[3 * v + c];
+            points[4 * v + 3] = w;
+        }
+    }
+    far::FoldGuardResult guard;
+    try {
+        guard = far::guardFirstLevel(m.mesh, points, stride, options);
+    } catch (const far::Error& e) {
+        rethrowWithMesh(path, e);
+    }
+    if (!guard.skipped.empty())
+        std::cerr << "hnuss: warning: " << meshName(path) << ": fold guard not applied (" << guard.skipped << ")\n";
+    const std::string vertex = far::needsNurssStep(m.mesh) ? "level-1 vertex " : "vertex ";
+    for (int v : guard.foldsWithEitherRule)
+        std::cerr << "hnuss: warning: " << meshName(path) << ": " << vertex << v
+                  << ": the surface folds around this EP with either first-level rule (the control "
+                     "points fold it, not the rule)\n";
+    options.firstLevelBlends = std::move(guard.blends);
+    return options;
 }
 
 const Command& infoCommand() {

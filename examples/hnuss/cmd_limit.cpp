@@ -293,11 +293,11 @@ int runLimit(const ParsedArgs& args) {
     const std::string& path = args.meshPath();
     const int tess = parseTess(args);
     const std::string& outPath = args.required("-o", "OUT.obj");
-    const far::RefineOptions options = schemeOptions(args);
 
     const auto t0 = std::chrono::steady_clock::now();
     LoadedMesh m = loadMesh(path);
     const ControlPoints points = controlPoints(m.obj);
+    const far::RefineOptions options = meshOptions(args, path, m);
     std::unique_ptr<far::LimitStencilFactory> factory;
     try {
         factory = std::make_unique<far::LimitStencilFactory>(m.mesh, options);

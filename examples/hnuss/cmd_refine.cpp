@@ -90,7 +90,7 @@ int runRefine(const ParsedArgs& args) {
 
     const auto t0 = std::chrono::steady_clock::now();
     LoadedMesh m = loadMesh(path);
-    far::Refiner refiner(m.mesh, schemeOptions(args));
+    far::Refiner refiner(m.mesh, meshOptions(args, path, m));
     RefinedPoints p;
     try {
         refiner.refineTo(level);

@@ -120,9 +120,9 @@ int runStencils(const ParsedArgs& args) {
     const std::string& path = args.meshPath();
     const int level = args.level("--level");
     const bool factorize = args.has("--factorize");
-    const far::RefineOptions options = schemeOptions(args);
 
     LoadedMesh m = loadMesh(path);
+    const far::RefineOptions options = meshOptions(args, path, m);
     far::Refiner refiner(m.mesh, options);
     std::vector<TableStats> rows;
     try {

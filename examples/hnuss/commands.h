@@ -39,7 +39,13 @@ LoadedMesh loadMesh(const std::string& path);
 // file name in front ("cube.obj: vertex 3 ..."), as the OBJ reader does for its own messages.
 [[noreturn]] void rethrowWithMesh(const std::string& path, const far::Error& e);
 
-// One warning line on stderr per EP where --first-level section42 fell back to section3.
+// The scheme options for this mesh: schemeOptions, and with --fold-guard on (the default) the
+// fold guard's blends for its control points (far/fold_guard.h). Warns on stderr about EPs whose
+// control net folds with either first-level rule.
+far::RefineOptions meshOptions(const ParsedArgs& args, const std::string& path, const LoadedMesh& m);
+
+// One warning line on stderr per EP where --first-level section42 fell back to section3, or was
+// blended with it by the fold guard.
 void warnFirstLevelFallbacks(const std::string& path, const far::Refiner& refiner);
 
 }  // namespace hnuss::cli

@@ -13,6 +13,7 @@ namespace {
 const char* const kAlphaFlag = "--alpha";
 const char* const kFirstLevelFlag = "--first-level";
 const char* const kMemoryBudgetFlag = "--memory-budget";
+const char* const kFoldGuardFlag = "--fold-guard";
 // Largest --memory-budget: 2^20 GiB (1 PiB) keeps the byte count far inside int64.
 constexpr double kMaxBudgetGib = 1048576.0;
 
@@ -124,6 +125,7 @@ ParsedArgs parseArgs(const std::string& command, const std::vector<std::string>&
     specs[kAlphaFlag] = Spec{true};
     specs[kFirstLevelFlag] = Spec{true};
     specs[kMemoryBudgetFlag] = Spec{true};
+    specs[kFoldGuardFlag] = Spec{true};
 
     bool flagsDone = false;
     for (size_t i = 0; i < args.size(); ++i) {
@@ -166,7 +168,16 @@ ParsedArgs parseArgs(const std::string& command, const std::vector<std::string>&
 
     // Validate the scheme flags now, so that every command reports them the same way.
     (void)schemeOptions(out);
+    (void)foldGuardEnabled(out);
     return out;
+}
+
+bool foldGuardEnabled(const ParsedArgs& args) {
+    auto it = args.values.find(kFoldGuardFlag);
+    if (it == args.values.end() || it->second == "on") return true;
+    if (it->second == "off") return false;
+    throw UsageError(args.command + ": unknown value " + quoted(it->second) + " for " + kFoldGuardFlag +
+                     " (expected on|off)");
 }
 
 far::RefineOptions schemeOptions(const ParsedArgs& args) {
@@ -217,6 +228,9 @@ std::string schemeFlagsHelp() {
     const far::RefineOptions defaults;
     return enumHelp(kAlphaFlag, alphaValues(), "alpha_j of the zero-face rule") +
            enumHelp(kFirstLevelFlag, firstLevelValues(), "rule for the EP points of level 1") +
+           "  " + kFoldGuardFlag + " on|off\n"
+           "      fold guard for section42 (default on): where the rule folds the surface around an\n"
+           "      EP for these control points, that EP blends it with section3 (warning on stderr)\n"
            "  " + kMemoryBudgetFlag + " GIB\n"
            "      memory budget in GiB (default " + std::to_string(defaults.memoryBudgetBytes >> 30) +
            "): refinement, factorized and limit tables whose\n"

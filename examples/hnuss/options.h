@@ -1,7 +1,7 @@
 #pragma once
 // Command-line parsing shared by every `hnuss` command: flags with or without a value
 // ("--level 2", "--level=2", "-o out.obj"), positionals, the scheme flags every command accepts
-// (--alpha, --first-level, --memory-budget) and --help. Bad usage throws UsageError (exit status 2).
+// (--alpha, --first-level, --fold-guard, --memory-budget) and --help. Bad usage throws UsageError (exit status 2).
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -69,7 +69,10 @@ ParsedArgs parseArgs(const std::string& command, const std::vector<std::string>&
                      const std::vector<FlagSpec>& flags);
 
 // The scheme options from --alpha / --first-level / --memory-budget (defaults where absent).
+// The fold guard's per-EP blends need the control points: meshOptions (commands.h) adds them.
 far::RefineOptions schemeOptions(const ParsedArgs& args);
+// --fold-guard on|off (default on).
+bool foldGuardEnabled(const ParsedArgs& args);
 
 // Help text: the shared scheme flags, and a command's flags, one per line, indented.
 std::string schemeFlagsHelp();

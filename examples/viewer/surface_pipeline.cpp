@@ -5,13 +5,30 @@
 #include <utility>
 
 #include "far/error.h"
+#include "far/fold_guard.h"
 
 namespace hnuss::viewer {
 
+namespace {
+
+// Control points as far refines them: (x, y, z), or (w x, w y, w z, w) for a rational cage.
+std::vector<double> restPoints(const ControlCage& cage) {
+    if (!cage.isRational()) return cage.obj.positions;
+    std::vector<double> p(cage.obj.weights.size() * 4);
+    for (size_t v = 0; v < cage.obj.weights.size(); ++v) {
+        const double w = cage.obj.weights[v];
+        for (int c = 0; c < 3; ++c) p[4 * v + c] = w * cage.obj.positions[3 * v + c];
+        p[4 * v + 3] = w;
+    }
+    return p;
+}
+
+}  // namespace
+
 SurfacePipeline::SurfacePipeline(std::shared_ptr<const ControlCage> cage,
                                  std::unique_ptr<EvaluatorBackend> backend, int tess,
-                                 far::FirstLevelRule rule)
-    : cage_(std::move(cage)), backend_(std::move(backend)) {
+                                 far::FirstLevelRule rule, bool foldGuard)
+    : cage_(std::move(cage)), backend_(std::move(backend)), foldGuard_(foldGuard) {
     stride_ = cage_->isRational() ? 4 : 3;
     sources_.assign(size_t(cage_->numVertices()) * stride_, 0.0f);
     rebuild(tess, rule, cage_->strips.intervals);
@@ -59,6 +76,8 @@ void SurfacePipeline::rebuild(int tess, far::FirstLevelRule rule, const std::vec
                         : *mesh_);
             far::RefineOptions options;
             options.firstLevelRule = rule;
+            // The guard looks at the rest pose (the file's points); the animation then moves them.
+            if (foldGuard_) options.firstLevelBlends = far::guardFirstLevel(*mesh, restPoints(*cage_), stride_, options).blends;
             factory = std::make_unique<far::LimitStencilFactory>(*mesh, options);
             info.factoryRebuilt = true;
         }
@@ -78,7 +97,8 @@ void SurfacePipeline::rebuild(int tess, far::FirstLevelRule rule, const std::vec
     layout_ = std::move(layout);
     epSamples_ = viewer::extraordinarySamples(cage_->mesh, layout_);
     table_ = std::move(table);
-    info.firstLevelFallbacks = int(factory_->refiner().firstLevelFallbacks().size());
+    for (const far::FirstLevelFallback& f : factory_->refiner().firstLevelFallbacks())
+        ++(f.foldGuard ? info.foldGuardBlends : info.firstLevelFallbacks);
     info.tableEntries = int64_t(table_->weights.size());
     info.milliseconds =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

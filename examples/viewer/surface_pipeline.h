@@ -23,13 +23,14 @@ struct RebuildInfo {
     double milliseconds = 0;   // mesh + factory (when they changed) + table + backend upload
     bool factoryRebuilt = false;
     int firstLevelFallbacks = 0;  // EPs where Section 4.2 could not be applied (Section 3 used)
+    int foldGuardBlends = 0;      // EPs where the fold guard blended it with Section 3
     int64_t tableEntries = 0;     // stencil weights (each with a du and a dv weight)
 };
 
 class SurfacePipeline {
 public:
     SurfacePipeline(std::shared_ptr<const ControlCage> cage, std::unique_ptr<EvaluatorBackend> backend,
-                    int tess, far::FirstLevelRule rule);
+                    int tess, far::FirstLevelRule rule, bool foldGuard = true);
     ~SurfacePipeline();
     SurfacePipeline(const SurfacePipeline&) = delete;
     SurfacePipeline& operator=(const SurfacePipeline&) = delete;
@@ -49,6 +50,8 @@ public:
     const std::vector<double>& stripIntervals() const { return intervals_; }
     int tessellation() const { return layout_.tess; }
     far::FirstLevelRule firstLevelRule() const { return rule_; }
+    // Whether the fold guard (far/fold_guard.h) runs on the cage's rest pose at each rebuild.
+    bool foldGuard() const { return foldGuard_; }
     const TessellationLayout& layout() const { return layout_; }
     const std::vector<uint32_t>& extraordinarySamples() const { return epSamples_; }
     const SurfaceVertices& vertices() const { return vertices_; }
@@ -62,6 +65,7 @@ private:
     std::unique_ptr<EvaluatorBackend> backend_;
     std::vector<double> intervals_;
     far::FirstLevelRule rule_ = far::FirstLevelRule::Section42;
+    bool foldGuard_ = true;
     std::unique_ptr<far::Mesh> mesh_;
     std::unique_ptr<far::LimitStencilFactory> factory_;
     TessellationLayout layout_;

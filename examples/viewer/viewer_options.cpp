@@ -56,6 +56,8 @@ std::string viewerUsage() {
            "  --tess K                 samples per face side, " + std::to_string(kMinTess) + " to " +
            std::to_string(kMaxTess) + " (default 16)\n"
            "  --first-level section42|section3   first-level rule at EPs (default section42)\n"
+           "  --fold-guard on|off      blend section42 with section3 at EPs where it folds the rest\n"
+           "                           pose (default on)\n"
            "  --animation twist|wave|none         (default twist)\n"
            "  --strip S --scale X      multiply knot strip S's interval by X\n"
            "  --size WxH               window / image size (default 1280x800, headless 800x600)\n"
@@ -91,6 +93,11 @@ ViewerOptions parseViewerOptions(int argc, char** argv) {
             if (v == "section42") o.firstLevelRule = far::FirstLevelRule::Section42;
             else if (v == "section3") o.firstLevelRule = far::FirstLevelRule::Section3;
             else throw UsageError("--first-level must be section42 or section3, got '" + v + "'");
+        } else if (a == "--fold-guard") {
+            const std::string& v = value();
+            if (v == "on") o.foldGuard = true;
+            else if (v == "off") o.foldGuard = false;
+            else throw UsageError("--fold-guard must be on or off, got '" + v + "'");
         } else if (a == "--animation") {
             const std::string& v = value();
             if (v == "twist") o.animation.kind = AnimationKind::Twist;

@@ -22,6 +22,7 @@ struct ViewerOptions {
     std::string backend = "serial";
     int tess = 16;
     far::FirstLevelRule firstLevelRule = far::FirstLevelRule::Section42;
+    bool foldGuard = true;  // far/fold_guard.h on the rest pose, for section42
     AnimationSettings animation;
     int strip = -1;          // with scale: that strip's interval times scale
     double stripScale = 1.0;

@@ -143,6 +143,9 @@ void drawViewerPanel(ViewerSession& session, PanelState& state, float aspect) {
     if (rebuild.firstLevelFallbacks > 0)
         ImGui::TextColored(ImVec4(1, 0.8f, 0.3f, 1), "%d EPs fell back to the Section 3 rule",
                            rebuild.firstLevelFallbacks);
+    if (rebuild.foldGuardBlends > 0)
+        ImGui::TextColored(ImVec4(1, 0.8f, 0.3f, 1), "fold guard: %d EPs blended with Section 3",
+                           rebuild.foldGuardBlends);
 
     // Animation and display.
     ImGui::Separator();

@@ -11,7 +11,7 @@ ViewerSession::ViewerSession(const ViewerOptions& options, float aspect)
     style.cage = options.cage;
     cage_ = std::make_shared<const ControlCage>(loadControlCage(options.meshPath));
     pipeline_ = std::make_unique<SurfacePipeline>(cage_, createBackend(options.backend), options.tess,
-                                                  options.firstLevelRule);
+                                                  options.firstLevelRule, options.foldGuard);
     camera.fit(cage_->bounds, aspect);
     if (options.strip >= 0) {
         selectStrip(options.strip);
@@ -23,7 +23,8 @@ ViewerSession::ViewerSession(const ViewerOptions& options, float aspect)
 void ViewerSession::loadMesh(const std::string& path, float aspect) {
     auto cage = std::make_shared<const ControlCage>(loadControlCage(path));
     auto pipeline = std::make_unique<SurfacePipeline>(cage, createBackend(pipeline_->backend().name()),
-                                                      pipeline_->tessellation(), pipeline_->firstLevelRule());
+                                                      pipeline_->tessellation(), pipeline_->firstLevelRule(),
+                                                      pipeline_->foldGuard());
     cage_ = std::move(cage);
     pipeline_ = std::move(pipeline);
     selectedStrip_ = -1;
