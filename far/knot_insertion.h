@@ -1,5 +1,5 @@
 #pragma once
-// The 1D cubic knot-insertion rules in knot-interval form (math.md §1; Section 2, Eqs 1-3 are their
+// The 1D cubic knot-insertion rules in knot-interval form (docs/math.md §1; Section 2, Eqs 1-3 are their
 // tensor products). Every HNUSS rule outside an extraordinary n-gon is a tensor product of these.
 // Zero intervals are multiple knots: the formulas below stay valid with zeros and only divide by
 // zero for a knot of multiplicity 4 (a C^-1 curve), which callers reject.

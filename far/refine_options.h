@@ -13,7 +13,7 @@ namespace hnuss::far {
 enum class FirstLevelRule { Section42, Section3 };
 
 // alpha_j of the zero-face rule (Section 3, after Eq 4). Corrected: d_j d_{j+1} in the numerator,
-// which reproduces bicubic NURBS at n = 4 (math.md §3); Printed: d_{j-1} d_{j+2} as printed.
+// which reproduces bicubic NURBS at n = 4 (docs/math.md §3); Printed: d_{j-1} d_{j+2} as printed.
 enum class AlphaVariant { Corrected, Printed };
 
 // A per-EP mixture of the selected first-level rule with Section 3's: the EP's points are

@@ -3,9 +3,9 @@
 // P^{0,0}_i are placed in the tangent plane of the eigen-polyhedron scheme (M(d, a) once, then
 // N(d, d); eigen_polyhedron_scheme.h) so that the HNUSS limit at the EP is that scheme's limit
 // point. Weights are row-major n x (2n+1) over the 1-ring [V, E_0..E_{n-1}, F_0..F_{n-1}] in the
-// index convention of math.md §2 (the same interface as first_level_rule.h).
+// index convention of docs/math.md §2 (the same interface as first_level_rule.h).
 //
-// Reading of the garbled parts of Section 4.2 (math.md §6):
+// Reading of the garbled parts of Section 4.2 (docs/math.md §6):
 // 1. C = L0 · M(d, a) · P, L0 the left eigenvector of eigenvalue 1 of N(d, d) summing to 1. The
 //    printed "L0 M^T P" does not sum to 1 (M acts first, as in P_level1 = M P).
 // 2. N̂_{ij} = N_{i+1,j+1} - N_{0,j+1} (i, j < 2n) maps the differences P̂ = [E - V, F - V] of one
@@ -15,7 +15,7 @@
 //    limit tangents). Q is applied after the first NURSS step, to M̂ P̂ with
 //    M̂_{ij} = M_{i+1,j+1} - M_{0,j+1}: the printed order "M̂ Q P̂" projects the level-0 points,
 //    to which N's eigenvectors do not apply, and does not land in the tangent plane (9° off, median,
-//    math.md §6); Q M̂ P̂ does, for any row scaling. The row scale is
+//    docs/math.md §6); Q M̂ P̂ does, for any row scaling. The row scale is
 //    c_i = 2 d_i^- / (2 d_i^- + d_i) (the printed "2d_i^-/2d_i^-+d_i" with its lost parentheses;
 //    2/3 for uniform intervals, which maps the NURSS face point (V + E_i + F_i + E_{i+1}) / 4 of a
 //    planar regular grid onto the double-knot point (4V + 2E_i + 2E_{i+1} + F_i) / 9), and
@@ -23,7 +23,7 @@
 //    V̄_i = c_{n+i} [Q M̂ P̂]_{n+i}, a vector in the tangent plane.
 // 3. P^{0,0}_i = V̄_i + C - C' with C' = l · V̄, l the left eigenvector of eigenvalue 1 of the
 //    zero-face matrix Q_n (Eq 17) for the same intervals and α, i.e. the P^{0,0} block of the
-//    dominant left eigenvector of the stationary S_n (Appendix; math.md §5). The P^{0,0} block of
+//    dominant left eigenvector of the stationary S_n (Appendix; docs/math.md §5). The P^{0,0} block of
 //    every later level depends on that of the previous level only, through Q_n (intervals
 //    halve, Q_n is scale invariant), so the HNUSS limit at the EP is l · P^{0,0} = C exactly.
 //    (Eq 4's C is not that limit for n >= 5 with non-uniform intervals.)

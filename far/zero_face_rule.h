@@ -2,7 +2,7 @@
 // Rule for the corners P^{0,0}_j of an extraordinary zero n-gon at every level after the first
 // (Section 3, the P̄^{0,0} equation with Eq 4; the Appendix's Q_n, Eq 17):
 //   P̄_j = (C + P_j)/2 + α_j (-n P_j + Σ_i (1 + 2 cos(2π(j-i)/n)) P_i),  C = Σ_i β_i P_i (Eq 4).
-// d_j is the interval of spoke j; P_j lies between spokes j and j+1 (math.md §2).
+// d_j is the interval of spoke j; P_j lies between spokes j and j+1 (docs/math.md §2).
 #include <vector>
 
 #include "refine_options.h"
@@ -13,7 +13,7 @@ namespace hnuss::far {
 std::vector<double> zeroFaceBeta(const std::vector<double>& d);
 
 // α_j. Corrected (default): d_j d_{j+1} / (n (d_{j-1}+d_{j+1})(d_j+d_{j+2})), which reproduces
-// bicubic NURBS at n = 4; Printed: d_{j-1} d_{j+2} in the numerator as in the paper (math.md §3).
+// bicubic NURBS at n = 4; Printed: d_{j-1} d_{j+2} in the numerator as in the paper (docs/math.md §3).
 std::vector<double> zeroFaceAlpha(const std::vector<double>& d, AlphaVariant variant);
 
 // Row-major n x n weights of P̄^{0,0}_j over P^{0,0}_0..n-1 (Q_n of Eq 17). Requires d_j > 0.
@@ -21,7 +21,7 @@ std::vector<double> zeroFaceCornerWeights(const std::vector<double>& d, AlphaVar
 
 // l with l · P^{0,0} the limit point of the n-gon: the left eigenvector of eigenvalue 1 of Q_n,
 // summing to 1 (the P^{0,0} block of the dominant left eigenvector of the Appendix's S_n, which is
-// block triangular; math.md §5). It is not Eq 4's β for n >= 5 and non-uniform intervals. Returns
+// block triangular; docs/math.md §5). It is not Eq 4's β for n >= 5 and non-uniform intervals. Returns
 // false (l untouched) if eigenvalue 1 is not simple. Requires d_j > 0.
 bool zeroFaceLimitWeights(const std::vector<double>& d, AlphaVariant variant, std::vector<double>& l);
 

@@ -1,7 +1,7 @@
 // Refinement structure and the stationary scheme at EPs, each checked against a computation that
 // does not use the rule code: counts from the topological rules of Section 3, Lemma 1 on the local
 // matrix read out of the produced tables, the n = 4 zero face against the double-knot rule of
-// math.md §1, tables composed against sequential application.
+// docs/math.md §1, tables composed against sequential application.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -69,7 +69,7 @@ TEST(Lemma1, EigenvaluesOfTheStationaryMatrixFromTables) {
             r.refineTo(4);
             const Eigen::MatrixXd S3 = localSubdivisionMatrix(r, 3, n);
             EXPECT_LT((S3 - S).cwiseAbs().maxCoeff(), 1e-12) << "n=" << n;
-            // Uniform intervals: 1, 1/2, 1/2, 1/4, 1/4 (math.md §4).
+            // Uniform intervals: 1, 1/2, 1/2, 1/4, 1/4 (docs/math.md §4).
             if (trial == 0) {
                 EXPECT_NEAR(mod[3], 0.25, 1e-3) << "n=" << n;
             }
@@ -80,7 +80,7 @@ TEST(Lemma1, EigenvaluesOfTheStationaryMatrixFromTables) {
 }
 
 TEST(ZeroFaceRule, ReducesToDoubleKnotInsertionAtValence4) {
-    // math.md §1: a zero-interval edge L-R moves its points by
+    // docs/math.md §1: a zero-interval edge L-R moves its points by
     // L' = ((dL + 2 dR) L + dL R) / (2 (dL + dR)); the zero quad is its tensor product.
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> u(0.01, 1.0);
@@ -100,7 +100,7 @@ TEST(ZeroFaceRule, ReducesToDoubleKnotInsertionAtValence4) {
             expected[(j + 2) % 4] = otherX * otherY;
             for (int i = 0; i < 4; ++i) EXPECT_NEAR(w[j * 4 + i], expected[i], 1e-14);
         }
-        // The printed alpha does not reproduce it for non-uniform intervals (math.md §3).
+        // The printed alpha does not reproduce it for non-uniform intervals (docs/math.md §3).
         if (trial == 0) {
             const std::vector<double> p = far::zeroFaceCornerWeights(d, far::AlphaVariant::Printed);
             double diff = 0;

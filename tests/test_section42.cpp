@@ -408,7 +408,7 @@ TEST(Section42, DoesNotDependOnWhereTheIndicesStartOrTheirOrientation) {
 }
 
 TEST(Section42, ValenceFourKeepsTheTensorRule) {
-    // Double-knot insertion at V (math.md §1): the copy towards E_{i+1} moves by
+    // Double-knot insertion at V (docs/math.md §1): the copy towards E_{i+1} moves by
     // p = d_{i-1} / (d_{i-1} + d_{i+1} + a_{i+1}), towards E_i by q = d_{i+2} / (d_{i+2} + d_i + a_i).
     std::mt19937 rng(46);
     for (int t = 0; t < 20; ++t) {

@@ -1,5 +1,5 @@
 // Shape quality of the first-level rule (issue 4): the blending function of an EP on the paper's
-// Fig. 9-11 configurations, Section 3 rule against the Section 4.2 rule (math.md §6: the Section 3
+// Fig. 9-11 configurations, Section 3 rule against the Section 4.2 rule (docs/math.md §6: the Section 3
 // rule gives it two local maxima around the zero face, the Section 4.2 rule one).
 //
 // Configurations: an open planar fan (test::makeFan, 6 x 6 quads per sector) around an EP of
