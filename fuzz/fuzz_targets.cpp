@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "far/error.h"
+#include "far/fold_guard.h"
 #include "far/limit_stencil_table.h"
 #include "far/mesh.h"
 #include "far/obj_io.h"
@@ -138,15 +139,6 @@ bool runPipeline(const uint8_t* data, size_t size) {
         options.maxVertices = 200000;
         options.memoryBudgetBytes = int64_t(256) << 20;
 
-        far::Refiner refiner(mesh, options);
-        refiner.refineTo(2);
-        for (int k = 1; k <= 2; ++k) {
-            const auto& t = refiner.levelTable(k);
-            checkRows(t, t.weights, 1.0, "level " + std::to_string(k) + " table");
-        }
-        const far::StencilTable<double> table = refiner.factorizedTable(2);
-        checkRows(table, table.weights, 1.0, "factorized table");
-
         // Control points: xyz, or homogeneous (w x, w y, w z, w) for rational meshes.
         const int stride = obj.weights.empty() ? 3 : 4;
         const int nv = obj.topology.numVertices;
@@ -156,6 +148,27 @@ bool runPipeline(const uint8_t* data, size_t size) {
             for (int c = 0; c < 3; ++c) points[size_t(v) * stride + c] = w * obj.positions[size_t(v) * 3 + c];
             if (stride == 4) points[size_t(v) * 4 + 3] = w;
         }
+        // The fold guard on these points (section42): its blends must be EPs with weights in [0, 1],
+        // which the refiner below validates again, and the whole pipeline then runs with them.
+        if (options.firstLevelRule == far::FirstLevelRule::Section42) {
+            const far::FoldGuardResult guard = far::guardFirstLevel(mesh, points, stride, options);
+            for (const far::FirstLevelBlend& b : guard.blends)
+                if (!(b.weight >= 0.0 && b.weight < 1.0))
+                    fail("fold guard: weight " + std::to_string(b.weight) + " for vertex " + std::to_string(b.vertex));
+            if (guard.blends.empty() && guard.foldedAfter != guard.foldedBefore)
+                fail("fold guard: the folds changed without a blend");
+            options.firstLevelBlends = guard.blends;
+        }
+
+        far::Refiner refiner(mesh, options);
+        refiner.refineTo(2);
+        for (int k = 1; k <= 2; ++k) {
+            const auto& t = refiner.levelTable(k);
+            checkRows(t, t.weights, 1.0, "level " + std::to_string(k) + " table");
+        }
+        const far::StencilTable<double> table = refiner.factorizedTable(2);
+        checkRows(table, table.weights, 1.0, "factorized table");
+
         const std::vector<double> reference = far::refinePoints(refiner, 2, points, stride);
         std::vector<double> evaluated(static_cast<size_t>(table.numStencils()) * stride);
         const osd::BufferDescriptor desc(0, stride, stride);

@@ -55,7 +55,7 @@ TEST(FuzzRegressions, KeptInputsPassTheFuzzTargets) {
 
 TEST(FuzzRegressions, SeedCorpusPassesTheFuzzTargets) {
     // The seeds .ci/run gives the fuzzers: accepted meshes must pass every oracle.
-    for (const char* dir : {"examples/data", "tests/bad_inputs"})
+    for (const char* dir : {"examples/data", "tests/bad_inputs", "fuzz/seeds"})
         for (const auto& f : filesIn(kSourceDir / dir)) runBoth(f);
 }
 
@@ -67,5 +67,14 @@ TEST(FuzzRegressions, BundledMeshesAreAcceptedByThePipeline) {
         const std::string bytes = bytesOf(kSourceDir / "examples" / "data" / name);
         EXPECT_TRUE(hnuss::fuzz::runPipeline(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()))
             << name;
+    }
+    // The fold guard's path: its blends go through the whole pipeline. The input's size picks
+    // the rule and alpha (fuzz_targets.cpp): a comment of 0-3 characters reaches all four.
+    const std::string fan = bytesOf(kSourceDir / "fuzz" / "seeds" / "uneven_fan_11.obj");
+    for (const std::string pad : {"", "#", "##", "###"}) {
+        const std::string bytes = fan + pad;
+        EXPECT_LE(bytes.size(), hnuss::fuzz::kMaxPipelineInputBytes);
+        EXPECT_TRUE(hnuss::fuzz::runPipeline(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()))
+            << "uneven_fan_11.obj + '" << pad << "'";
     }
 }
