@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <numeric>
 #include <random>
@@ -100,8 +101,10 @@ inline double capHeight(double x, double y, double extent, double height) {
 inline CorpusMesh makeCapFan(int n, int k, double ratio, double height, unsigned seed,
                              bool unevenAngles = false) {
     CorpusMesh m;
+    char heightText[16];
+    std::snprintf(heightText, sizeof heightText, "%g", height);
     m.name = "cap fan n=" + std::to_string(n) + " ratio " + std::to_string(static_cast<int>(ratio)) +
-             " seed " + std::to_string(seed);
+             " height " + heightText + " seed " + std::to_string(seed);
     far::TopologyDescriptor& t = m.topology;
     auto spoke = [&](int i, int a) { return 1 + ((i % n + n) % n) * k + (a - 1); };
     const int interiorBase = 1 + n * k;
