@@ -8,9 +8,9 @@
 #include <string>
 
 #include "error.h"
-#include "local_submesh.h"
+#include "internal/local_submesh.h"
 #include "refiner.h"
-#include "vertex_limit.h"
+#include "internal/vertex_limit.h"
 
 namespace hnuss::far {
 

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "error.h"
-#include "knot_multiplicity.h"
+#include "internal/knot_multiplicity.h"
 
 namespace hnuss::far {
 

@@ -5,9 +5,9 @@
 #include <string>
 
 #include "error.h"
-#include "hybrid_step.h"
-#include "memory_estimate.h"
-#include "nurss_step.h"
+#include "internal/hybrid_step.h"
+#include "internal/memory_estimate.h"
+#include "internal/nurss_step.h"
 
 namespace hnuss::far {
 

@@ -11,13 +11,15 @@
 #include <memory>
 #include <vector>
 
-#include "first_level_rule.h"
+#include "child_origin.h"
+#include "first_level_fallback.h"
 #include "mesh.h"
 #include "refine_options.h"
-#include "split_step.h"
 #include "stencil_table.h"
 
 namespace hnuss::far {
+
+struct SplitResult;  // internal/split_step.h
 
 // Not thread-safe, not even its const calls (levels' meshes and composed tables are built on
 // first use): refine and build tables on one thread; the tables can then be shared read-only.

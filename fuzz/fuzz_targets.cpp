@@ -8,7 +8,7 @@
 
 #include "far/error.h"
 #include "far/fold_guard.h"
-#include "far/limit_stencil_table.h"
+#include "far/limit_stencil_factory.h"
 #include "far/mesh.h"
 #include "far/obj_io.h"
 #include "far/refiner.h"

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "far/error.h"
-#include "far/limit_stencil_table.h"
+#include "far/limit_stencil_factory.h"
 #include "far/mesh.h"
 #include "far/obj_io.h"
 #include "far/refiner.h"

@@ -10,10 +10,10 @@
 #include <random>
 #include <vector>
 
-#include "far/eigen_polyhedron_scheme.h"
+#include "far/internal/eigen_polyhedron_scheme.h"
 #include "far/mesh.h"
 #include "far/refiner.h"
-#include "far/section42_rule.h"
+#include "far/internal/section42_rule.h"
 #include "mesh_generators.h"
 
 using namespace hnuss;

@@ -27,7 +27,7 @@
 #include "bspline_reference.h"
 #include "mesh_generators.h"
 #include "far/error.h"
-#include "far/limit_stencil_table.h"
+#include "far/limit_stencil_factory.h"
 #include "far/mesh.h"
 #include "far/obj_io.h"
 #include "far/refiner.h"

@@ -13,7 +13,7 @@
 
 #include "far/error.h"
 #include "far/limit_elements.h"
-#include "far/limit_stencil_table.h"
+#include "far/limit_stencil_factory.h"
 #include "far/mesh.h"
 #include "far/obj_io.h"
 

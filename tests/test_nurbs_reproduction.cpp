@@ -17,7 +17,7 @@
 #include "bspline_reference.h"
 #include "far/mesh.h"
 #include "far/refiner.h"
-#include "far/split_step.h"
+#include "far/internal/split_step.h"
 #include "far/stencil_table.h"
 #include "far/topology_descriptor.h"
 

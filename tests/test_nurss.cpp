@@ -10,7 +10,7 @@
 
 #include "far/error.h"
 #include "far/mesh.h"
-#include "far/nurss_step.h"
+#include "far/internal/nurss_step.h"
 #include "far/obj_io.h"
 #include "far/refiner.h"
 

@@ -16,7 +16,7 @@
 #include "far/mesh.h"
 #include "far/obj_io.h"
 #include "far/refiner.h"
-#include "far/zero_face_rule.h"
+#include "far/internal/zero_face_rule.h"
 #include "local_subdivision_matrix.h"
 #include "mesh_generators.h"
 

@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "far/error.h"
-#include "far/limit_stencil_table.h"
-#include "far/memory_estimate.h"
+#include "far/limit_stencil_factory.h"
+#include "far/internal/memory_estimate.h"
 #include "far/mesh.h"
 #include "far/obj_io.h"
 #include "far/refiner.h"

@@ -16,13 +16,13 @@
 #include <string>
 #include <vector>
 
-#include "far/eigen_polyhedron_scheme.h"
-#include "far/first_level_rule.h"
-#include "far/limit_stencil_table.h"
+#include "far/internal/eigen_polyhedron_scheme.h"
+#include "far/internal/first_level_rule.h"
+#include "far/limit_stencil_factory.h"
 #include "far/mesh.h"
-#include "far/nurss_step.h"
+#include "far/internal/nurss_step.h"
 #include "far/refiner.h"
-#include "far/section42_rule.h"
+#include "far/internal/section42_rule.h"
 #include "local_subdivision_matrix.h"
 #include "mesh_generators.h"
 

@@ -39,7 +39,7 @@
 #include <string>
 #include <vector>
 
-#include "far/limit_stencil_table.h"
+#include "far/limit_stencil_factory.h"
 #include "far/mesh.h"
 #include "far/refiner.h"
 #include "mesh_generators.h"

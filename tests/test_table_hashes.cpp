@@ -24,7 +24,7 @@
 
 #include "far/fold_guard.h"
 #include "far/limit_elements.h"
-#include "far/limit_stencil_table.h"
+#include "far/limit_stencil_factory.h"
 #include "far/mesh.h"
 #include "far/obj_io.h"
 #include "far/refiner.h"

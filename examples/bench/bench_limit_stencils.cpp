@@ -75,7 +75,7 @@
 #include <opensubdiv/far/topologyRefinerFactory.h>
 
 #include "far/error.h"
-#include "far/limit_stencil_table.h"
+#include "far/limit_stencil_factory.h"
 #include "far/mesh.h"
 #include "far/obj_io.h"
 

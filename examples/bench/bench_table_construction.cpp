@@ -49,11 +49,11 @@
 #include <opensubdiv/far/topologyRefinerFactory.h>
 
 #include "far/error.h"
-#include "far/hybrid_step.h"
+#include "far/internal/hybrid_step.h"
 #include "far/mesh.h"
 #include "far/obj_io.h"
 #include "far/refiner.h"
-#include "far/split_step.h"
+#include "far/internal/split_step.h"
 #include "far/stencil_table.h"
 
 #ifndef HNUSS_SOURCE_DIR

@@ -6,7 +6,7 @@
 //   hnuss_embedding MESH.obj     (e.g. examples/data/torus_nonuniform.obj)
 // Prints one line; exit status 0 when the evaluation is finite (and CPU and OpenCL agree).
 #include <hnuss/far/error.h>
-#include <hnuss/far/limit_stencil_table.h>
+#include <hnuss/far/limit_stencil_factory.h>
 #include <hnuss/far/mesh.h>
 #include <hnuss/far/obj_io.h>
 #include <hnuss/osd_kernels/cpu_evaluator.h>

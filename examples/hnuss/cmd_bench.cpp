@@ -17,7 +17,7 @@
 
 #include "bench_measure.h"
 #include "commands.h"
-#include "far/limit_stencil_table.h"
+#include "far/limit_stencil_factory.h"
 #include "far/stencil_table.h"
 #include "far/topology_descriptor.h"
 #include "json.h"

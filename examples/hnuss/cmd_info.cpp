@@ -12,7 +12,7 @@
 
 #include "far/error.h"
 #include "far/fold_guard.h"
-#include "far/nurss_step.h"
+#include "far/internal/nurss_step.h"
 #include "json.h"
 #include "osd_kernels/omp_evaluator.h"
 #ifdef HNUSS_HAVE_OPENCL

@@ -24,7 +24,7 @@
 
 #include "commands.h"
 #include "far/error.h"
-#include "far/limit_stencil_table.h"
+#include "far/limit_stencil_factory.h"
 #include "json.h"
 #include "limit_eval.h"
 

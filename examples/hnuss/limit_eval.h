@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "commands.h"
-#include "far/limit_stencil_table.h"
+#include "far/limit_stencil_factory.h"
 
 namespace hnuss::cli {
 

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "far/limit_elements.h"
-#include "far/limit_stencil_table.h"
+#include "far/limit_stencil_factory.h"
 #include "far/mesh.h"
 #include "far/obj_io.h"
 

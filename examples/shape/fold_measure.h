@@ -12,7 +12,7 @@
 #include <map>
 #include <vector>
 
-#include "far/limit_stencil_table.h"
+#include "far/limit_stencil_factory.h"
 #include "far/mesh.h"
 
 namespace hnuss::test {

@@ -12,7 +12,7 @@
 
 #include "control_cage.h"
 #include "evaluator_backend.h"
-#include "far/limit_stencil_table.h"
+#include "far/limit_stencil_factory.h"
 #include "far/refine_options.h"
 #include "limit_tessellation.h"
 #include "surface_vertices.h"

@@ -5,7 +5,7 @@
 #include <climits>
 #include <cstdio>
 
-#include "mesh.h"
+#include "../mesh.h"
 
 namespace hnuss::far {
 

@@ -13,7 +13,7 @@
 // to the midpoint of edge k is parallel to edges k-1 and k+1, so it gets half their interval: the
 // face's intervals must be equal on alternate edges (all equal when n is odd), else Error.
 // Zero intervals are refused in a mesh that needs this step.
-#include "mesh.h"
+#include "../mesh.h"
 #include "split_step.h"
 
 namespace hnuss::far {

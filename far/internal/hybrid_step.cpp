@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <string>
 
-#include "error.h"
+#include "../error.h"
 #include "first_level_rule.h"
 #include "knot_insertion.h"
 #include "stencil_builder.h"

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <vector>
 
-#include "error.h"
+#include "../error.h"
 
 namespace hnuss::far {
 

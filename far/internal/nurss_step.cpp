@@ -5,7 +5,7 @@
 #include <utility>
 #include <vector>
 
-#include "error.h"
+#include "../error.h"
 #include "knot_insertion.h"
 #include "stencil_builder.h"
 #include "tensor_rules.h"

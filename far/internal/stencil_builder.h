@@ -3,7 +3,7 @@
 // which happen on small closed meshes, are merged) and appends rows to a CSR table.
 #include <vector>
 
-#include "stencil_table.h"
+#include "../stencil_table.h"
 
 namespace hnuss::far {
 

@@ -5,7 +5,7 @@
 // d_j is the interval of spoke j; P_j lies between spokes j and j+1 (docs/math.md §2).
 #include <vector>
 
-#include "refine_options.h"
+#include "../refine_options.h"
 
 namespace hnuss::far {
 

@@ -34,7 +34,7 @@
 #include <vector>
 
 #include "first_level_rule.h"
-#include "refine_options.h"
+#include "../refine_options.h"
 
 namespace hnuss::far {
 

@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "first_level_rule.h"
-#include "mesh.h"
-#include "refine_options.h"
-#include "stencil_table.h"
+#include "../mesh.h"
+#include "../refine_options.h"
+#include "../stencil_table.h"
 
 namespace hnuss::far {
 

@@ -8,17 +8,13 @@
 // an extraordinary n-gon (n != 4), which follow the zero-face rule (zero_face_rule.h).
 #include <vector>
 
-#include "mesh.h"
-#include "refine_options.h"
-#include "stencil_table.h"
+#include "../child_origin.h"
+#include "../mesh.h"
+#include "../refine_options.h"
+#include "../stencil_table.h"
 
 namespace hnuss::far {
 
-enum class ChildKind : unsigned char { Vertex, Edge, Face };
-struct ChildOrigin {
-    ChildKind kind;
-    int index;  // vertex / edge / face of the parent mesh
-};
 
 struct SplitResult {
     FaceList faces;                    // the refined mesh (Mesh::fromFaceList builds it)

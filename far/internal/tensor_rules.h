@@ -3,7 +3,7 @@
 // vertex point (3x3 grid), Eq (1) for a face point. `beyond(w, e)` gives the interval past vertex w
 // along edge e's line; the split step and the NURSS step differ only there.
 #include "knot_insertion.h"
-#include "mesh.h"
+#include "../mesh.h"
 #include "stencil_builder.h"
 
 namespace hnuss::far {

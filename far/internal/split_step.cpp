@@ -3,7 +3,7 @@
 #include <string>
 #include <utility>
 
-#include "error.h"
+#include "../error.h"
 #include "knot_insertion.h"
 #include "stencil_builder.h"
 #include "tensor_rules.h"

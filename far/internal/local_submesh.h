@@ -7,7 +7,7 @@
 #include <optional>
 #include <vector>
 
-#include "mesh.h"
+#include "../mesh.h"
 
 namespace hnuss::far {
 

@@ -12,7 +12,7 @@
 // two are a knot of multiplicity 5.
 #include <string>
 
-#include "mesh.h"
+#include "../mesh.h"
 
 namespace hnuss::far {
 
