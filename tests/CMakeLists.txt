@@ -95,3 +95,24 @@ if(TARGET hnuss_embedding)
     set_tests_properties(embedding_example PROPERTIES ENVIRONMENT "${_test_env}"
                          PASS_REGULAR_EXPRESSION "agrees with the CPU|no OpenCL in this build")
 endif()
+
+# Every public header compiles on its own, and osd_kernels reaches only far's table types
+# (tests/check_headers.cmake). GPU headers are checked where their backend is built.
+file(GLOB _public_headers RELATIVE "${PROJECT_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}/far/*.h"
+     "${PROJECT_SOURCE_DIR}/osd_kernels/*.h")
+set(_header_includes "${PROJECT_SOURCE_DIR}" "${HNUSS_BUILD_INCLUDE_DIR}")
+if(TARGET hnuss_osd_opencl)
+    file(GLOB _cl_headers RELATIVE "${PROJECT_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}/osd_kernels/opencl/*.h")
+    list(APPEND _public_headers ${_cl_headers})
+    list(APPEND _header_includes ${OpenCL_INCLUDE_DIRS})
+endif()
+if(TARGET hnuss_osd_vulkan)
+    file(GLOB _vk_headers RELATIVE "${PROJECT_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}/osd_kernels/vulkan/*.h")
+    list(APPEND _public_headers ${_vk_headers})
+    list(APPEND _header_includes ${Vulkan_INCLUDE_DIRS})
+endif()
+list(FILTER _public_headers EXCLUDE REGEX "osd_kernels/cpu_kernels\\.h$")  # internal to the CPU backends
+add_test(NAME PublicHeaders.CompileAloneAndKeepTheLayers
+         COMMAND "${CMAKE_COMMAND}" "-DCXX=${CMAKE_CXX_COMPILER}" "-DSOURCE_DIR=${PROJECT_SOURCE_DIR}"
+                 "-DINCLUDE_DIRS=${_header_includes}" "-DHEADERS=${_public_headers}"
+                 -P "${CMAKE_CURRENT_SOURCE_DIR}/check_headers.cmake")

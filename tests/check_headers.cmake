@@ -1,0 +1,45 @@
+# Compiles every public header of far/ and osd_kernels/ on its own (ctest: PublicHeaders) and
+# checks the layers by the headers each one pulls in (the compiler's -H list):
+#   - far's public headers include no far/internal/ header and no Eigen (users need neither);
+#   - osd_kernels' headers include, of far, only the table types (stencil_table.h,
+#     limit_stencil_table.h) and error.h: no factory, no refiner, nothing internal.
+# Run by ctest with -DCXX=<compiler> -DSOURCE_DIR=<repo> -DINCLUDE_DIRS=<dir;dir> -DHEADERS=<list>.
+cmake_minimum_required(VERSION 3.25)
+set(_failures "")
+foreach(_header IN LISTS HEADERS)
+    set(_args -std=c++17 -fsyntax-only -H -x c++)
+    foreach(_dir IN LISTS INCLUDE_DIRS)
+        list(APPEND _args "-I${_dir}")
+    endforeach()
+    execute_process(COMMAND "${CXX}" ${_args} "${SOURCE_DIR}/${_header}"
+                    RESULT_VARIABLE _rc OUTPUT_VARIABLE _out ERROR_VARIABLE _err)
+    if(NOT _rc EQUAL 0)
+        string(REGEX REPLACE "\n.*" "" _first "${_err}")
+        list(APPEND _failures "${_header} does not compile on its own: ${_first}")
+        continue()
+    endif()
+    # -H prints one line per included file: dots for the depth, then the path.
+    string(REGEX MATCHALL "\n\\.+ [^\n]+" _included "\n${_err}")
+    set(_bad "")
+    foreach(_line IN LISTS _included)
+        string(REGEX REPLACE "^\n\\.+ " "" _path "${_line}")
+        if(_header MATCHES "^far/")
+            if(_path MATCHES "far/internal/" OR _path MATCHES "/Eigen/")
+                list(APPEND _bad "${_path}")
+            endif()
+        elseif(_path MATCHES "far/" AND NOT _path MATCHES "far/(stencil_table|limit_stencil_table|error)\\.h$")
+            list(APPEND _bad "${_path}")
+        endif()
+    endforeach()
+    if(_bad)
+        list(REMOVE_DUPLICATES _bad)
+        string(REPLACE ";" ", " _bad "${_bad}")
+        list(APPEND _failures "${_header} includes ${_bad}")
+    endif()
+endforeach()
+list(LENGTH HEADERS _count)
+if(_failures)
+    string(REPLACE ";" "\n  " _text "${_failures}")
+    message(FATAL_ERROR "public headers:\n  ${_text}")
+endif()
+message(STATUS "${_count} public headers compile on their own and keep the layers")
