@@ -7,39 +7,14 @@
 #include <vector>
 
 #include "../far/error.h"
-#include "cpu_kernels.h"
+#include "internal/cpu_kernels.h"
+#include "internal/call_checks.h"
 
 namespace hnuss::osd {
 
 namespace {
 
 using far::Error;
-
-std::string describe(const BufferDescriptor& d) {
-    return "offset " + std::to_string(d.offset) + ", length " + std::to_string(d.length) +
-           ", stride " + std::to_string(d.stride);
-}
-
-// The buffer must hold `vertices` vertices past its offset:
-// offset + (vertices - 1) * stride + length <= count. Written so that nothing overflows.
-void checkBuffer(const char* who, const char* which, const void* ptr, int64_t count,
-                 const BufferDescriptor& d, int64_t vertices) {
-    if (!d.isValid())
-        throw Error(std::string(who) + ": invalid " + which + " buffer descriptor (" +
-                    describe(d) + "; need offset >= 0, length > 0, stride >= length)");
-    if (count < 0)
-        throw Error(std::string(who) + ": negative " + which + " buffer size " +
-                    std::to_string(count));
-    if (vertices <= 0) return;
-    const int64_t span = (vertices - 1) * static_cast<int64_t>(d.stride) + d.length;
-    if (d.offset > count || span > count - d.offset)
-        throw Error(std::string(who) + ": " + which + " buffer too small: " +
-                    std::to_string(vertices) + " vertices (" + describe(d) + ") need " +
-                    (d.offset <= INT64_MAX - span ? std::to_string(d.offset + span)
-                                                  : std::string("more than 2^63")) +
-                    " elements but it has " + std::to_string(count));
-    if (!ptr) throw Error(std::string(who) + ": null " + which + " buffer");
-}
 
 [[noreturn]] void badIndex(int r, int idx, int numSources) {
     throw Error("CpuEvaluator: stencil " + std::to_string(r) + " reads source " +
@@ -192,22 +167,19 @@ int validateStencilCall(const char* who, const Real* src, int64_t srcCount, cons
                         const Real* dst, int64_t dstCount, const BufferDescriptor& dstDesc,
                         const far::StencilTable<Real>& table, int start, int end) {
     const int n = table.numStencils();
-    if (end == -1) end = n;
-    const std::string w = who;
-    if (start < 0 || start > end || end > n)
-        throw Error(w + ": stencil range [" + std::to_string(start) + ", " + std::to_string(end) +
-                    ") is not within [0, " + std::to_string(n) + "]");
+    end = checks::checkRange(who, start, end, n);
     if (table.offsets.size() != table.sizes.size() ||
         table.indices.size() != table.weights.size() || table.numSources < 0)
-        throw Error(w + ": malformed stencil table (" + std::to_string(table.sizes.size()) + " sizes, " +
+        throw Error(std::string(who) + ": malformed stencil table (" + std::to_string(table.sizes.size()) + " sizes, " +
                     std::to_string(table.offsets.size()) + " offsets, " +
                     std::to_string(table.indices.size()) + " indices, " +
                     std::to_string(table.weights.size()) + " weights)");
-    checkBuffer(who, "source", src, srcCount, srcDesc, table.numSources);
-    checkBuffer(who, "destination", dst, dstCount, dstDesc, n);
-    if (srcDesc.length != dstDesc.length)
-        throw Error(w + ": source length " + std::to_string(srcDesc.length) +
-                    " differs from destination length " + std::to_string(dstDesc.length));
+    const checks::Access source = checks::hostAccess("source", src, srcCount, srcDesc, 0, table.numSources);
+    const checks::Access destination = checks::hostAccess("destination", dst, dstCount, dstDesc, start, end - start);
+    checks::checkBuffer(who, source, table.numSources);
+    checks::checkBuffer(who, destination, n);
+    checks::checkLength(who, source, destination);
+    checks::checkNoOverlap(who, source, {destination});
     // Row extents and source indices are checked in the kernels as they are read (predictable
     // compares); a bad one throws after earlier rows were written.
     return end;
@@ -238,20 +210,22 @@ int validateLimitCall(const char* who, const Real* src, int64_t srcCount, const 
                       const BufferDescriptor& dvDesc, const far::LimitStencilTable<Real>& table, int start,
                       int end) {
     end = validateStencilCall(who, src, srcCount, srcDesc, dst, dstCount, dstDesc, table, start, end);
-    const std::string w = who;
+    const checks::Access source = checks::hostAccess("source", src, srcCount, srcDesc, 0, table.numSources);
+    std::vector<checks::Access> outputs = {
+        checks::hostAccess("destination", dst, dstCount, dstDesc, start, end - start)};
     auto derivative = [&](const char* which, const Real* p, int64_t count, const BufferDescriptor& d,
                           const std::vector<Real>& weights) {
         if (!p) return;
         if (weights.size() != table.weights.size())
-            throw Error(w + ": the table has " + std::to_string(weights.size()) + " " + which +
+            throw Error(std::string(who) + ": the table has " + std::to_string(weights.size()) + " " + which +
                         " weights for " + std::to_string(table.weights.size()) + " position weights");
-        checkBuffer(who, which, p, count, d, table.numStencils());
-        if (d.length != srcDesc.length)
-            throw Error(w + ": " + which + " length " + std::to_string(d.length) +
-                        " differs from source length " + std::to_string(srcDesc.length));
+        outputs.push_back(checks::hostAccess(which, p, count, d, start, end - start));
+        checks::checkBuffer(who, outputs.back(), table.numStencils());
+        checks::checkLength(who, outputs.back(), source);
     };
     derivative("du", du, duCount, duDesc, table.duWeights);
     derivative("dv", dv, dvCount, dvDesc, table.dvWeights);
+    checks::checkNoOverlap(who, source, outputs);
     return end;
 }
 
@@ -284,30 +258,28 @@ int validateSecondDerivativeCall(const char* who, const Real* src, int64_t srcCo
                                  const BufferDescriptor& dvvDesc, const far::LimitStencilTable<Real>& table, int start,
                                  int end) {
     const int n = table.numStencils();
-    if (end == -1) end = n;
-    const std::string w = who;
-    if (start < 0 || start > end || end > n)
-        throw Error(w + ": stencil range [" + std::to_string(start) + ", " + std::to_string(end) +
-                    ") is not within [0, " + std::to_string(n) + "]");
+    end = checks::checkRange(who, start, end, n);
     if (table.offsets.size() != table.sizes.size() || table.indices.size() != table.weights.size() ||
         table.numSources < 0)
-        throw Error(w + ": malformed stencil table");
-    checkBuffer(who, "source", src, srcCount, srcDesc, table.numSources);
+        throw Error(std::string(who) + ": malformed stencil table");
+    const checks::Access source = checks::hostAccess("source", src, srcCount, srcDesc, 0, table.numSources);
+    checks::checkBuffer(who, source, table.numSources);
+    std::vector<checks::Access> outputs;
     auto output = [&](const char* which, const Real* p, int64_t count, const BufferDescriptor& d,
                       const std::vector<Real>& weights) {
         if (!p) return;
         if (weights.size() != table.weights.size())
-            throw Error(w + ": the table has " + std::to_string(weights.size()) + " " + which + " weights for " +
-                        std::to_string(table.weights.size()) +
+            throw Error(std::string(who) + ": the table has " + std::to_string(weights.size()) + " " + which +
+                        " weights for " + std::to_string(table.weights.size()) +
                         " position weights (build it with LimitOptions::secondDerivatives)");
-        checkBuffer(who, which, p, count, d, n);
-        if (d.length != srcDesc.length)
-            throw Error(w + ": " + which + " length " + std::to_string(d.length) + " differs from source length " +
-                        std::to_string(srcDesc.length));
+        outputs.push_back(checks::hostAccess(which, p, count, d, start, end - start));
+        checks::checkBuffer(who, outputs.back(), n);
+        checks::checkLength(who, outputs.back(), source);
     };
     output("duu", duu, duuCount, duuDesc, table.duuWeights);
     output("duv", duv, duvCount, duvDesc, table.duvWeights);
     output("dvv", dvv, dvvCount, dvvDesc, table.dvvWeights);
+    checks::checkNoOverlap(who, source, outputs);
     return end;
 }
 

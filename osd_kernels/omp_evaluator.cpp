@@ -7,7 +7,7 @@
 #include <string>
 
 #include "../far/error.h"
-#include "cpu_kernels.h"
+#include "internal/cpu_kernels.h"
 
 namespace hnuss::osd {
 

@@ -111,7 +111,6 @@ if(TARGET hnuss_osd_vulkan)
     list(APPEND _public_headers ${_vk_headers})
     list(APPEND _header_includes ${Vulkan_INCLUDE_DIRS})
 endif()
-list(FILTER _public_headers EXCLUDE REGEX "osd_kernels/cpu_kernels\\.h$")  # internal to the CPU backends
 add_test(NAME PublicHeaders.CompileAloneAndKeepTheLayers
          COMMAND "${CMAKE_COMMAND}" "-DCXX=${CMAKE_CXX_COMPILER}" "-DSOURCE_DIR=${PROJECT_SOURCE_DIR}"
                  "-DINCLUDE_DIRS=${_header_includes}" "-DHEADERS=${_public_headers}"

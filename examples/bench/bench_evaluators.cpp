@@ -44,7 +44,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include "osd_kernels/cpu_kernels.h"
+#include "osd_kernels/internal/cpu_kernels.h"
 #endif
 
 namespace {

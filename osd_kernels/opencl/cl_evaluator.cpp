@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "../../far/error.h"
+#include "../internal/call_checks.h"
 #include "hnuss_generated/stencil_eval_cl.h"
 
 namespace hnuss::osd {
@@ -305,42 +306,40 @@ ClLimitStencilTable<Real>::ClLimitStencilTable(std::shared_ptr<ClDevice> device,
 
 namespace {
 
-std::string describe(const BufferDescriptor& d) {
-    return "offset " + std::to_string(d.offset) + ", length " + std::to_string(d.length) + ", stride " +
-           std::to_string(d.stride);
+// The checks every evaluation makes (osd_kernels/internal/call_checks.h); returns the resolved end.
+template <class Real>
+checks::Access access(const char* name, const ClBuffer<Real>* b, const BufferDescriptor& d, int64_t first,
+                      int64_t vertices) {
+    return checks::deviceAccess(name, b ? reinterpret_cast<uintptr_t>(b->impl().buffer()) : 0,
+                                static_cast<int>(sizeof(Real)), b ? b->count() : 0, d, first, vertices, b != nullptr);
 }
 
-void checkBuffer(const char* which, int64_t count, const BufferDescriptor& d, int64_t vertices) {
-    if (!d.isValid())
-        throw Error(std::string("ClEvaluator: invalid ") + which + " buffer descriptor (" + describe(d) + ")");
-    if (vertices <= 0) return;
-    const int64_t span = (vertices - 1) * static_cast<int64_t>(d.stride) + d.length;
-    if (d.offset > count || span > count - d.offset)
-        throw Error(std::string("ClEvaluator: ") + which + " buffer too small: " + std::to_string(vertices) +
-                    " vertices (" + describe(d) + ") need " + std::to_string(d.offset + span) +
-                    " elements but it has " + std::to_string(count));
+template <class Real>
+int checkCall(const ClBuffer<Real>& src, const BufferDescriptor& srcDesc, const ClBuffer<Real>& dst,
+              const BufferDescriptor& dstDesc, const ClBuffer<Real>* du, const BufferDescriptor& duDesc,
+              const ClBuffer<Real>* dv, const BufferDescriptor& dvDesc, const ClStencilTable<Real>& table, int start,
+              int end) {
+    constexpr const char* who = "ClEvaluator";
+    end = checks::checkRange(who, start, end, table.numStencils());
+    const checks::Access source = access("source", &src, srcDesc, 0, table.numSources());
+    checks::checkBuffer(who, source, table.numSources());
+    std::vector<checks::Access> outputs = {access("destination", &dst, dstDesc, start, end - start),
+                                           access("du", du, duDesc, start, end - start),
+                                           access("dv", dv, dvDesc, start, end - start)};
+    for (const checks::Access& out : outputs) {
+        if (!out.present) continue;
+        checks::checkBuffer(who, out, table.numStencils());
+        // "source length S differs from destination length D", "du length U differs from source ..."
+        if (&out == &outputs[0]) checks::checkLength(who, source, out);
+        else checks::checkLength(who, out, source);
+    }
+    checks::checkNoOverlap(who, source, outputs);
+    return end;
 }
 
 }  // namespace
 
 namespace {
-
-// The checks every evaluation makes; returns the resolved end.
-template <class Real>
-int checkCall(const ClBuffer<Real>& src, const BufferDescriptor& srcDesc, const ClBuffer<Real>& dst,
-              const BufferDescriptor& dstDesc, const ClStencilTable<Real>& table, int start, int end) {
-    const int n = table.numStencils();
-    if (end == -1) end = n;
-    if (start < 0 || start > end || end > n)
-        throw Error("ClEvaluator: stencil range [" + std::to_string(start) + ", " + std::to_string(end) +
-                    ") is not within [0, " + std::to_string(n) + "]");
-    checkBuffer("source", src.count(), srcDesc, table.numSources());
-    checkBuffer("destination", dst.count(), dstDesc, n);
-    if (srcDesc.length != dstDesc.length)
-        throw Error("ClEvaluator: source length " + std::to_string(srcDesc.length) +
-                    " differs from destination length " + std::to_string(dstDesc.length));
-    return end;
-}
 
 // Enqueues one kernel per chunk that meets [start, end) (the caller holds launchMutex and then
 // waits for the queue); `setChunkArgs(kernel, chunk)` sets the table arguments that differ per
@@ -369,7 +368,7 @@ template <class Real>
 void ClEvaluator::evalStencils(const ClBuffer<Real>& src, const BufferDescriptor& srcDesc, ClBuffer<Real>& dst,
                                const BufferDescriptor& dstDesc, const ClStencilTable<Real>& table, int start,
                                int end) {
-    end = checkCall(src, srcDesc, dst, dstDesc, table, start, end);
+    end = checkCall<Real>(src, srcDesc, dst, dstDesc, nullptr, dstDesc, nullptr, dstDesc, table, start, end);
     if (start == end) return;
     ClDevice::Impl& dev = table.impl().device->impl();
     try {
@@ -402,14 +401,7 @@ void ClEvaluator::evalLimitStencils(const ClBuffer<Real>& src, const BufferDescr
                                     typename detail::NonDeduced<ClBuffer<Real>>::type* dv,
                                     const BufferDescriptor& dvDesc, const ClLimitStencilTable<Real>& table,
                                     int start, int end) {
-    end = checkCall(src, srcDesc, dst, dstDesc, table, start, end);
-    for (auto [which, buffer, desc] : {std::make_tuple("du", du, &duDesc), std::make_tuple("dv", dv, &dvDesc)}) {
-        if (!buffer) continue;
-        checkBuffer(which, buffer->count(), *desc, table.numStencils());
-        if (desc->length != srcDesc.length)
-            throw Error(std::string("ClEvaluator: ") + which + " length " + std::to_string(desc->length) +
-                        " differs from source length " + std::to_string(srcDesc.length));
-    }
+    end = checkCall<Real>(src, srcDesc, dst, dstDesc, du, duDesc, dv, dvDesc, table, start, end);
     if (start == end) return;
     ClDevice::Impl& dev = table.impl().device->impl();
     try {

@@ -15,6 +15,7 @@
 #include <utility>
 
 #include "../../far/error.h"
+#include "../internal/call_checks.h"
 #include "hnuss_generated/stencil_eval_spv.h"
 
 namespace hnuss::osd {
@@ -845,24 +846,34 @@ std::string describe(const BufferDescriptor& d) {
            std::to_string(d.stride);
 }
 
-void checkBuffer(const char* which, int64_t count, const BufferDescriptor& d, int64_t vertices) {
-    if (!d.isValid())
-        throw Error(std::string("VulkanEvaluator: invalid ") + which + " buffer descriptor (" + describe(d) + ")");
-    if (vertices <= 0) return;
-    const int64_t span = (vertices - 1) * static_cast<int64_t>(d.stride) + d.length;
-    if (d.offset > count || span > count - d.offset)
-        throw Error(std::string("VulkanEvaluator: ") + which + " buffer too small: " + std::to_string(vertices) +
-                    " vertices (" + describe(d) + ") need " +
-                    (d.offset <= INT64_MAX - span ? std::to_string(d.offset + span) : std::string("more than 2^63")) +
-                    " elements but it has " + std::to_string(count));
+// The checks every evaluation makes (osd_kernels/internal/call_checks.h); returns the resolved end.
+template <class Real>
+checks::Access access(const char* name, const VulkanBuffer<Real>* b, const BufferDescriptor& d, int64_t first,
+                      int64_t vertices) {
+    return checks::deviceAccess(name, b ? reinterpret_cast<uintptr_t>(b->impl().buffer.buffer()) : 0,
+                                static_cast<int>(sizeof(Real)), b ? b->count() : 0, d, first, vertices, b != nullptr);
 }
 
-// Checks as ClEvaluator; returns the resolved end.
-int checkRange(int start, int end, int n) {
-    if (end == -1) end = n;
-    if (start < 0 || start > end || end > n)
-        throw Error("VulkanEvaluator: stencil range [" + std::to_string(start) + ", " + std::to_string(end) +
-                    ") is not within [0, " + std::to_string(n) + "]");
+template <class Real>
+int checkCall(const VulkanBuffer<Real>& src, const BufferDescriptor& srcDesc, const VulkanBuffer<Real>& dst,
+              const BufferDescriptor& dstDesc, const VulkanBuffer<Real>* du, const BufferDescriptor& duDesc,
+              const VulkanBuffer<Real>* dv, const BufferDescriptor& dvDesc, int numStencils, int numSources,
+              int start, int end) {
+    constexpr const char* who = "VulkanEvaluator";
+    end = checks::checkRange(who, start, end, numStencils);
+    const checks::Access source = access("source", &src, srcDesc, 0, numSources);
+    checks::checkBuffer(who, source, numSources);
+    std::vector<checks::Access> outputs = {access("destination", &dst, dstDesc, start, end - start),
+                                           access("du", du, duDesc, start, end - start),
+                                           access("dv", dv, dvDesc, start, end - start)};
+    for (const checks::Access& out : outputs) {
+        if (!out.present) continue;
+        checks::checkBuffer(who, out, numStencils);
+        // "source length S differs from destination length D", "du length U differs from source ..."
+        if (&out == &outputs[0]) checks::checkLength(who, source, out);
+        else checks::checkLength(who, out, source);
+    }
+    checks::checkNoOverlap(who, source, outputs);
     return end;
 }
 
@@ -1056,12 +1067,8 @@ template <class Real>
 void VulkanEvaluator::evalStencils(const VulkanBuffer<Real>& src, const BufferDescriptor& srcDesc,
                                    VulkanBuffer<Real>& dst, const BufferDescriptor& dstDesc,
                                    const VulkanStencilTable<Real>& table, int start, int end) {
-    end = checkRange(start, end, table.numStencils());
-    checkBuffer("source", src.count(), srcDesc, table.numSources());
-    checkBuffer("destination", dst.count(), dstDesc, table.numStencils());
-    if (srcDesc.length != dstDesc.length)
-        throw Error("VulkanEvaluator: source length " + std::to_string(srcDesc.length) +
-                    " differs from destination length " + std::to_string(dstDesc.length));
+    end = checkCall<Real>(src, srcDesc, dst, dstDesc, nullptr, dstDesc, nullptr, dstDesc, table.numStencils(),
+                          table.numSources(), start, end);
     sameDevice(table, src.impl().device, "source");
     sameDevice(table, dst.impl().device, "destination");
     if (start == end) return;
@@ -1078,18 +1085,10 @@ void VulkanEvaluator::evalLimitStencils(const VulkanBuffer<Real>& src, const Buf
                                         typename detail::NonDeduced<VulkanBuffer<Real>>::type* dv,
                                         const BufferDescriptor& dvDesc, const VulkanLimitStencilTable<Real>& table,
                                         int start, int end) {
-    end = checkRange(start, end, table.numStencils());
-    checkBuffer("source", src.count(), srcDesc, table.numSources());
-    checkBuffer("destination", dst.count(), dstDesc, table.numStencils());
-    if (srcDesc.length != dstDesc.length)
-        throw Error("VulkanEvaluator: source length " + std::to_string(srcDesc.length) +
-                    " differs from destination length " + std::to_string(dstDesc.length));
-    for (auto [which, buffer, desc] : {std::make_tuple("du", du, &duDesc), std::make_tuple("dv", dv, &dvDesc)}) {
+    end = checkCall<Real>(src, srcDesc, dst, dstDesc, du, duDesc, dv, dvDesc, table.numStencils(), table.numSources(),
+                          start, end);
+    for (auto [which, buffer] : {std::make_pair("du", du), std::make_pair("dv", dv)}) {
         if (!buffer) continue;
-        checkBuffer(which, buffer->count(), *desc, table.numStencils());
-        if (desc->length != srcDesc.length)
-            throw Error(std::string("VulkanEvaluator: ") + which + " length " + std::to_string(desc->length) +
-                        " differs from source length " + std::to_string(srcDesc.length));
         sameDevice(table, buffer->impl().device, which);
     }
     sameDevice(table, src.impl().device, "source");

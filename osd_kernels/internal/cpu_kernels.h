@@ -3,9 +3,9 @@
 // so that both backends share one implementation of the semantics.
 #include <cstdint>
 
-#include "../far/limit_stencil_table.h"
-#include "../far/stencil_table.h"
-#include "buffer_descriptor.h"
+#include "../../far/limit_stencil_table.h"
+#include "../../far/stencil_table.h"
+#include "../buffer_descriptor.h"
 
 namespace hnuss::osd::detail {
 
