@@ -8,6 +8,10 @@
 #include <cstdint>
 #include <vector>
 
+#include <string>
+
+#include "../../far/error.h"
+#include "../../far/stencil_table.h"
 #include "../buffer_descriptor.h"
 
 namespace hnuss::osd::checks {
@@ -83,5 +87,31 @@ struct ElementSpan {
     int64_t first = 0, last = 0;
 };
 ElementSpan spanOf(const Access& a);
+
+// A table a device backend uploads: its arrays agree, every row lies within its entries, every
+// entry reads one of its sources, and derivative weights (limit tables; null when absent) are
+// parallel to the weights. Checked once there, so that the kernels read indices unchecked.
+template <class Real>
+void checkTable(const std::string& who, const far::StencilTable<Real>& t, const std::vector<Real>* duWeights,
+                const std::vector<Real>* dvWeights) {
+    if (t.offsets.size() != t.sizes.size() || t.indices.size() != t.weights.size() || t.numSources < 0)
+        throw far::Error(who + ": malformed stencil table");
+    for (const auto* w : {duWeights, dvWeights})
+        if (w && w->size() != t.weights.size())
+            throw far::Error(who + ": the table has " + std::to_string(w->size()) + " " +
+                             (w == duWeights ? "du" : "dv") + " weights for " + std::to_string(t.weights.size()) +
+                             " position weights");
+    const int64_t nw = t.numWeights();
+    for (int r = 0; r < t.numStencils(); ++r) {
+        if (t.sizes[r] < 0 || t.offsets[r] < 0 || t.offsets[r] > nw - t.sizes[r])
+            throw far::Error(who + ": stencil " + std::to_string(r) + " lies outside the table's " +
+                             std::to_string(nw) + " weights");
+        for (int64_t k = t.offsets[r]; k < t.offsets[r] + t.sizes[r]; ++k)
+            if (t.indices[k] < 0 || t.indices[k] >= t.numSources)
+                throw far::Error(who + ": stencil " + std::to_string(r) + " reads source " +
+                                 std::to_string(t.indices[k]) + " but the table has " +
+                                 std::to_string(t.numSources) + " sources");
+    }
+}
 
 }  // namespace hnuss::osd::checks

@@ -12,6 +12,7 @@
 
 #include "../../far/error.h"
 #include "../internal/call_checks.h"
+#include "../internal/chunk_plan.h"
 #include "hnuss_generated/stencil_eval_cl.h"
 
 namespace hnuss::osd {
@@ -212,27 +213,10 @@ ClStencilTable<Real>::ClStencilTable(std::shared_ptr<ClDevice> device, const far
                                      const std::vector<Real>* duWeights, const std::vector<Real>* dvWeights,
                                      int64_t maxChunkBytes)
     : numStencils_(t.numStencils()), numSources_(t.numSources), impl_(new Impl) {
-    // Checked once here, so the kernel reads indices unchecked.
-    if (t.offsets.size() != t.sizes.size() || t.indices.size() != t.weights.size() || t.numSources < 0)
-        throw Error("ClStencilTable: malformed stencil table");
-    const int64_t nw = t.numWeights();
-    for (int r = 0; r < t.numStencils(); ++r) {
-        if (t.sizes[r] < 0 || t.offsets[r] < 0 || t.offsets[r] > nw - t.sizes[r])
-            throw Error("ClStencilTable: stencil " + std::to_string(r) + " lies outside the table's " +
-                        std::to_string(nw) + " weights");
-        for (int64_t k = t.offsets[r]; k < t.offsets[r] + t.sizes[r]; ++k)
-            if (t.indices[k] < 0 || t.indices[k] >= t.numSources)
-                throw Error("ClStencilTable: stencil " + std::to_string(r) + " reads source " +
-                            std::to_string(t.indices[k]) + " but the table has " +
-                            std::to_string(t.numSources) + " sources");
-    }
+    checks::checkTable<Real>(duWeights ? "ClLimitStencilTable" : "ClStencilTable", t, duWeights, dvWeights);
     if (sizeof(Real) == 8 && !device->supportsDouble())
         throw Error("OpenCL: " + device->description() + " has no double precision (cl_khr_fp64)");
-    for (const std::vector<Real>* d : {duWeights, dvWeights})
-        if (d && d->size() != t.weights.size())
-            throw Error("ClLimitStencilTable: the table has " + std::to_string(d->size()) + " " +
-                        (d == duWeights ? "du" : "dv") + " weights for " + std::to_string(nw) +
-                        " position weights");
+    const int64_t nw = t.numWeights();
     const Real* du = duWeights ? duWeights->data() : nullptr;
     const Real* dv = dvWeights ? dvWeights->data() : nullptr;
     if (maxChunkBytes <= 0) maxChunkBytes = device->maxAllocationBytes();
@@ -244,25 +228,23 @@ ClStencilTable<Real>::ClStencilTable(std::shared_ptr<ClDevice> device, const far
                       : cl::Buffer(c, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, static_cast<size_t>(n),
                                    const_cast<void*>(data));
     };
-    // Greedy cut: a chunk grows while its largest array (offsets per stencil; indices and weights
-    // per entry) stays within maxChunkBytes. Stencils need not be stored in order, so each chunk
-    // copies its entries contiguously.
-    const int64_t perEntry = std::max<int64_t>(sizeof(int), sizeof(Real));
-    const int64_t maxEntries = maxChunkBytes / perEntry, maxStencils = maxChunkBytes / int64_t(sizeof(int64_t));
+    // Each array of a chunk (offsets: 8 bytes per stencil; indices and weights per entry) within
+    // maxChunkBytes (osd_kernels/internal/chunk_plan.h). Stencils need not be stored in order, so
+    // each chunk copies its entries contiguously.
+    const chunks::Limits limits{maxChunkBytes / int64_t(sizeof(int64_t)),
+                                maxChunkBytes / std::max<int64_t>(sizeof(int), sizeof(Real))};
+    std::vector<chunks::Chunk> plan;
+    int tooBig = -1;
+    if (!chunks::plan(t.sizes, limits, plan, &tooBig))
+        throw Error("ClStencilTable: stencil " + std::to_string(tooBig) + " has " + std::to_string(t.sizes[tooBig]) +
+                    " weights, more than one allocation of " + std::to_string(maxChunkBytes) + " bytes holds");
+    if (plan.empty()) plan.push_back({});  // an empty table is one empty chunk
     std::vector<int64_t> offsets;
     std::vector<int> indices;
     std::vector<Real> w0, w1, w2;
     try {
-        int first = 0;
-        do {  // an empty table is one empty chunk
-            int end = first;
-            int64_t entries = 0;
-            while (end < numStencils_ && end - first < maxStencils && entries + t.sizes[end] <= maxEntries)
-                entries += t.sizes[end++];
-            if (end == first && first < numStencils_)
-                throw Error("ClStencilTable: stencil " + std::to_string(first) + " has " +
-                            std::to_string(t.sizes[first]) + " weights, more than one allocation of " +
-                            std::to_string(maxChunkBytes) + " bytes holds");
+        for (const chunks::Chunk& p : plan) {
+            const int first = p.first, end = p.end;
             offsets.assign(static_cast<size_t>(end - first), 0);
             indices.clear(), w0.clear(), w1.clear(), w2.clear();
             for (int r = first; r < end; ++r) {
@@ -282,8 +264,7 @@ ClStencilTable<Real>::ClStencilTable(std::shared_ptr<ClDevice> device, const far
             if (impl_->limit) chunk.duWeights = upload(w1.data(), int64_t(w1.size()) * int64_t(sizeof(Real)));
             if (impl_->limit) chunk.dvWeights = upload(w2.data(), int64_t(w2.size()) * int64_t(sizeof(Real)));
             impl_->chunks.push_back(std::move(chunk));
-            first = end;
-        } while (first < numStencils_);
+        }
     } catch (const cl::Error& e) {
         fail("copying a table of " + std::to_string(nw) + " weights to the device", e);
     }

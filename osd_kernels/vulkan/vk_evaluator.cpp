@@ -16,6 +16,7 @@
 
 #include "../../far/error.h"
 #include "../internal/call_checks.h"
+#include "../internal/chunk_plan.h"
 #include "hnuss_generated/stencil_eval_spv.h"
 
 namespace hnuss::osd {
@@ -749,48 +750,25 @@ VulkanStencilTable<Real>::VulkanStencilTable(std::shared_ptr<VulkanDevice> devic
                                              const std::vector<Real>* duWeights, const std::vector<Real>* dvWeights)
     : numStencils_(t.numStencils()), numSources_(t.numSources), impl_(new Impl) {
     const std::string who = duWeights ? "VulkanLimitStencilTable" : "VulkanStencilTable";
-    // Checked once here, so the shader reads indices unchecked.
-    if (t.offsets.size() != t.sizes.size() || t.indices.size() != t.weights.size() || t.numSources < 0)
-        throw Error(who + ": malformed stencil table");
-    for (const auto* w : {duWeights, dvWeights})
-        if (w && w->size() != t.weights.size())
-            throw Error(who + ": the table has " + std::to_string(w->size()) + " " + (w == duWeights ? "du" : "dv") +
-                        " weights for " + std::to_string(t.weights.size()) + " position weights");
-    const int64_t nw = t.numWeights();
-    for (int r = 0; r < t.numStencils(); ++r) {
-        if (t.sizes[r] < 0 || t.offsets[r] < 0 || t.offsets[r] > nw - t.sizes[r])
-            throw Error(who + ": stencil " + std::to_string(r) + " lies outside the table's " + std::to_string(nw) +
-                        " weights");
-        for (int64_t k = t.offsets[r]; k < t.offsets[r] + t.sizes[r]; ++k)
-            if (t.indices[k] < 0 || t.indices[k] >= t.numSources)
-                throw Error(who + ": stencil " + std::to_string(r) + " reads source " + std::to_string(t.indices[k]) +
-                            " but the table has " + std::to_string(t.numSources) + " sources");
-    }
+    checks::checkTable(who, t, duWeights, dvWeights);  // once here: the shader reads indices unchecked
     requireDouble(*device, sizeof(Real));
     impl_->device = std::move(device);
     impl_->hasDerivatives = duWeights != nullptr;
     VulkanDevice::Impl& dev = impl_->device->impl();
 
-    // Chunks: as many consecutive stencils as keep each array within one binding.
+    // Chunks: as many consecutive stencils as keep each array within one binding (offsets: rows + 1
+    // uint32; indices and weights per entry; osd_kernels/internal/chunk_plan.h).
     const int64_t binding = dev.limits.bindingBytes;
-    const int64_t maxEntries = binding / static_cast<int64_t>(std::max(sizeof(Real), sizeof(uint32_t)));
-    const int64_t maxRows = binding / static_cast<int64_t>(sizeof(uint32_t)) - 1;
+    const chunks::Limits limits{binding / static_cast<int64_t>(sizeof(uint32_t)) - 1,
+                                binding / static_cast<int64_t>(std::max(sizeof(Real), sizeof(uint32_t)))};
+    std::vector<chunks::Chunk> plan;
+    int tooBig = -1;
+    if (!chunks::plan(t.sizes, limits, plan, &tooBig))
+        throw Error(who + ": stencil " + std::to_string(tooBig) + " has " + std::to_string(t.sizes[tooBig]) +
+                    " weights, more than one storage-buffer binding of " + std::to_string(binding) +
+                    " bytes holds on " + dev.description);
     std::vector<std::pair<int, int>> cuts;  // [first, end) rows
-    int first = 0;
-    int64_t entries = 0;
-    for (int r = 0; r < t.numStencils(); ++r) {
-        if (t.sizes[r] > maxEntries)
-            throw Error(who + ": stencil " + std::to_string(r) + " has " + std::to_string(t.sizes[r]) +
-                        " weights, more than one storage-buffer binding of " + std::to_string(binding) +
-                        " bytes holds on " + dev.description);
-        if (r - first + 1 > maxRows || entries + t.sizes[r] > maxEntries) {
-            cuts.emplace_back(first, r);
-            first = r;
-            entries = 0;
-        }
-        entries += t.sizes[r];
-    }
-    if (t.numStencils() > first) cuts.emplace_back(first, t.numStencils());
+    for (const chunks::Chunk& p : plan) cuts.emplace_back(p.first, p.end);
 
     for (const auto& [begin, end] : cuts) {
         TableChunk c;
