@@ -112,6 +112,7 @@ endif()
 if(HNUSS_HAVE_VULKAN)
     add_subdirectory(osd_kernels/vulkan)
 endif()
+add_subdirectory(osd_kernels/backends)
 
 set(HNUSS_BUILD_BENCHMARKS OFF)
 if(HNUSS_EXAMPLES OR HNUSS_BENCHMARKS)
@@ -137,7 +138,7 @@ endif()
 # ---------------------------------------------------------------------------------------------
 # Install and package config: find_package(hnuss) -> hnuss::far, hnuss::osd (and
 # hnuss::osd_opencl, hnuss::osd_vulkan where built)
-set(_hnuss_installed hnuss_far hnuss_osd)
+set(_hnuss_installed hnuss_far hnuss_osd hnuss_osd_backends)
 if(TARGET hnuss_osd_opencl)
     list(APPEND _hnuss_installed hnuss_osd_opencl)
 endif()

@@ -16,6 +16,7 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "far/error.h"
@@ -23,8 +24,7 @@
 #include "far/mesh.h"
 #include "far/obj_io.h"
 #include "far/refiner.h"
-#include "osd_kernels/cpu_evaluator.h"
-#include "osd_kernels/omp_evaluator.h"
+#include "osd_kernels/cpu_backend.h"
 #ifdef HNUSS_HAVE_OPENCL
 #include "osd_kernels/opencl/cl_evaluator.h"
 #endif
@@ -39,119 +39,67 @@ namespace {
 
 constexpr double kUntouched = -7.0;
 
-// Host backends: a buffer is a vector; counts are passed explicitly (so a test can claim more).
-template <class Evaluator, class Real>
-struct HostBackend {
-    using Buffer = std::vector<Real>;
-    using Table = far::StencilTable<Real>;
-    using LimitTable = far::LimitStencilTable<Real>;
-    std::unique_ptr<Buffer> make(const std::vector<Real>& data) { return std::make_unique<Buffer>(data); }
-    std::vector<Real> read(const Buffer& b) { return b; }
-    Table table(const far::StencilTable<Real>& t) { return t; }
-    LimitTable limitTable(const far::LimitStencilTable<Real>& t) { return t; }
-    void eval(const Buffer& src, const BufferDescriptor& sd, Buffer& dst, const BufferDescriptor& dd, const Table& t,
-              int start, int end) {
-        Evaluator::evalStencils(src.data(), int64_t(src.size()), sd, dst.data(), int64_t(dst.size()), dd, t, start, end);
+// A backend in a precision; everything else comes from the backend's traits (cpu_backend.h,
+// opencl/cl_evaluator.h, vulkan/vk_evaluator.h), as generic code in hnuss uses them.
+template <class B, class R>
+struct On {
+    using Backend = B;
+    using RealType = R;
+};
+
+template <class B>
+std::shared_ptr<typename B::Device> makeDevice() {
+    return B::createDevice();
+}
+#ifdef HNUSS_HAVE_VULKAN
+template <>
+std::shared_ptr<osd::VulkanDevice> makeDevice<osd::VulkanBackend>() {
+    osd::VulkanOptions o;
+    o.validation = true;  // and every message fails the test (~Harness)
+    return osd::VulkanDevice::create(o);
+}
+#endif
+
+template <class B, class Real>
+struct Harness {
+    using Buffer = typename B::template Buffer<Real>;
+    using Table = typename B::template Table<Real>;
+    using LimitTable = typename B::template LimitTable<Real>;
+    std::shared_ptr<typename B::Device> device = makeDevice<B>();
+#ifdef HNUSS_HAVE_VULKAN
+    ~Harness() {
+        if constexpr (std::is_same_v<B, osd::VulkanBackend>)
+            for (const std::string& m : device->validationMessages()) ADD_FAILURE() << "validation layer: " << m;
+    }
+#endif
+    std::unique_ptr<Buffer> make(const std::vector<Real>& data) {
+        auto b = std::make_unique<Buffer>(device, int64_t(data.size()));
+        b->write(data.data(), int64_t(data.size()));
+        return b;
+    }
+    std::vector<Real> read(const Buffer& b) {
+        std::vector<Real> out(size_t(b.count()));
+        b.read(out.data(), b.count());
+        return out;
+    }
+    std::unique_ptr<Table> table(const far::StencilTable<Real>& t) { return std::make_unique<Table>(device, t); }
+    std::unique_ptr<LimitTable> limitTable(const far::LimitStencilTable<Real>& t) {
+        return std::make_unique<LimitTable>(device, t);
+    }
+    void eval(const Buffer& src, const BufferDescriptor& sd, Buffer& dst, const BufferDescriptor& dd,
+              const std::unique_ptr<Table>& t, int start, int end) {
+        B::Evaluator::evalStencils(src, sd, dst, dd, *t, start, end);
     }
     void evalLimit(const Buffer& src, const BufferDescriptor& sd, Buffer& dst, const BufferDescriptor& dd, Buffer* du,
-                   const BufferDescriptor& dud, Buffer* dv, const BufferDescriptor& dvd, const LimitTable& t) {
-        Evaluator::evalLimitStencils(src.data(), int64_t(src.size()), sd, dst.data(), int64_t(dst.size()), dd,
-                                     du ? du->data() : nullptr, du ? int64_t(du->size()) : 0, dud,
-                                     dv ? dv->data() : nullptr, dv ? int64_t(dv->size()) : 0, dvd, t);
+                   const BufferDescriptor& dud, Buffer* dv, const BufferDescriptor& dvd,
+                   const std::unique_ptr<LimitTable>& t) {
+        B::Evaluator::evalLimitStencils(src, sd, dst, dd, du, dud, dv, dvd, *t);
     }
     // The source and destination as one buffer.
-    void evalInPlace(Buffer& b, const BufferDescriptor& sd, const BufferDescriptor& dd, const Table& t) {
-        Evaluator::evalStencils(b.data(), int64_t(b.size()), sd, b.data(), int64_t(b.size()), dd, t, 0, -1);
+    void evalInPlace(Buffer& b, const BufferDescriptor& sd, const BufferDescriptor& dd, const std::unique_ptr<Table>& t) {
+        B::Evaluator::evalStencils(b, sd, b, dd, *t, 0, -1);
     }
 };
-
-template <class Real>
-struct Serial : HostBackend<osd::CpuEvaluator, Real> {
-    using RealType = Real;
-    static constexpr const char* kName = "CpuEvaluator";
-};
-template <class Real>
-struct OpenMp : HostBackend<osd::OmpEvaluator, Real> {
-    using RealType = Real;
-    static constexpr const char* kName = "OmpEvaluator";
-};
-
-#ifdef HNUSS_HAVE_OPENCL
-template <class Real>
-struct OpenCl {
-    using RealType = Real;
-    static constexpr const char* kName = "ClEvaluator";
-    using Buffer = osd::ClBuffer<Real>;
-    using Table = osd::ClStencilTable<Real>;
-    using LimitTable = osd::ClLimitStencilTable<Real>;
-    std::shared_ptr<osd::ClDevice> device = osd::ClDevice::create();
-    std::unique_ptr<Buffer> make(const std::vector<Real>& data) {
-        auto b = std::make_unique<Buffer>(device, int64_t(data.size()));
-        b->write(data.data(), int64_t(data.size()));
-        return b;
-    }
-    std::vector<Real> read(const Buffer& b) {
-        std::vector<Real> out(size_t(b.count()));
-        b.read(out.data(), b.count());
-        return out;
-    }
-    Table table(const far::StencilTable<Real>& t) { return Table(device, t); }
-    LimitTable limitTable(const far::LimitStencilTable<Real>& t) { return LimitTable(device, t); }
-    void eval(const Buffer& src, const BufferDescriptor& sd, Buffer& dst, const BufferDescriptor& dd, const Table& t,
-              int start, int end) {
-        osd::ClEvaluator::evalStencils(src, sd, dst, dd, t, start, end);
-    }
-    void evalLimit(const Buffer& src, const BufferDescriptor& sd, Buffer& dst, const BufferDescriptor& dd, Buffer* du,
-                   const BufferDescriptor& dud, Buffer* dv, const BufferDescriptor& dvd, const LimitTable& t) {
-        osd::ClEvaluator::evalLimitStencils(src, sd, dst, dd, du, dud, dv, dvd, t);
-    }
-    void evalInPlace(Buffer& b, const BufferDescriptor& sd, const BufferDescriptor& dd, const Table& t) {
-        osd::ClEvaluator::evalStencils(b, sd, b, dd, t, 0, -1);
-    }
-};
-#endif
-
-#ifdef HNUSS_HAVE_VULKAN
-template <class Real>
-struct Vulkan {
-    using RealType = Real;
-    static constexpr const char* kName = "VulkanEvaluator";
-    using Buffer = osd::VulkanBuffer<Real>;
-    using Table = osd::VulkanStencilTable<Real>;
-    using LimitTable = osd::VulkanLimitStencilTable<Real>;
-    std::shared_ptr<osd::VulkanDevice> device = [] {
-        osd::VulkanOptions o;
-        o.validation = true;
-        return osd::VulkanDevice::create(o);
-    }();
-    ~Vulkan() {
-        for (const std::string& m : device->validationMessages()) ADD_FAILURE() << "validation layer: " << m;
-    }
-    std::unique_ptr<Buffer> make(const std::vector<Real>& data) {
-        auto b = std::make_unique<Buffer>(device, int64_t(data.size()));
-        b->write(data.data(), int64_t(data.size()));
-        return b;
-    }
-    std::vector<Real> read(const Buffer& b) {
-        std::vector<Real> out(size_t(b.count()));
-        b.read(out.data(), b.count());
-        return out;
-    }
-    Table table(const far::StencilTable<Real>& t) { return Table(device, t); }
-    LimitTable limitTable(const far::LimitStencilTable<Real>& t) { return LimitTable(device, t); }
-    void eval(const Buffer& src, const BufferDescriptor& sd, Buffer& dst, const BufferDescriptor& dd, const Table& t,
-              int start, int end) {
-        osd::VulkanEvaluator::evalStencils(src, sd, dst, dd, t, start, end);
-    }
-    void evalLimit(const Buffer& src, const BufferDescriptor& sd, Buffer& dst, const BufferDescriptor& dd, Buffer* du,
-                   const BufferDescriptor& dud, Buffer* dv, const BufferDescriptor& dvd, const LimitTable& t) {
-        osd::VulkanEvaluator::evalLimitStencils(src, sd, dst, dd, du, dud, dv, dvd, t);
-    }
-    void evalInPlace(Buffer& b, const BufferDescriptor& sd, const BufferDescriptor& dd, const Table& t) {
-        osd::VulkanEvaluator::evalStencils(b, sd, b, dd, t, 0, -1);
-    }
-};
-#endif
 
 // A refinement table and a limit table of a bundled mesh with EPs, double and converted.
 struct Tables {
@@ -195,11 +143,13 @@ void reference(const far::StencilTable<double>& t, const std::vector<double>& we
     }
 }
 
-template <class B>
+template <class P>
 class EvaluatorContract : public ::testing::Test {
 protected:
-    using Real = typename B::RealType;
-    B backend;
+    using Real = typename P::RealType;
+    using B = typename P::Backend;
+    Harness<B, Real> backend;
+    static constexpr const char* kName = B::kEvaluator;
     static double eps() { return std::numeric_limits<Real>::epsilon(); }
     static std::vector<Real> random(size_t n, unsigned seed) {
         std::mt19937 rng(seed);
@@ -212,28 +162,31 @@ protected:
     void expectRefused(F&& call, const std::vector<std::string>& words) {
         try {
             call();
-            ADD_FAILURE() << B::kName << " accepted it";
+            ADD_FAILURE() << kName << " accepted it";
         } catch (const far::Error& e) {
             const std::string m = e.what();
-            EXPECT_EQ(m.rfind(B::kName, 0), 0u) << m;
+            EXPECT_EQ(m.rfind(kName, 0), 0u) << m;
             EXPECT_EQ(m.find('\n'), std::string::npos) << m;
             for (const std::string& w : words) EXPECT_NE(m.find(w), std::string::npos) << "'" << w << "' not in: " << m;
         }
     }
 };
 
-using Backends = ::testing::Types<Serial<float>, Serial<double>, OpenMp<float>, OpenMp<double>
+using osd::OpenMpBackend;
+using osd::SerialBackend;
+using Backends = ::testing::Types<On<SerialBackend, float>, On<SerialBackend, double>, On<OpenMpBackend, float>,
+                                  On<OpenMpBackend, double>
 #ifdef HNUSS_HAVE_OPENCL
-                                  , OpenCl<float>, OpenCl<double>
+                                  , On<osd::ClBackend, float>, On<osd::ClBackend, double>
 #endif
 #ifdef HNUSS_HAVE_VULKAN
-                                  , Vulkan<float>, Vulkan<double>
+                                  , On<osd::VulkanBackend, float>, On<osd::VulkanBackend, double>
 #endif
                                   >;
 struct BackendName {
-    template <class B>
+    template <class P>
     static std::string GetName(int) {
-        return std::string(B::kName) + (sizeof(typename B::RealType) == 8 ? "_double" : "_float");
+        return std::string(P::Backend::kName) + (sizeof(typename P::RealType) == 8 ? "_double" : "_float");
     }
 };
 TYPED_TEST_SUITE(EvaluatorContract, Backends, BackendName);

@@ -177,26 +177,28 @@ void osdEval(benchmark::State& state) {
         state.iterations() * evalBytes(s.GetNumStencils(), static_cast<int64_t>(s.GetWeights().size()), nsrc, 4, L)));
 }
 
-// A GPU evaluator (OpenCL or Vulkan): the table and source buffer on the device made once; per
-// iteration one evaluation (the call returns when the results are on the device; no read-back).
-template <class Device, template <class> class Table, template <class> class Buffer, class Evaluator>
+// A device evaluator (OpenCL or Vulkan) through its traits (osd_kernels/backends/backends.h): the
+// table and source buffer on the device made once; per iteration one evaluation (the call returns
+// when the results are on the device; no read-back).
+template <class B>
 void deviceEval(benchmark::State& state) {
     const Tables& t = tables();
     const int L = static_cast<int>(state.range(0));
-    std::shared_ptr<Device> device;
+    std::shared_ptr<typename B::Device> device;
     try {
-        device = Device::create();
+        device = B::createDevice();
     } catch (const std::exception& e) {
         state.SkipWithError(e.what());
         return;
     }
-    const Table<float> table(device, t.hnuss);
-    Buffer<float> src(device, int64_t(t.hnuss.numSources) * L), dst(device, int64_t(t.hnuss.numStencils()) * L);
+    const typename B::template Table<float> table(device, t.hnuss);
+    typename B::template Buffer<float> src(device, int64_t(t.hnuss.numSources) * L),
+        dst(device, int64_t(t.hnuss.numStencils()) * L);
     const std::vector<float> ones(static_cast<size_t>(src.count()), 1.0f);
     src.write(ones.data(), src.count());
     const hnuss::osd::BufferDescriptor d(0, L, L);
-    Evaluator::evalStencils(src, d, dst, d, table);  // build the kernel / pipeline untimed
-    for (auto _ : state) Evaluator::evalStencils(src, d, dst, d, table);
+    B::Evaluator::evalStencils(src, d, dst, d, table);  // build the kernel / pipeline untimed
+    for (auto _ : state) B::Evaluator::evalStencils(src, d, dst, d, table);
     state.SetBytesProcessed(static_cast<int64_t>(
         state.iterations() * evalBytes(t.hnuss.numStencils(), t.hnuss.numWeights(), t.hnuss.numSources, 8, L)));
     state.SetLabel(device->description());
@@ -280,14 +282,10 @@ int main(int argc, char** argv) {
     benchmark::RegisterBenchmark("hnuss_tbb", tbbEval)->Arg(3)->Arg(4)->UseRealTime();
 #endif
 #ifdef HNUSS_HAVE_OPENCL
-    benchmark::RegisterBenchmark(
-        "hnuss_opencl", deviceEval<hnuss::osd::ClDevice, hnuss::osd::ClStencilTable, hnuss::osd::ClBuffer,
-                                   hnuss::osd::ClEvaluator>)->Arg(3)->Arg(4)->UseRealTime();
+    benchmark::RegisterBenchmark("hnuss_opencl", deviceEval<hnuss::osd::ClBackend>)->Arg(3)->Arg(4)->UseRealTime();
 #endif
 #ifdef HNUSS_HAVE_VULKAN
-    benchmark::RegisterBenchmark(
-        "hnuss_vulkan", deviceEval<hnuss::osd::VulkanDevice, hnuss::osd::VulkanStencilTable,
-                                   hnuss::osd::VulkanBuffer, hnuss::osd::VulkanEvaluator>)->Arg(3)->Arg(4)->UseRealTime();
+    benchmark::RegisterBenchmark("hnuss_vulkan", deviceEval<hnuss::osd::VulkanBackend>)->Arg(3)->Arg(4)->UseRealTime();
 #endif
     benchmark::RegisterBenchmark("osd_cpu", osdEval<false>)->Arg(3)->Arg(4)->UseRealTime();
     benchmark::RegisterBenchmark("osd_omp", osdEval<true>)->Arg(3)->Arg(4)->UseRealTime();

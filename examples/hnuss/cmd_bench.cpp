@@ -21,15 +21,8 @@
 #include "far/stencil_table.h"
 #include "far/topology_descriptor.h"
 #include "json.h"
-#include "osd_kernels/cpu_evaluator.h"
-#include "osd_kernels/omp_evaluator.h"
+#include "osd_kernels/backends/backends.h"
 #include "tests/mesh_generators.h"
-#ifdef HNUSS_HAVE_OPENCL
-#include "osd_kernels/opencl/cl_evaluator.h"
-#endif
-#ifdef HNUSS_HAVE_VULKAN
-#include "osd_kernels/vulkan/vk_evaluator.h"
-#endif
 #ifdef HNUSS_HAVE_OPENSUBDIV
 #include <opensubdiv/far/stencilTableFactory.h>
 #include <opensubdiv/far/topologyRefinerFactory.h>
@@ -183,63 +176,15 @@ struct HnussTables {
     TableShape shape;
 };
 
-template <class Real>
-void hostRows(const far::StencilTable<Real>& t, const std::vector<int>& lengths, int repeat, std::vector<Row>& rows) {
-    const char* precision = sizeof(Real) == 4 ? "float" : "double";
-    for (int L : lengths) {
-        std::vector<Real> src(size_t(t.numSources) * L, Real(1)), dst(size_t(t.numStencils()) * L);
-        const osd::BufferDescriptor d(0, L, L);
-        const int64_t bytes = shapeOf(t).evalBytes(L, sizeof(Real));
-        const double serial = medianMs(repeat, [&] {
-            osd::CpuEvaluator::evalStencils(src.data(), int64_t(src.size()), d, dst.data(), int64_t(dst.size()), d, t);
-        });
-        rows.push_back({"hnuss", "serial", precision, L, serial, bytes, "", true});
-        const double omp = medianMs(repeat, [&] {
-            osd::OmpEvaluator::evalStencils(src.data(), int64_t(src.size()), d, dst.data(), int64_t(dst.size()), d, t);
-        });
-        rows.push_back({"hnuss", "openmp", precision, L, omp, bytes,
-                        std::to_string(osd::OmpEvaluator::numThreads()) + " threads", true});
-    }
-}
-
-// GPU backends, one traits struct each: the same measurement for OpenCL and Vulkan. Tables and
-// source buffers are made once, outside the timing; a timed call is one blocking evaluation (the
-// results on the device, not read back).
-#ifdef HNUSS_HAVE_OPENCL
-struct OpenClBackend {
-    static constexpr const char* name = "opencl";
-    using Device = osd::ClDevice;
-    template <class Real>
-    using Buffer = osd::ClBuffer<Real>;
-    template <class Real>
-    using Table = osd::ClStencilTable<Real>;
-    template <class Real>
-    using LimitTable = osd::ClLimitStencilTable<Real>;
-    using Evaluator = osd::ClEvaluator;
-    static std::shared_ptr<Device> create() { return Device::create(); }
-};
-#endif
-#ifdef HNUSS_HAVE_VULKAN
-struct VulkanBackend {
-    static constexpr const char* name = "vulkan";
-    using Device = osd::VulkanDevice;
-    template <class Real>
-    using Buffer = osd::VulkanBuffer<Real>;
-    template <class Real>
-    using Table = osd::VulkanStencilTable<Real>;
-    template <class Real>
-    using LimitTable = osd::VulkanLimitStencilTable<Real>;
-    using Evaluator = osd::VulkanEvaluator;
-    static std::shared_ptr<Device> create() { return Device::create(); }
-};
-#endif
-
+// Every backend through its traits (osd_kernels/backends/backends.h): tables and buffers are made
+// once, outside the timing; a timed call is one blocking evaluation (the results where the backend
+// keeps them, not read back).
 template <class Backend, class Real>
 void deviceRows(const far::StencilTable<Real>& t, const std::vector<int>& lengths, int repeat,
                 std::vector<Row>& rows) {
     const char* precision = sizeof(Real) == 4 ? "float" : "double";
     try {
-        const auto device = Backend::create();
+        const auto device = Backend::createDevice();
         if (sizeof(Real) == 8 && !device->supportsDouble())
             throw far::Error(device->description() + " has no double precision");
         const typename Backend::template Table<Real> table(device, t);
@@ -250,11 +195,11 @@ void deviceRows(const far::StencilTable<Real>& t, const std::vector<int>& length
             src.write(ones.data(), src.count());
             const osd::BufferDescriptor d(0, L, L);
             const double ms = medianMs(repeat, [&] { Backend::Evaluator::evalStencils(src, d, dst, d, table); });
-            rows.push_back({"hnuss", Backend::name, precision, L, ms, shapeOf(t).evalBytes(L, sizeof(Real)),
+            rows.push_back({"hnuss", Backend::kName, precision, L, ms, shapeOf(t).evalBytes(L, sizeof(Real)),
                             device->description(), true});
         }
     } catch (const far::Error& e) {
-        rows.push_back({"hnuss", Backend::name, precision, 0, 0, 0, e.what(), false});
+        rows.push_back({"hnuss", Backend::kName, precision, 0, 0, 0, e.what(), false});
     }
 }
 
@@ -262,7 +207,7 @@ template <class Backend>
 void deviceLimitRow(const far::LimitStencilTable<float>& t, const std::vector<float>& src, int repeat,
                     int64_t bytes, std::vector<Row>& rows) {
     try {
-        const auto device = Backend::create();
+        const auto device = Backend::createDevice();
         const typename Backend::template LimitTable<float> table(device, t);
         const int64_t n = int64_t(t.numStencils()) * 3;
         typename Backend::template Buffer<float> s(device, int64_t(src.size())), p(device, n), u(device, n),
@@ -271,9 +216,9 @@ void deviceLimitRow(const far::LimitStencilTable<float>& t, const std::vector<fl
         const osd::BufferDescriptor d(0, 3, 3);
         const double ms =
             medianMs(repeat, [&] { Backend::Evaluator::evalLimitStencils(s, d, p, d, &u, d, &v, d, table); });
-        rows.push_back({"hnuss", Backend::name, "float", 3, ms, bytes, device->description(), true});
+        rows.push_back({"hnuss", Backend::kName, "float", 3, ms, bytes, device->description(), true});
     } catch (const far::Error& e) {
-        rows.push_back({"hnuss", Backend::name, "float", 3, 0, 0, e.what(), false});
+        rows.push_back({"hnuss", Backend::kName, "float", 3, 0, 0, e.what(), false});
     }
 }
 
@@ -389,30 +334,11 @@ LimitSide limitRows(const far::TopologyDescriptor& topology, const far::RefineOp
     out.buildMs = msSince(t0);
     out.locations = t.numStencils();
     out.weights = t.numWeights();
-    const int64_t n = int64_t(t.numStencils()) * 3;
     std::vector<float> src(size_t(t.numSources) * 3, 1.0f);
-    std::vector<float> p(static_cast<size_t>(n)), du(static_cast<size_t>(n)), dv(static_cast<size_t>(n));
-    const osd::BufferDescriptor d(0, 3, 3);
     // Three weight arrays, one index array; sources once; three outputs.
     const int64_t bytes = int64_t(t.numStencils()) * 12 + t.numWeights() * (4 + 3 * 4) +
                           (int64_t(t.numSources) + 3 * int64_t(t.numStencils())) * 3 * 4;
-    const double serial = medianMs(repeat, [&] {
-        osd::CpuEvaluator::evalLimitStencils(src.data(), int64_t(src.size()), d, p.data(), n, d, du.data(), n, d,
-                                             dv.data(), n, d, t);
-    });
-    out.rows.push_back({"hnuss", "serial", "float", 3, serial, bytes, "", true});
-    const double omp = medianMs(repeat, [&] {
-        osd::OmpEvaluator::evalLimitStencils(src.data(), int64_t(src.size()), d, p.data(), n, d, du.data(), n, d,
-                                             dv.data(), n, d, t);
-    });
-    out.rows.push_back({"hnuss", "openmp", "float", 3, omp, bytes,
-                        std::to_string(osd::OmpEvaluator::numThreads()) + " threads", true});
-#ifdef HNUSS_HAVE_OPENCL
-    deviceLimitRow<OpenClBackend>(t, src, repeat, bytes, out.rows);
-#endif
-#ifdef HNUSS_HAVE_VULKAN
-    deviceLimitRow<VulkanBackend>(t, src, repeat, bytes, out.rows);
-#endif
+    osd::forEachBackend([&](auto backend) { deviceLimitRow<decltype(backend)>(t, src, repeat, bytes, out.rows); });
     return out;
 }
 
@@ -615,20 +541,13 @@ int runBench(const ParsedArgs& args) {
     r.osd = buildOsd(mesh.topology, r.level);
 
     r.triad = measureTriad(r.repeat, triadMiB);
-    hostRows(table32, lengths, r.repeat, r.rows);
-    hostRows(table64, lengths, r.repeat, r.rows);
-#ifdef HNUSS_HAVE_OPENCL
-    deviceRows<OpenClBackend>(table32, lengths, r.repeat, r.rows);
-    deviceRows<OpenClBackend>(table64, lengths, r.repeat, r.rows);
-#else
-    r.rows.push_back({"hnuss", "opencl", "float", 0, 0, 0, "built without OpenCL", false});
-#endif
-#ifdef HNUSS_HAVE_VULKAN
-    deviceRows<VulkanBackend>(table32, lengths, r.repeat, r.rows);
-    deviceRows<VulkanBackend>(table64, lengths, r.repeat, r.rows);
-#else
-    r.rows.push_back({"hnuss", "vulkan", "float", 0, 0, 0, "built without Vulkan", false});
-#endif
+    osd::forEachBackend([&](auto backend) {
+        deviceRows<decltype(backend)>(table32, lengths, r.repeat, r.rows);
+        deviceRows<decltype(backend)>(table64, lengths, r.repeat, r.rows);
+    });
+    // Backends this build lacks: a row that says why.
+    for (const osd::BackendStatus& b : osd::probeBackends())
+        if (!b.built) r.rows.push_back({"hnuss", b.name, "float", 0, 0, 0, b.why, false});
     osdRows(r.osd, lengths, r.repeat, r.rows);
     if (limitLocations > 0) r.limit = limitRows(mesh.topology, options, limitLocations, r.repeat);
 

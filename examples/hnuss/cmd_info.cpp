@@ -12,15 +12,8 @@
 
 #include "far/error.h"
 #include "far/fold_guard.h"
-#include "far/internal/nurss_step.h"
 #include "json.h"
-#include "osd_kernels/omp_evaluator.h"
-#ifdef HNUSS_HAVE_OPENCL
-#include "osd_kernels/opencl/cl_evaluator.h"
-#endif
-#ifdef HNUSS_HAVE_VULKAN
-#include "osd_kernels/vulkan/vk_evaluator.h"
-#endif
+#include "osd_kernels/backends/backends.h"
 
 namespace hnuss::cli {
 
@@ -172,37 +165,42 @@ void printJson(const MeshInfo& i) {
     std::cout << s;
 }
 
-// What this build and machine can evaluate on: one line per backend (available or why not).
-void printBackends() {
-    std::cout << "serial CPU:   yes (the reference)\n";
-    std::cout << "threaded CPU: yes (OpenMP, " << osd::OmpEvaluator::numThreads() << " threads)\n";
-#ifdef HNUSS_HAVE_OPENCL
-    try {
-        const auto device = osd::ClDevice::create();
-        std::cout << "OpenCL:       yes (" << device->description()
-                  << ", double: " << (device->supportsDouble() ? "yes" : "no") << ")\n";
-    } catch (const far::Error& e) {
-        std::cout << "OpenCL:       no (" << e.what() << ")\n";
+// What this build and machine can evaluate on (osd::probeBackends): one line per backend
+// (available or why not), or one JSON object.
+void printBackends(bool json) {
+    const std::vector<osd::BackendStatus> all = osd::probeBackends();
+    if (json) {
+        std::string s = "{\"backends\": [";
+        for (size_t i = 0; i < all.size(); ++i) {
+            const osd::BackendStatus& b = all[i];
+            s += std::string(i ? "," : "") + "\n  {\"name\": " + jsonString(b.name) + ", \"built\": " +
+                 (b.built ? "true" : "false") + ", \"available\": " + (b.available ? "true" : "false");
+            if (b.available)
+                s += ", \"device\": " + jsonString(b.device) + ", \"double\": " + (b.doublePrecision ? "true" : "false");
+            else
+                s += ", \"why\": " + jsonString(b.why);
+            s += "}";
+        }
+        std::cout << s << "\n]}\n";
+        return;
     }
-#else
-    std::cout << "OpenCL:       no (built without OpenCL: CMake did not find it)\n";
-#endif
-#ifdef HNUSS_HAVE_VULKAN
-    try {
-        const auto device = osd::VulkanDevice::create();
-        std::cout << "Vulkan:       yes (" << device->description()
-                  << ", double: " << (device->supportsDouble() ? "yes" : "no") << ")\n";
-    } catch (const far::Error& e) {
-        std::cout << "Vulkan:       no (" << e.what() << ")\n";
+    for (const osd::BackendStatus& b : all) {
+        std::string head = b.label + ":";
+        head.resize(std::max<size_t>(head.size() + 1, 14), ' ');
+        std::cout << head;
+        if (!b.available)
+            std::cout << "no (" << b.why << ")\n";
+        else if (b.name == "serial" || b.name == "openmp")
+            std::cout << "yes (" << b.device << ")\n";
+        else
+            std::cout << "yes (" << b.device << ", double: " << (b.doublePrecision ? "yes" : "no") << ")\n";
     }
-#else
-    std::cout << "Vulkan:       no (built without Vulkan: CMake did not find the Vulkan loader and glslc)\n";
-#endif
 }
 
 int runInfo(const ParsedArgs& args) {
     if (args.has("--backends")) {
-        printBackends();
+        // With a mesh too, the mesh's JSON follows on its own (one object per line group).
+        printBackends(args.has("--json") && args.positional.empty());
         if (args.positional.empty()) return kExitOk;
     }
     const std::string& path = args.meshPath();
@@ -269,7 +267,7 @@ far::RefineOptions meshOptions(const ParsedArgs& args, const std::string& path, 
     }
     if (!guard.skipped.empty())
         std::cerr << "hnuss: warning: " << meshName(path) << ": fold guard not applied (" << guard.skipped << ")\n";
-    const std::string vertex = far::needsNurssStep(m.mesh) ? "level-1 vertex " : "vertex ";
+    const std::string vertex = guard.hybridBaseLevel == 1 ? "level-1 vertex " : "vertex ";
     for (int v : guard.foldsWithEitherRule)
         std::cerr << "hnuss: warning: " << meshName(path) << ": " << vertex << v
                   << ": the surface folds around this EP with either first-level rule (the control "

@@ -36,22 +36,20 @@ if(_missing)
 endif()
 
 set(_viewer_sources
-    animation.cpp control_cage.cpp cpu_backends.cpp evaluator_backends.cpp frame_timing.cpp
+    animation.cpp control_cage.cpp evaluator_backends.cpp frame_timing.cpp
     gl_objects.cpp gl_offscreen_target.cpp gl_window.cpp headless_mode.cpp interactive_mode.cpp
     knot_strips.cpp limit_tessellation.cpp main.cpp orbit_camera.cpp png_file.cpp scene_renderer.cpp
     surface_pipeline.cpp surface_vertices.cpp viewer_options.cpp viewer_panel.cpp viewer_session.cpp)
 add_executable(hnuss_viewer ${_viewer_sources})
-target_link_libraries(hnuss_viewer PRIVATE hnuss::osd hnuss::far glfw PkgConfig::HNUSS_EPOXY
+target_link_libraries(hnuss_viewer PRIVATE hnuss::osd_backends hnuss::osd hnuss::far glfw PkgConfig::HNUSS_EPOXY
                       PkgConfig::HNUSS_IMGUI PNG::PNG)
 target_compile_definitions(hnuss_viewer PRIVATE
     HNUSS_VIEWER_DATA_DIR="${PROJECT_SOURCE_DIR}/examples/data")
 if(TARGET hnuss_osd_opencl)
-    target_sources(hnuss_viewer PRIVATE opencl_backend.cpp)
     target_link_libraries(hnuss_viewer PRIVATE hnuss::osd_opencl)
     target_compile_definitions(hnuss_viewer PRIVATE HNUSS_HAVE_OPENCL=1)
 endif()
 if(TARGET hnuss_osd_vulkan)
-    target_sources(hnuss_viewer PRIVATE vulkan_backend.cpp)
     target_link_libraries(hnuss_viewer PRIVATE hnuss::osd_vulkan)
     target_compile_definitions(hnuss_viewer PRIVATE HNUSS_HAVE_VULKAN=1)
 endif()

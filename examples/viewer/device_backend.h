@@ -1,7 +1,8 @@
 #pragma once
-// A GPU backend of the viewer over any of hnuss's device evaluators (OpenCL, Vulkan): `Api` names
-// the device, buffer, limit-table and evaluator types, the command-line name and a label. Device
-// buffers are made once per table; every frame writes the control points into the source buffer
+// The viewer's backend over any of hnuss's evaluators, through their traits (osd::SerialBackend,
+// osd::OpenMpBackend, osd::ClBackend, osd::VulkanBackend; osd_kernels/backends/backends.h): `B`
+// names the device, buffer, limit-table and evaluator types, the command-line name and a label.
+// Buffers are made once per table; every frame writes the control points into the source buffer
 // and reads the three results back (blocking), which is what a renderer without GL interop does.
 #include <algorithm>
 #include <memory>
@@ -12,18 +13,19 @@
 
 namespace hnuss::viewer {
 
-template <class Api>
+template <class B>
 class DeviceBackend final : public EvaluatorBackend {
-    using Buffer = typename Api::Buffer;
+    using Buffer = typename B::template Buffer<float>;
+    using Table = typename B::template LimitTable<float>;
 
 public:
-    DeviceBackend() : device_(Api::Device::create()) {}
-    std::string name() const override { return Api::name; }
-    std::string description() const override { return std::string(Api::label) + ", " + device_->description(); }
+    DeviceBackend() : device_(B::createDevice()) {}
+    std::string name() const override { return B::kName; }
+    std::string description() const override { return std::string(B::kLabel) + ", " + device_->description(); }
 
     void setTable(std::shared_ptr<const LimitTable> table, int numSources, int stride) override {
         // Build everything first, so that a failure leaves the previous table in use.
-        auto deviceTable = std::make_unique<typename Api::LimitTable>(device_, *table);
+        auto deviceTable = std::make_unique<Table>(device_, *table);
         const int64_t outCount = int64_t(table->numStencils()) * stride;
         auto src = std::make_unique<Buffer>(device_, std::max<int64_t>(1, int64_t(numSources) * stride));
         std::unique_ptr<Buffer> results[3];
@@ -43,7 +45,7 @@ public:
         if (count == 0) return;
         src_->write(sources, int64_t(numSources_) * stride_);
         const osd::BufferDescriptor desc(0, stride_, stride_);
-        Api::Evaluator::evalLimitStencils(*src_, desc, *results_[0], desc, results_[1].get(), desc,
+        B::Evaluator::evalLimitStencils(*src_, desc, *results_[0], desc, results_[1].get(), desc,
                                           results_[2].get(), desc, *table_);
         results_[0]->read(out.position.data(), count);
         results_[1]->read(out.du.data(), count);
@@ -51,8 +53,8 @@ public:
     }
 
 private:
-    std::shared_ptr<typename Api::Device> device_;
-    std::unique_ptr<typename Api::LimitTable> table_;
+    std::shared_ptr<typename B::Device> device_;
+    std::unique_ptr<Table> table_;
     std::unique_ptr<Buffer> src_;
     std::unique_ptr<Buffer> results_[3];
     int numSources_ = 0, numStencils_ = 0, stride_ = 3;

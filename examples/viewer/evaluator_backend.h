@@ -5,8 +5,8 @@
 // source buffer (no reallocation), applies the stencils for positions, du and dv, and leaves the
 // results in host memory for the normals and the GL upload.
 //
-// Adding a backend is one class implementing this interface (see cpu_backends.cpp and
-// opencl_backend.cpp) and one entry in evaluator_backends.cpp.
+// Every evaluator of the build is offered through one implementation over its traits
+// (device_backend.h, evaluator_backends.cpp).
 #include <memory>
 #include <string>
 #include <vector>
@@ -40,15 +40,5 @@ std::vector<std::string> backendNames();
 // Throws far::Error for an unknown name, or when the backend's device cannot be had (e.g. no
 // OpenCL platform), with the reason.
 std::unique_ptr<EvaluatorBackend> createBackend(const std::string& name);
-
-// The factories evaluator_backends.cpp lists (one per backend source file).
-std::unique_ptr<EvaluatorBackend> makeSerialBackend();
-std::unique_ptr<EvaluatorBackend> makeOpenMpBackend();
-#ifdef HNUSS_HAVE_OPENCL
-std::unique_ptr<EvaluatorBackend> makeOpenClBackend();
-#endif
-#ifdef HNUSS_HAVE_VULKAN
-std::unique_ptr<EvaluatorBackend> makeVulkanBackend();
-#endif
 
 }  // namespace hnuss::viewer

@@ -1,58 +1,30 @@
-// The list of backends this build offers. To add one: a source file with a class implementing
-// EvaluatorBackend and a make...Backend() factory, declared in evaluator_backend.h, one row in
-// kBackends below, and its source and library in CMakeLists.txt.
+// The backends this build offers: every one of osd::forEachBackend, each as a DeviceBackend over
+// its traits (device_backend.h). A new evaluator appears here once it has traits and is listed in
+// osd_kernels/backends/backends.h.
 #include <string>
 
+#include "device_backend.h"
 #include "evaluator_backend.h"
 #include "far/error.h"
+#include "osd_kernels/backends/backends.h"
 
 namespace hnuss::viewer {
 
-namespace {
-
-struct BackendEntry {
-    const char* name;
-    std::unique_ptr<EvaluatorBackend> (*make)();
-};
-
-const std::vector<BackendEntry>& backendEntries() {
-    static const std::vector<BackendEntry> entries = {
-        {"serial", &makeSerialBackend},
-        {"openmp", &makeOpenMpBackend},
-#ifdef HNUSS_HAVE_OPENCL
-        {"opencl", &makeOpenClBackend},
-#endif
-#ifdef HNUSS_HAVE_VULKAN
-        {"vulkan", &makeVulkanBackend},
-#endif
-    };
-    return entries;
-}
-
-}  // namespace
-
-std::vector<std::string> backendNames() {
-    std::vector<std::string> names;
-    for (const auto& e : backendEntries()) names.emplace_back(e.name);
-    return names;
-}
+std::vector<std::string> backendNames() { return osd::backendNames(); }
 
 std::unique_ptr<EvaluatorBackend> createBackend(const std::string& name) {
-    for (const auto& e : backendEntries()) {
-        if (name != e.name) continue;
+    std::unique_ptr<EvaluatorBackend> made;
+    const bool built = osd::withBackend(name, [&](auto backend) {
         try {
-            return e.make();
+            made = std::make_unique<DeviceBackend<decltype(backend)>>();
         } catch (const std::exception& ex) {
             throw far::Error("backend " + name + ": " + ex.what());
         }
-    }
-    // Backends the viewer knows but this build lacks: say which library is missing.
-    if (name == "opencl")
-        throw far::Error("backend opencl: not in this build (hnuss was configured without OpenCL: "
-                         "install ocl-icd-opencl-dev opencl-clhpp-headers pocl-opencl-icd)");
-    if (name == "vulkan")
-        throw far::Error("backend vulkan: not in this build (hnuss was configured without Vulkan: "
-                         "install libvulkan-dev glslc mesa-vulkan-drivers)");
+    });
+    if (built) return made;
+    // Backends hnuss knows but this build lacks: say what is missing.
+    for (const osd::BackendStatus& b : osd::probeBackends())
+        if (b.name == name) throw far::Error("backend " + name + ": not in this build (" + b.why + ")");
     std::string known;
     for (const auto& n : backendNames()) known += (known.empty() ? "" : ", ") + n;
     throw far::Error("unknown backend '" + name + "' (this build has: " + known + ")");

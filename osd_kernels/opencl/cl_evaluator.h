@@ -109,4 +109,20 @@ struct ClEvaluator {
                                   int start = 0, int end = -1);
 };
 
+// Backend traits (cpu_backend.h has the CPU ones): the types and names generic code needs.
+struct ClBackend {
+    static constexpr const char* kName = "opencl";  // as on command lines
+    static constexpr const char* kLabel = "OpenCL";
+    static constexpr const char* kEvaluator = "ClEvaluator";  // what its errors start with
+    using Device = ClDevice;
+    template <class Real>
+    using Buffer = ClBuffer<Real>;
+    template <class Real>
+    using Table = ClStencilTable<Real>;
+    template <class Real>
+    using LimitTable = ClLimitStencilTable<Real>;
+    using Evaluator = ClEvaluator;
+    static std::shared_ptr<Device> createDevice() { return ClDevice::create(); }
+};
+
 }  // namespace hnuss::osd

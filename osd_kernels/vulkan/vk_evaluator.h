@@ -158,4 +158,20 @@ struct VulkanEvaluator {
                                   int start = 0, int end = -1);
 };
 
+// Backend traits (cpu_backend.h has the CPU ones): the types and names generic code needs.
+struct VulkanBackend {
+    static constexpr const char* kName = "vulkan";  // as on command lines
+    static constexpr const char* kLabel = "Vulkan";
+    static constexpr const char* kEvaluator = "VulkanEvaluator";  // what its errors start with
+    using Device = VulkanDevice;
+    template <class Real>
+    using Buffer = VulkanBuffer<Real>;
+    template <class Real>
+    using Table = VulkanStencilTable<Real>;
+    template <class Real>
+    using LimitTable = VulkanLimitStencilTable<Real>;
+    using Evaluator = VulkanEvaluator;
+    static std::shared_ptr<Device> createDevice() { return VulkanDevice::create(); }
+};
+
 }  // namespace hnuss::osd
