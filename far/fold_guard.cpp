@@ -245,6 +245,7 @@ FoldGuardResult guardFirstLevel(const Mesh& control, const std::vector<double>& 
     Refiner whole(control, plain);
     whole.refineHybrid();
     const Mesh& base = whole.mesh(whole.hybridBaseLevel());
+    result.hybridBaseLevel = whole.hybridBaseLevel();
     std::vector<double> basePoints;
     if (whole.hybridBaseLevel() == 1) basePoints = applyTable(whole.levelTable(1), points, stride);
     const std::vector<double>& bp = whole.hybridBaseLevel() == 1 ? basePoints : points;
@@ -286,6 +287,7 @@ FoldGuardResult guardFirstLevel(const Mesh& control, const std::vector<double>& 
             return result;
         } catch (const Error& e) {
             result = FoldGuardResult();
+            result.hybridBaseLevel = whole.hybridBaseLevel();
             result.skipped = e.what();
         }
     }

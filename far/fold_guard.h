@@ -34,6 +34,8 @@ struct FoldGuardResult {
     // Folds of the level-2 net around all EPs (faces, and limit normals at their regular
     // corners, against the control faces), before and after the blends.
     int foldedBefore = 0, foldedAfter = 0;
+    // The level whose vertices the EPs above are (1 after a NURSS step, else 0).
+    int hybridBaseLevel = 0;
     // Why nothing was checked (the EPs' neighbourhood cannot be refined to level 2), else empty.
     std::string skipped;
 };
