@@ -21,6 +21,8 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(GNUInstallDirs)
+# Installed executables find hnuss's shared libraries (BUILD_SHARED_LIBS) beside their bin/.
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 include(CMakePackageConfigHelpers)
 include(HnussHelpers)
 
@@ -136,26 +138,35 @@ if(HNUSS_TESTS)
 endif()
 
 # ---------------------------------------------------------------------------------------------
-# Install and package config: find_package(hnuss) -> hnuss::far, hnuss::osd (and
-# hnuss::osd_opencl, hnuss::osd_vulkan where built)
-set(_hnuss_installed hnuss_far hnuss_osd hnuss_osd_backends)
+# Install and package config, one component per library:
+#   find_package(hnuss [COMPONENTS far osd opencl vulkan backends]) -> hnuss::far, hnuss::osd,
+#   hnuss::osd_opencl, hnuss::osd_vulkan, hnuss::osd_backends
+# Each component has its own export file, so that far and osd need no GPU package (cmake/
+# hnussConfig.cmake.in finds each requested component's dependencies first).
+set(HNUSS_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/hnuss")
+set(HNUSS_COMPONENTS far osd backends)
+set(_component_far hnuss_far)
+set(_component_osd hnuss_osd)
+set(_component_backends hnuss_osd_backends)
 if(TARGET hnuss_osd_opencl)
-    list(APPEND _hnuss_installed hnuss_osd_opencl)
+    list(APPEND HNUSS_COMPONENTS opencl)
+    set(_component_opencl hnuss_osd_opencl)
 endif()
 if(TARGET hnuss_osd_vulkan)
-    list(APPEND _hnuss_installed hnuss_osd_vulkan)
+    list(APPEND HNUSS_COMPONENTS vulkan)
+    set(_component_vulkan hnuss_osd_vulkan)
 endif()
-install(TARGETS ${_hnuss_installed}
-    EXPORT hnussTargets
-    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-
-set(HNUSS_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/hnuss")
-install(EXPORT hnussTargets
-    NAMESPACE hnuss::
-    FILE hnussTargets.cmake
-    DESTINATION ${HNUSS_INSTALL_CMAKEDIR})
+foreach(_component IN LISTS HNUSS_COMPONENTS)
+    install(TARGETS ${_component_${_component}}
+        EXPORT hnuss_${_component}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+    install(EXPORT hnuss_${_component}
+        NAMESPACE hnuss::
+        FILE hnuss_${_component}Targets.cmake
+        DESTINATION ${HNUSS_INSTALL_CMAKEDIR})
+endforeach()
 
 configure_package_config_file(
     "${PROJECT_SOURCE_DIR}/cmake/hnussConfig.cmake.in"
@@ -169,6 +180,9 @@ install(FILES
     "${PROJECT_BINARY_DIR}/hnussConfig.cmake"
     "${PROJECT_BINARY_DIR}/hnussConfigVersion.cmake"
     DESTINATION ${HNUSS_INSTALL_CMAKEDIR})
+# The bundled meshes, for the installed tools (they look in ../share/hnuss/data beside their bin/).
+install(DIRECTORY "${PROJECT_SOURCE_DIR}/examples/data/" DESTINATION "${CMAKE_INSTALL_DATADIR}/hnuss/data"
+        FILES_MATCHING PATTERN "*.obj")
 
 # ---------------------------------------------------------------------------------------------
 # Summary

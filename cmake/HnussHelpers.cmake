@@ -10,14 +10,15 @@ function(hnuss_target_warnings target)
 endfunction()
 
 # hnuss_add_library(<target> <export-name> <header-subdir>)
-# A static library from every *.cpp in the current source dir (re-globbed at build time), with
-# alias hnuss::<export-name>. Its headers (*.h) install to include/hnuss/<header-subdir>.
+# A library from every *.cpp in the current source dir (re-globbed at build time; static, or
+# shared with BUILD_SHARED_LIBS), with alias hnuss::<export-name>. Its headers (*.h, the public
+# ones: internal/ subfolders are not globbed) install to include/hnuss/<header-subdir>.
 # With no *.cpp yet it is an INTERFACE (header-only) library, so the tree still configures.
 function(hnuss_add_library target export_name header_subdir)
     file(GLOB _sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
     file(GLOB _headers CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.h")
     if(_sources)
-        add_library(${target} STATIC ${_sources} ${_headers})
+        add_library(${target} ${_sources} ${_headers})
         set(_scope PUBLIC)
         hnuss_target_warnings(${target})
         set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -15,3 +15,4 @@ target_link_libraries(hnuss_poisson PRIVATE hnuss_poisson_lib)
 target_compile_definitions(hnuss_poisson PRIVATE HNUSS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 hnuss_target_warnings(hnuss_poisson)
 set_target_properties(hnuss_poisson PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
+install(TARGETS hnuss_poisson RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})  # finds the meshes in ../share/hnuss/data

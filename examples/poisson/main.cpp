@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "examples/common/data_directory.h"
 #include "discretization.h"
 #include "far/error.h"
 #include "far/obj_io.h"
@@ -139,7 +140,8 @@ Options parse(int argc, char** argv) {
     }
     if (o.meshes.empty())
         for (int n : {3, 4, 5, 6, 7, 8})
-            o.meshes.push_back(std::string(HNUSS_SOURCE_DIR) + "/examples/data/square_val" + std::to_string(n) + ".obj");
+            o.meshes.push_back(hnuss::examples::bundledDataDirectory(std::string(HNUSS_SOURCE_DIR) + "/examples/data") +
+                               "/square_val" + std::to_string(n) + ".obj");
     if (o.catmark && !poisson::haveCatmark()) {
         if (schemeGiven) throw UsageError("--scheme: this build has no OpenSubdiv, so no Catmull-Clark basis");
         o.catmark = false;

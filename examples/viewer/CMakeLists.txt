@@ -55,3 +55,4 @@ if(TARGET hnuss_osd_vulkan)
 endif()
 hnuss_target_warnings(hnuss_viewer)
 set_target_properties(hnuss_viewer PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
+install(TARGETS hnuss_viewer RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})  # finds the meshes in ../share/hnuss/data

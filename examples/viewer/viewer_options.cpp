@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "evaluator_backend.h"
+#include "examples/common/data_directory.h"
 #include "limit_tessellation.h"
 
 #ifndef HNUSS_VIEWER_DATA_DIR
@@ -44,7 +45,7 @@ void parseSize(const std::string& text, int& width, int& height) {
 
 }  // namespace
 
-std::string bundledMeshDirectory() { return HNUSS_VIEWER_DATA_DIR; }
+std::string bundledMeshDirectory() { return examples::bundledDataDirectory(HNUSS_VIEWER_DATA_DIR); }
 std::string defaultMeshPath() { return bundledMeshDirectory() + "/closed_ep56.obj"; }
 
 std::string viewerUsage() {

@@ -9,7 +9,8 @@ project(hnuss_install_consumer LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-find_package(hnuss REQUIRED)
+# Only far and osd: no GPU package is needed for them.
+find_package(hnuss REQUIRED COMPONENTS far osd)
 
 add_executable(hnuss_consumer main.cpp)
 target_link_libraries(hnuss_consumer PRIVATE hnuss::far hnuss::osd)
