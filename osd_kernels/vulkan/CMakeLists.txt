@@ -31,5 +31,7 @@ file(CONFIGURE OUTPUT "${_generated}/stencil_eval_spv.h" CONTENT
      @ONLY)
 
 hnuss_add_library(hnuss_osd_vulkan osd_vulkan osd_kernels/vulkan)
-target_sources(hnuss_osd_vulkan PRIVATE ${_spirv_outputs})
+# internal/: what the evaluator's files share about a device and its memory (not installed).
+file(GLOB _vk_internal CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/internal/*.h")
+target_sources(hnuss_osd_vulkan PRIVATE ${_spirv_outputs} ${_vk_internal})
 target_link_libraries(hnuss_osd_vulkan ${HNUSS_LIBRARY_SCOPE} hnuss::osd hnuss::far Vulkan::Vulkan)
