@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "../mesh.h"
+#include "split_classes.h"
 
 namespace hnuss::far {
 
@@ -36,13 +37,15 @@ LevelCounts countsOf(const Mesh& mesh) {
     for (int f = 0; f < mesh.numFaces(); ++f) {
         const int n = mesh.faceSize(f);
         if (n != 4) c.nonQuadSquares = add(c.nonQuadSquares, int64_t(n) * n);
-        int zeros = 0;
-        for (int k = 0; k < n; ++k) zeros += mesh.edgeInterval(mesh.faceEdge(f, k)) == 0.0;
-        if (zeros == n) {
-            ++c.zeroFaces;
-            c.zeroFaceCorners += n;
-        } else if (n == 4 && zeros == 2) {
-            ++c.facesSplitIn2;
+        // The split step's own classification (split_classes.h); faces it refuses count as 4-splits.
+        switch (classifyFace(mesh, f)) {
+            case FaceClass::Zero:
+                ++c.zeroFaces;
+                c.zeroFaceCorners += n;
+                break;
+            case FaceClass::SplitIn2Even:
+            case FaceClass::SplitIn2Odd: ++c.facesSplitIn2; break;
+            default: break;
         }
     }
     return c;

@@ -5,8 +5,9 @@
 // the projections of deep levels pass 2^31 long before the byte counts are of interest, and the
 // 32-bit limits of the data structures (int vertex, face and corner indices) are checked here too.
 //
-// The counts of a split follow split_step.h exactly: an edge with a nonzero interval gets an edge
-// point, a quad with four nonzero edges splits in 4, one with two (opposite) nonzero edges in 2,
+// The counts of a split are those of split_step.h: both read the face classes of split_classes.h
+// (and the split step checks that it made what splitCounts projects). An edge with a nonzero
+// interval gets an edge point, a quad with four nonzero edges splits in 4, one with two (opposite) nonzero edges in 2,
 // a zero face (zero quad, extraordinary n-gon) stays; those classes reproduce themselves at the
 // next level, so deep levels are projected exactly from the current one. The NURSS step splits
 // every face with n corners into n quads and halves every edge. The hybrid step, whose counts
