@@ -1,5 +1,5 @@
 #pragma once
-// A guard against folds that the first-level rule makes at an EP (issue 13).
+// A guard against folds that the first-level rule makes at an EP (docs/shape.md, "The fold guard").
 //
 // The Section 4.2 rule places an EP's n new points in the tangent plane of the eigen-polyhedron
 // scheme, as a linear function of the 1-ring that assumes the n sectors around the EP are spread

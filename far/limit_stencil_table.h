@@ -5,7 +5,7 @@
 // weights. Made by LimitStencilFactory (limit_stencil_factory.h); this header is the data only,
 // what evaluators need.
 //
-// A location is (face, u, v) in the face parameterization of design.md: for the quad with
+// A location is (face, u, v) in the face parameterization of docs/conventions.md §2: for the quad with
 // corners (v0, v1, v2, v3) in file order, (0,0) at v0, (1,0) at v1, (1,1) at v2, (0,1) at v3, and
 // u, v map linearly onto the face's knot rectangle (its two interval values). Derivatives are with
 // respect to these u, v. Faces are the control mesh's quads in input order; if the control mesh

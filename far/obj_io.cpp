@@ -1,4 +1,4 @@
-// OBJ reading and writing (design.md, "Input: OBJ with OpenSubdiv-style tags").
+// OBJ reading and writing (docs/conventions.md §1).
 //
 // Decisions worth knowing:
 // - Vertices must be defined before the faces that use them (OBJ semantics; it is also what makes

@@ -1,5 +1,5 @@
 #pragma once
-// OBJ with OpenSubdiv-style tags (design.md): "v x y z [w]", "f a b c ..." (1-based, a/b/c forms
+// OBJ with OpenSubdiv-style tags (docs/conventions.md §1): "v x y z [w]", "f a b c ..." (1-based, a/b/c forms
 // accepted), "t interval 2/1/0 i j d" (0-based vertex indices). Unknown "t" tags are errors.
 #include <iosfwd>
 #include <string>

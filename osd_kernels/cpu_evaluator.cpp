@@ -54,7 +54,7 @@ inline RowExtent rowExtent(const far::StencilTable<Real>& t, int r, std::initial
 }
 
 // Length known at compile time: the accumulator lives in registers and the loop over elements
-// unrolls. Stride and offsets stay runtime values (design.md: specialise on length only).
+// unrolls. Stride and offsets stay runtime values (docs/conventions.md §5).
 template <class Real, int L>
 void kernelFixed(const Real* src, int srcStride, Real* dst, int dstStride,
                  const far::StencilTable<Real>& t, int start, int end) {

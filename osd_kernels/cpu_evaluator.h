@@ -4,7 +4,10 @@
 // start/end: stencils [start, end) are evaluated and stencil r writes destination vertex r (not
 // r - start), on every backend. end = -1 means numStencils(). The source buffer must hold
 // numSources vertices and the destination numStencils() vertices past their offsets; sizes are
-// checked and a mismatch throws hnuss::far::Error naming the buffer.
+// checked and a mismatch throws hnuss::far::Error naming the buffer. Outputs are written while
+// the source is read: an output that overlaps the source (the source passed as destination
+// included) or another output is refused, as is an offset whose byte position overflows 64 bits
+// (the same checks on every backend: osd_kernels/internal/call_checks.h).
 #include <cstdint>
 
 #include "../far/limit_stencil_table.h"

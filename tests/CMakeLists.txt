@@ -19,7 +19,7 @@ if(NOT _test_sources)
     message(STATUS "hnuss: no tests/test_*.cpp yet")
 endif()
 
-# PoCL needs a writable cache dir, else it reports no device (design.md).
+# PoCL needs a writable cache dir, else it reports no device (docs/conventions.md §5).
 set(_test_env "POCL_CACHE_DIR=${PROJECT_BINARY_DIR}/pocl-cache")
 file(MAKE_DIRECTORY "${PROJECT_BINARY_DIR}/pocl-cache")
 

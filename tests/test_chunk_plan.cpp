@@ -30,8 +30,9 @@ TEST(ChunkPlan, CoversTheRowsGreedilyWithinBothLimits) {
             EXPECT_EQ(k.entries, entries);
             EXPECT_LE(k.end - k.first, limits.maxRows);
             EXPECT_LE(entries, limits.maxEntries);
-            if (k.end < static_cast<int>(sizes.size()))  // the next row does not fit
+            if (k.end < static_cast<int>(sizes.size())) {  // the next row does not fit
                 EXPECT_TRUE(k.end - k.first + 1 > limits.maxRows || entries + sizes[k.end] > limits.maxEntries);
+            }
             next = k.end;
         }
         EXPECT_EQ(next, static_cast<int>(sizes.size()));

@@ -95,7 +95,7 @@ TEST(IntervalBeyond, AtAnEpItIsTheAverageOfEq5) {
     EXPECT_DOUBLE_EQ(g.intervalBeyond(2, edge(1, 2)), 9.0);  // edge 2-3
 }
 
-// The fold guard's limit normals at regular vertices (far/vertex_limit.h) against the blossom of
+// The fold guard's limit normals at regular vertices (far/internal/vertex_limit.h) against the blossom of
 // the curve, evaluated by de Boor's algorithm (tests/bspline_reference.h).
 TEST(VertexLimit, PointAndTangentAreTheCurveAtTheVertexKnot) {
     std::mt19937 rng(5);

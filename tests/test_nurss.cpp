@@ -1,4 +1,4 @@
-// The NURSS pre-step for non-quad faces (far/nurss_step.h). With uniform intervals NURSS is
+// The NURSS pre-step for non-quad faces (far/internal/nurss_step.h). With uniform intervals NURSS is
 // Catmull–Clark, so OpenSubdiv's Catmull–Clark refinement is an independent reference; with
 // non-uniform intervals we check what must hold whatever the rule: affine invariance, sums to 1,
 // interval structure, and that HNUSS continues from the all-quad result.

@@ -1,4 +1,4 @@
-// Resource limits: the memory estimate of refinement and tables (far/memory_estimate.h) against
+// Resource limits: the memory estimate of refinement and tables (far/internal/memory_estimate.h) against
 // what is really allocated, refusals above the budget before anything is allocated, the valence
 // and level limits, and 32-bit overflow: sizes just above 2^31 (and near INT64_MAX) are only
 // computed, never allocated.

@@ -1,5 +1,5 @@
 // The Section 4.2 first-level rule (far/section42_rule.h) and the local schemes it is built from
-// (far/eigen_polyhedron_scheme.h), each checked against a computation outside that code:
+// (far/internal/eigen_polyhedron_scheme.h), each checked against a computation outside that code:
 // M against the NURSS step of the refiner (nurss_step.cpp), N against its defining property (the
 // eigen-polyhedron scaled by λ), both against Catmull–Clark for uniform intervals, the limit point
 // C against iterating M once and then N on random points, the HNUSS limit at the EP from the limit

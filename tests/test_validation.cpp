@@ -207,7 +207,7 @@ TEST(Validation, RefusesALevelAboveTheVertexBudgetBeforeAllocating) {
     EXPECT_EQ(r.maxLevel(), 1);
 }
 
-// Knots of multiplicity 5 or more (far/knot_multiplicity.h): four zero strips in a row, two at an
+// Knots of multiplicity 5 or more (far/internal/knot_multiplicity.h): four zero strips in a row, two at an
 // open boundary (the mirrored phantom repeats them), on open and on closed (periodic) lines. One
 // fewer is a valid B-spline (multiplicity 4 inside, a clamped end at the boundary).
 TEST(Validation, KnotMultiplicityAboveFourIsRefused) {

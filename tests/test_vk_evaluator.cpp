@@ -219,7 +219,7 @@ TEST_F(VulkanEvaluatorTest, DeviceReportsWhatItIs) {
     EXPECT_EQ(l.bindingBytes, l.maxStorageBufferRange);
     EXPECT_EQ(l.groupsPerDispatch, l.maxComputeWorkGroupCountX);
     if (dev->description().find("llvmpipe") != std::string::npos) {
-        // lavapipe (design.md): these are what the big-table test is sized against.
+        // lavapipe (docs/conventions.md §5): these are what the big-table test is sized against.
         EXPECT_TRUE(dev->supportsDouble()) << "lavapipe has shaderFloat64";
         EXPECT_EQ(l.maxStorageBufferRange, int64_t(128) << 20);
         EXPECT_EQ(l.maxComputeWorkGroupCountX, 65535u);

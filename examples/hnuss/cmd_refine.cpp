@@ -25,7 +25,7 @@ struct RefinedPoints {
 };
 
 // Positions of `level`; rational control points are refined as homogeneous (w x, w y, w z, w)
-// and projected back (design.md, Remark 2 of the paper).
+// and projected back (docs/conventions.md §1, Remark 2 of the paper).
 RefinedPoints refinedPoints(const far::Refiner& refiner, int level, const far::ObjData& obj) {
     RefinedPoints out;
     if (obj.weights.empty()) {

@@ -1,5 +1,5 @@
-// `hnuss`: command-line tool for Hybrid Non-Uniform Subdivision Surfaces (design.md,
-// "Command-line contract"). Exit status: 0 success; 1 the input or the computation failed
+// `hnuss`: command-line tool for Hybrid Non-Uniform Subdivision Surfaces (README,
+// "The hnuss tool"; `hnuss --help`). Exit status: 0 success; 1 the input or the computation failed
 // (one line "hnuss: MESSAGE" on stderr); 2 bad usage or a command not implemented yet.
 #include <cstdio>
 #include <exception>

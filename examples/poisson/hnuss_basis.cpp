@@ -22,7 +22,7 @@ void requirePlanar(const far::ObjData& obj) {
 
 namespace {
 
-// Corner j of a face in its own (u, v): (0,0), (1,0), (1,1), (0,1) (design.md).
+// Corner j of a face in its own (u, v): (0,0), (1,0), (1,1), (0,1) (docs/conventions.md §2).
 constexpr double kCornerU[4] = {0, 1, 1, 0}, kCornerV[4] = {0, 0, 1, 1};
 
 // Whether the side of a face along half-edge h lies on the boundary of the surface: h is a boundary

@@ -1,6 +1,6 @@
 #pragma once
 // Knot-interval strips of a control mesh: the edges that must carry one interval because they are
-// opposite edges of quads (design.md, "input format"). The viewer scales one strip's interval at a
+// opposite edges of quads (docs/conventions.md §1). The viewer scales one strip's interval at a
 // time, so it needs the strips themselves, not only the per-edge values far::Mesh keeps.
 #include <vector>
 
