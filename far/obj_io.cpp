@@ -39,6 +39,11 @@ constexpr int64_t kMaxCount = std::numeric_limits<int>::max();
 // A statement longer than this is not a mesh a person meant to write; refuse before allocating.
 constexpr size_t kMaxStatementBytes = size_t(64) << 20;
 
+// What writeObj puts first and last: "# hnuss: V vertices, F faces, T interval tags" and the end
+// line. A file that starts with the first must end with the second and hold those counts.
+constexpr const char* kHeaderPrefix = "# hnuss:";
+constexpr const char* kEndLine = "# hnuss: end";
+
 bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 
 // A token as shown in a message: bounded length, printable characters only (one-line messages).
@@ -124,6 +129,9 @@ public:
             if (tooLong)
                 fail("line longer than " + std::to_string(kMaxStatementBytes >> 20) + " MiB");
             if (physical == 1 && stmt.compare(0, 3, "\xEF\xBB\xBF") == 0) stmt.erase(0, 3);  // BOM
+            if (physical == 1) readHeader(stmt);
+            if (endLine_ == 0 && expected_.present && isEndLine(stmt)) endLine_ = physical;
+            else if (endLine_ != 0 && hasStatement(stmt)) fail("statement after the end line '" + std::string(kEndLine) + "'");
             stripComment(stmt, 0);
             // Continuation lines: a trailing backslash joins the next physical line.
             while (endsWithBackslash(stmt)) {
@@ -147,6 +155,7 @@ public:
             fail("read error");
         }
         finish();
+        checkComplete(physical);
         return std::move(data_);
     }
 
@@ -164,6 +173,47 @@ private:
     int64_t pendingIndex_ = 0;
     int64_t pendingDefined_ = 0;
     std::vector<std::string_view> tokens_;
+    // The counts of a file written by writeObj (its first line), and the line of its end line.
+    struct Expected {
+        bool present = false;
+        long long vertices = 0, faces = 0, tags = 0;
+    } expected_;
+    int endLine_ = 0;
+
+    void readHeader(const std::string& s) {
+        long long v = 0, f = 0, t = 0;
+        char rest = 0;
+        const std::string format = std::string(kHeaderPrefix) + " %lld vertices, %lld faces, %lld interval tags%c";
+        const int n = std::sscanf(s.c_str(), format.c_str(), &v, &f, &t, &rest);
+        if (n == 3 || (n == 4 && isSpace(rest))) expected_ = {true, v, f, t};
+    }
+    static bool isEndLine(std::string_view s) {
+        while (!s.empty() && isSpace(s.back())) s.remove_suffix(1);
+        return s == kEndLine;
+    }
+    static bool hasStatement(std::string_view s) {
+        for (char c : s) {
+            if (c == '#') return false;
+            if (!isSpace(c)) return true;
+        }
+        return false;
+    }
+    // A file that says it was written by writeObj must be all there.
+    void checkComplete(int lastLine) {
+        if (!expected_.present) return;
+        line_ = lastLine;
+        if (endLine_ == 0)
+            fail("the file ends without its last line '" + std::string(kEndLine) +
+                 "' (it was cut short, or is still being written)");
+        const auto& t = data_.topology;
+        const long long v = numVertices_, f = static_cast<long long>(t.faceVertexCounts.size()),
+                        tags = static_cast<long long>(t.intervals.size());
+        if (v != expected_.vertices || f != expected_.faces || tags != expected_.tags)
+            failAt(1, "the first line says " + std::to_string(expected_.vertices) + " vertices, " +
+                          std::to_string(expected_.faces) + " faces, " + std::to_string(expected_.tags) +
+                          " interval tags; the file has " + std::to_string(v) + ", " + std::to_string(f) +
+                          ", " + std::to_string(tags));
+    }
 
     // Errors are reported in line order: a face index still pending from an earlier line wins.
     [[noreturn]] void fail(const std::string& what) const {
@@ -475,6 +525,13 @@ void writeObj(std::ostream& out, const Mesh& mesh, const std::vector<double>& po
             buf.clear();
         }
     };
+    // First and last lines: the counts, and the end (docs/conventions.md §1), so that a reader can
+    // tell a complete file from one cut short.
+    {
+        const int len = std::snprintf(tmp, sizeof tmp, "%s %d vertices, %d faces, %d interval tags\n",
+                                      kHeaderPrefix, nv, mesh.numFaces(), mesh.numEdges());
+        buf.append(tmp, static_cast<size_t>(len));
+    }
     for (int v = 0; v < nv; ++v) {
         const double* p = &positions[static_cast<size_t>(v) * 3];
         int len = weights
@@ -500,6 +557,8 @@ void writeObj(std::ostream& out, const Mesh& mesh, const std::vector<double>& po
         buf.append(tmp, static_cast<size_t>(len));
         flush(false);
     }
+    buf += kEndLine;
+    buf += '\n';
     flush(true);
     if (!out) throw Error("writeObj: write failed");
 }

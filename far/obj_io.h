@@ -22,7 +22,9 @@ ObjData readObj(const std::string& path);
 ObjData parseObj(std::istream& in, const std::string& sourceName);
 
 // Writes positions (3 per vertex), optional weights (1 per vertex, may be null) and one
-// "t interval" tag per edge of the mesh, so that the file reloads with the same intervals.
+// "t interval" tag per edge of the mesh, so that the file reloads with the same intervals; the
+// first line gives the counts and the last ends the file, so that parseObj refuses a copy that was
+// cut short (docs/conventions.md §1).
 void writeObj(std::ostream& out, const Mesh& mesh, const std::vector<double>& positions,
               const std::vector<double>* weights = nullptr);
 

@@ -7,7 +7,7 @@ if(NOT _hnuss_sources)
 endif()
 
 add_executable(hnuss ${_hnuss_sources})
-target_link_libraries(hnuss PRIVATE hnuss::osd_backends hnuss::osd hnuss::far OpenMP::OpenMP_CXX)
+target_link_libraries(hnuss PRIVATE hnuss_examples_common hnuss::osd_backends hnuss::osd hnuss::far OpenMP::OpenMP_CXX)
 # `hnuss bench` compares with OpenSubdiv's evaluators when it is found.
 if(TARGET OpenSubdiv::osdCPU)
     target_link_libraries(hnuss PRIVATE OpenSubdiv::osdCPU)

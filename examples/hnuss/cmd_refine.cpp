@@ -57,30 +57,15 @@ RefinedPoints refinedPoints(const far::Refiner& refiner, int level, const far::O
 
 void writeFile(const std::string& path, const far::Mesh& mesh, const RefinedPoints& p) {
     const std::vector<double>* w = p.weights.empty() ? nullptr : &p.weights;
-    if (path == "-") {
-        far::writeObj(std::cout, mesh, p.positions, w);
-        return;
-    }
-    std::ofstream out(path, std::ios::binary | std::ios::trunc);
-    if (!out) throw far::Error(path + ": cannot open for writing (" + std::strerror(errno) + ")");
-    const bool removable = isRegularFile(path);  // never remove /dev/null or a FIFO
-    auto discard = [&] {
-        out.close();
-        if (removable) std::remove(path.c_str());  // no half-written mesh left behind
-    };
+    OutputFile out(path);  // a temporary file beside the target, renamed over it when complete
     try {
-        far::writeObj(out, mesh, p.positions, w);
-        out.close();
-        if (!out) throw far::Error(path + ": write failed");
+        far::writeObj(out.stream(), mesh, p.positions, w);
     } catch (const far::Error& e) {
-        const std::string what = e.what();
-        discard();
         // writeObj's own messages do not name the file.
+        const std::string what = e.what();
         throw far::Error(what.compare(0, path.size() + 1, path + ":") == 0 ? what : path + ": " + what);
-    } catch (...) {
-        discard();
-        throw;
     }
+    out.commit();
 }
 
 int runRefine(const ParsedArgs& args) {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "examples/common/output_file.h"
 #include "far/limit_stencil_factory.h"
 
 namespace hnuss::cli {
@@ -42,36 +43,7 @@ LimitSamples evaluateLimit(far::LimitStencilFactory& factory, const ControlPoint
 // Appends x as printf("%.17g") (round-trips every double); -0 is written as 0.
 void appendNumber(std::string& out, double x);
 
-// A file written by a command: "-" is standard output. Data is buffered and written in large
-// blocks; commit() flushes and closes and reports any write error. If the object is destroyed
-// without commit() (the command failed), a regular file is closed and removed, so that no
-// half-written output is left behind (never anything else: "-o /dev/null" must not remove it).
-class OutputFile {
-public:
-    explicit OutputFile(const std::string& path);
-    ~OutputFile();
-    OutputFile(const OutputFile&) = delete;
-    OutputFile& operator=(const OutputFile&) = delete;
-
-    bool isStdout() const { return file_ == stdout; }
-    // The buffer to append to; call flushIfFull() now and then.
-    std::string& buffer() { return buffer_; }
-    void flushIfFull() {
-        if (buffer_.size() >= kFlushBytes) flush();
-    }
-    void commit();
-
-private:
-    static constexpr size_t kFlushBytes = 1 << 20;
-    void flush();
-    std::string path_;
-    std::FILE* file_ = nullptr;
-    std::string buffer_;
-    bool committed_ = false;
-    bool removable_ = false;  // a regular file: removed again if the command fails
-};
-
-// Whether path names a regular file (not a device, FIFO, directory, ...), following links.
-bool isRegularFile(const std::string& path);
+// A file written by a command, never in place (examples/common/output_file.h).
+using tools::OutputFile;
 
 }  // namespace hnuss::cli

@@ -11,7 +11,7 @@ endif()
 hnuss_target_warnings(hnuss_poisson_lib)
 
 add_executable(hnuss_poisson main.cpp)
-target_link_libraries(hnuss_poisson PRIVATE hnuss_poisson_lib)
+target_link_libraries(hnuss_poisson PRIVATE hnuss_poisson_lib hnuss_examples_common)
 target_compile_definitions(hnuss_poisson PRIVATE HNUSS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 hnuss_target_warnings(hnuss_poisson)
 set_target_properties(hnuss_poisson PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")

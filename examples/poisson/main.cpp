@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "examples/common/data_directory.h"
+#include "examples/common/output_file.h"
 #include "discretization.h"
 #include "far/error.h"
 #include "far/obj_io.h"
@@ -20,6 +21,7 @@
 
 namespace poisson = hnuss::poisson;
 namespace far = hnuss::far;
+namespace tools = hnuss::tools;
 
 namespace {
 
@@ -262,8 +264,8 @@ void printJson(const Options& o, const std::vector<const poisson::Solution*>& so
 
 void writePlotData(const std::string& path, const std::vector<const poisson::Solution*>& sols,
                    const std::vector<Run>& runs) {
-    std::ofstream out(path);
-    if (!out) throw far::Error(path + ": cannot write");
+    tools::OutputFile file(path);  // never in place (examples/common/output_file.h)
+    std::ostream& out = file.stream();
     out << "mesh,solution,scheme,level,h,dofs,l2,h1,h1_semi\n";
     for (const Run& r : runs)
         for (size_t s = 0; s < sols.size(); ++s)
@@ -271,7 +273,7 @@ void writePlotData(const std::string& path, const std::vector<const poisson::Sol
                 out << r.mesh << "," << sols[s]->name << "," << poisson::schemeName(r.scheme) << "," << L.level << ","
                     << num(L.h) << "," << L.dofs << "," << num(L.errors[s].l2) << "," << num(L.errors[s].h1) << ","
                     << num(L.errors[s].h1Semi) << "\n";
-    if (!out) throw far::Error(path + ": write failed");
+    file.commit();
 }
 
 }  // namespace

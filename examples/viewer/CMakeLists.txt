@@ -41,7 +41,7 @@ set(_viewer_sources
     knot_strips.cpp limit_tessellation.cpp main.cpp orbit_camera.cpp png_file.cpp scene_renderer.cpp
     surface_pipeline.cpp surface_vertices.cpp viewer_options.cpp viewer_panel.cpp viewer_session.cpp)
 add_executable(hnuss_viewer ${_viewer_sources})
-target_link_libraries(hnuss_viewer PRIVATE hnuss::osd_backends hnuss::osd hnuss::far glfw PkgConfig::HNUSS_EPOXY
+target_link_libraries(hnuss_viewer PRIVATE hnuss_examples_common hnuss::osd_backends hnuss::osd hnuss::far glfw PkgConfig::HNUSS_EPOXY
                       PkgConfig::HNUSS_IMGUI PNG::PNG)
 target_compile_definitions(hnuss_viewer PRIVATE
     HNUSS_VIEWER_DATA_DIR="${PROJECT_SOURCE_DIR}/examples/data")

@@ -129,6 +129,11 @@ text("truncated_face.obj", join(SQUARE) + "f 1 2")
 text("truncated_vertex.obj", join(SQUARE[:3]) + "v 0 1")
 text("truncated_tag.obj", join(SQUARE + ["f 1 2 3 4"]) + "t interval 2/1/0 0 1")
 text("truncated_continuation.obj", join(SQUARE) + "f 1 2 \\\n")
+# What hnuss refine writes (count line first, end line last) cut after its first tag: without the
+# end line the missing strips would read back as interval 1.
+GRID2 = grid(2, 1)
+text("refined_cut_short.obj", "# hnuss: 6 vertices, 2 faces, 7 interval tags\n" + join(GRID2) + "t interval 2/1/0 0 1 0.5\n")
+text("refined_count_mismatch.obj", "# hnuss: 6 vertices, 2 faces, 7 interval tags\n" + join(GRID2) + "t interval 2/1/0 0 1 0.5\n# hnuss: end\n")
 
 # --- binary -------------------------------------------------------------------------------
 state = 12345

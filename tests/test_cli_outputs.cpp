@@ -1,0 +1,136 @@
+// Outputs of the command-line tool are never written in place (examples/common/output_file.h):
+// a failed or killed command leaves the target as it was, a symbolic link stays a link, two runs
+// writing one path leave one complete file, and a refined mesh that was cut short is refused when
+// it is read back (its first line gives the counts, its last line ends it).
+#include <gtest/gtest.h>
+
+#include <sys/stat.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <string>
+
+#include "cli_support.h"
+
+using namespace hnuss::test;
+
+namespace {
+
+class CliOutputs : public CliTest {
+protected:
+    // Files in the test's folder whose name marks them as an output's temporary file.
+    int temporaries() const {
+        int n = 0;
+        for (const auto& e : fs::directory_iterator(dir))
+            n += e.path().filename().string().find(".hnuss-") != std::string::npos;
+        return n;
+    }
+    // A cube whose first vertex has w x = 1e310 in homogeneous coordinates: refining and
+    // evaluating read it, then fail at the first non-finite result, after the output was opened.
+    std::string overflowingCube(const std::string& name) const {
+        std::string text = readFile(dataMesh("cube.obj"));
+        const size_t v = text.find("\nv ") + 1;
+        text.replace(v, text.find('\n', v) - v, "v 1e10 0 0 1e300");
+        writeFile(tmp(name), text);
+        return tmp(name);
+    }
+    // Runs a shell command line (for what CliTest::run cannot express); the exit status, -1 if
+    // killed by a signal.
+    static int shell(const std::string& line) {
+        const int w = std::system(line.c_str());
+        return (w != -1 && WIFEXITED(w)) ? WEXITSTATUS(w) : -1;
+    }
+};
+
+TEST_F(CliOutputs, AFailedRefineLeavesItsInputAsItWas) {
+    const std::string mesh = overflowingCube("cube.obj");
+    const std::string before = readFile(mesh);
+    expectFailure("refine " + sh(mesh) + " --level 1 -o " + sh(mesh), 1, {"cube.obj", "non-finite"});
+    EXPECT_EQ(readFile(mesh), before);
+    EXPECT_EQ(temporaries(), 0);
+}
+
+TEST_F(CliOutputs, AFailedEvalLeavesItsLocationsAsTheyWere) {
+    const std::string mesh = overflowingCube("cube.obj"), locs = tmp("locs.txt");
+    writeFile(locs, "0 0.5 0.5\n");
+    expectFailure("eval " + sh(mesh) + " --at " + sh(locs) + " -o " + sh(locs), 1, {"locs.txt:1", "not finite"});
+    EXPECT_EQ(readFile(locs), "0 0.5 0.5\n");
+    EXPECT_EQ(temporaries(), 0);
+}
+
+TEST_F(CliOutputs, ALinkedOutputReplacesTheFileAndKeepsTheLink) {
+    const fs::path real = dir / "real.obj", link = dir / "link.obj";
+    writeFile(real, "old\n");
+    std::error_code ec;
+    fs::create_symlink(real.filename(), link, ec);  // relative, as links usually are
+    if (ec) GTEST_SKIP() << "cannot create a symbolic link: " << ec.message();
+    expectSuccess("refine " + sh(dataMesh("cube.obj")) + " --level 1 -o " + sh(link.string()));
+    EXPECT_TRUE(fs::is_symlink(link));
+    EXPECT_EQ(readFile(real).compare(0, 9, "# hnuss: "), 0) << readFile(real).substr(0, 80);
+    // A failure through the link leaves the file it names alone.
+    const std::string written = readFile(real);
+    expectFailure("refine " + sh(dataMesh("cube.obj")) + " --level 11 -o " + sh(link.string()), 1, {"level 11"});
+    EXPECT_TRUE(fs::is_symlink(link));
+    EXPECT_EQ(readFile(real), written);
+    EXPECT_EQ(temporaries(), 0);
+}
+
+TEST_F(CliOutputs, PermissionsOfAnExistingOutputAreKeptAndNewOnesFollowTheUmask) {
+    const std::string kept = tmp("kept.obj"), fresh = tmp("fresh.obj");
+    writeFile(kept, "old\n");
+    fs::permissions(kept, fs::perms::owner_read | fs::perms::owner_write);
+    expectSuccess("refine " + sh(dataMesh("cube.obj")) + " --level 1 -o " + sh(kept));
+    EXPECT_EQ(fs::status(kept).permissions() & fs::perms::all, fs::perms::owner_read | fs::perms::owner_write);
+    expectSuccess("refine " + sh(dataMesh("cube.obj")) + " --level 1 -o " + sh(fresh));
+    const mode_t mask = ::umask(0);
+    ::umask(mask);
+    EXPECT_EQ(static_cast<mode_t>(fs::status(fresh).permissions() & fs::perms::all), 0666 & ~mask);
+}
+
+TEST_F(CliOutputs, AKilledRunLeavesTheTargetWhole) {
+    // A file-size limit kills the process (SIGXFSZ) in the middle of writing a level-3 cube.
+    const std::string out = tmp("out.obj");
+    writeFile(out, "old\n");
+    const int status = shell("ulimit -f 8; exec " + sh(kCli) + " refine " + sh(dataMesh("cube.obj")) +
+                             " --level 4 -o " + sh(out) + " >/dev/null 2>&1");
+    EXPECT_NE(status, 0);
+    EXPECT_EQ(readFile(out), "old\n");
+}
+
+TEST_F(CliOutputs, TwoRunsWritingOnePathLeaveOneCompleteFile) {
+    const std::string out = tmp("out.obj"), cube = sh(dataMesh("cube.obj"));
+    const std::string cli = sh(kCli);
+    // Written in place, the shorter level-4 file overwrote the start of the level-5 one.
+    ASSERT_EQ(shell("(" + cli + " refine " + cube + " --level 5 -o " + sh(out) + " & " + cli + " refine " + cube +
+                    " --level 4 -o " + sh(out) + " & wait) >/dev/null 2>&1"),
+              0);
+    const Result r = expectSuccess("info " + sh(out));
+    EXPECT_TRUE(contains(r.out, "vertices")) << r.out;
+    EXPECT_EQ(temporaries(), 0);
+}
+
+TEST_F(CliOutputs, ARefinedMeshCutShortIsRefusedWhenRead) {
+    const std::string full = tmp("full.obj");
+    expectSuccess("refine " + sh(dataMesh("cube.obj")) + " --level 2 -o " + sh(full));
+    const std::string text = readFile(full);
+    ASSERT_EQ(text.compare(0, 9, "# hnuss: "), 0);
+    // Cut inside the tags: without the end line the reader would take missing strips as 1.
+    const size_t tags = text.find("\nt interval");
+    ASSERT_NE(tags, std::string::npos);
+    const size_t cut = text.find('\n', tags + (text.size() - tags) / 2) + 1;
+    writeFile(tmp("cut.obj"), text.substr(0, cut));
+    expectFailure("info " + sh(tmp("cut.obj")), 1, {"cut.obj", "cut short"});
+    // One tag line removed but the end line kept: the counts of the first line disagree.
+    std::string missing = text;
+    const size_t line = missing.find("t interval");
+    missing.erase(line, missing.find('\n', line) + 1 - line);
+    writeFile(tmp("missing.obj"), missing);
+    expectFailure("info " + sh(tmp("missing.obj")), 1, {"missing.obj:1", "interval tags"});
+    // Anything after the end line.
+    writeFile(tmp("after.obj"), text + "v 0 0 0\n");
+    expectFailure("info " + sh(tmp("after.obj")), 1, {"after.obj", "after the end line"});
+    // The complete file reads back.
+    expectSuccess("info " + sh(full));
+}
+
+}  // namespace
