@@ -5,14 +5,18 @@
 // skipped; a line may end in CR LF. face is an integer in [0, numFaces) of the evaluation domain
 // (far/limit_stencil_table.h: control quads in input order, then the NURSS quads of non-quad
 // faces), u and v are numbers in [0, 1]. Anything else is an error "LOCS.txt:LINE: ...".
-// LOCS.txt may be '-' for standard input, OUT.txt '-' for standard output.
+// LOCS.txt may be '-' for standard input, OUT.txt '-' for standard output. Reads are bounded: a
+// line longer than 4096 bytes is refused as soon as it is that long, and the locations as soon as
+// their list would pass the memory budget (--memory-budget).
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
+#include <limits>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -113,7 +117,37 @@ void parseLine(std::string_view text, const std::string& where, int numFaces, Lo
     out.lines.push_back(lineNumber);
 }
 
-Locations readLocations(const std::string& path, int numFaces) {
+std::string gibText(int64_t bytes) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.3g GiB", double(bytes) / double(int64_t(1) << 30));
+    return text;
+}
+
+// Reads one line (without its '\n') into `line`; false at the end of the input. A line longer than
+// kMaxLineBytes is an error as soon as that many bytes are read: a file with no newline at all
+// (/dev/zero, a 200 MB line) is never buffered.
+bool readBoundedLine(std::istream& in, std::string& line, const std::string& where) {
+    line.clear();
+    std::streambuf* buf = in.rdbuf();
+    bool any = false;
+    for (;;) {
+        const int c = buf->sbumpc();
+        if (c == std::char_traits<char>::eof()) {
+            in.setstate(std::ios::eofbit);
+            return any;
+        }
+        any = true;
+        if (c == '\n') return true;
+        if (line.size() == kMaxLineBytes)
+            throw far::Error(where + ": line longer than " + std::to_string(kMaxLineBytes) +
+                             " bytes (expected \"face u v\")");
+        line.push_back(static_cast<char>(c));
+    }
+}
+
+// budgetBytes: the list of locations (a LimitLocation and a line number each) must fit it, so an
+// endless input (yes "0 0.5 0.5") is refused instead of filling memory.
+Locations readLocations(const std::string& path, int numFaces, int64_t budgetBytes) {
     std::ifstream file;
     std::istream* in = &std::cin;
     if (path != "-") {
@@ -125,15 +159,21 @@ Locations readLocations(const std::string& path, int numFaces) {
         in = &file;
     }
     const std::string name = path == "-" ? std::string("<stdin>") : path;
+    constexpr int64_t kBytesPerLocation = sizeof(far::LimitLocation) + sizeof(int);
+    const int64_t maxLocations = std::max<int64_t>(1, budgetBytes / kBytesPerLocation);
     Locations out;
     std::string line;
     int lineNumber = 0;
-    while (std::getline(*in, line)) {
+    for (;;) {
+        if (lineNumber == std::numeric_limits<int>::max())
+            throw far::Error(name + ": more than " + std::to_string(lineNumber) + " lines");
+        const std::string where = name + ":" + std::to_string(lineNumber + 1);
+        if (!readBoundedLine(*in, line, where)) break;
         ++lineNumber;
-        const std::string where = name + ":" + std::to_string(lineNumber);
-        if (line.size() > kMaxLineBytes)
-            throw far::Error(where + ": line longer than " + std::to_string(kMaxLineBytes) +
-                             " bytes (expected \"face u v\")");
+        if (static_cast<int64_t>(out.locations.size()) == maxLocations)
+            throw far::Error(where + ": more than " + std::to_string(maxLocations) +
+                             " locations: their list alone would pass the memory budget of " +
+                             gibText(budgetBytes) + " (--memory-budget)");
         parseLine(line, where, numFaces, out, lineNumber);
     }
     if (in->bad()) throw far::Error(name + ": read failed");
@@ -160,16 +200,17 @@ int runEval(const ParsedArgs& args) {
     const auto t0 = std::chrono::steady_clock::now();
     LoadedMesh m = loadMesh(path);
     const ControlPoints points = controlPoints(m.obj);
+    const far::RefineOptions options = meshOptions(args, path, m);
     std::unique_ptr<far::LimitStencilFactory> factory;
     int numFaces = 0;
     try {
-        factory = std::make_unique<far::LimitStencilFactory>(m.mesh, meshOptions(args, path, m));
+        factory = std::make_unique<far::LimitStencilFactory>(m.mesh, options);
         numFaces = factory->numFaces();
     } catch (const far::Error& e) {
         rethrowWithMesh(path, e);
     }
     warnFirstLevelFallbacks(path, factory->refiner());
-    const Locations locs = readLocations(locsPath, numFaces);
+    const Locations locs = readLocations(locsPath, numFaces, options.memoryBudgetBytes);
     const std::string locsName = locsPath == "-" ? std::string("<stdin>") : locsPath;
 
     OutputFile out(outPath);
