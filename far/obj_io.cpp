@@ -331,6 +331,11 @@ private:
         if (n == 4) {
             w = parseReal(tokens_[4], "vertex weight");
             if (!(w > 0)) fail("vertex weight " + quote(tokens_[4]) + " must be > 0");
+            // Refinement works on (w x, w y, w z, w) (Remark 2): those must be finite too.
+            for (size_t i = 1; i <= 3; ++i)
+                if (!std::isfinite(w * data_.positions[data_.positions.size() - 4 + i]))
+                    fail("vertex weight " + quote(tokens_[4]) + " times coordinate " + quote(tokens_[i]) +
+                         " is not a finite number (the homogeneous coordinates w x, w y, w z must be)");
             if (!haveWeights_) {
                 // Earlier vertices without w get the default weight.
                 haveWeights_ = true;

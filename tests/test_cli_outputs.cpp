@@ -7,6 +7,7 @@
 #include <sys/stat.h>
 #include <sys/wait.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <string>
 
@@ -25,13 +26,25 @@ protected:
             n += e.path().filename().string().find(".hnuss-") != std::string::npos;
         return n;
     }
-    // A cube whose first vertex has w x = 1e310 in homogeneous coordinates: refining and
-    // evaluating read it, then fail at the first non-finite result, after the output was opened.
-    std::string overflowingCube(const std::string& name) const {
-        std::string text = readFile(dataMesh("cube.obj"));
-        const size_t v = text.find("\nv ") + 1;
-        text.replace(v, text.find('\n', v) - v, "v 1e10 0 0 1e300");
-        writeFile(tmp(name), text);
+    // The cube with every coordinate scaled to +-1.7e308: it reads and refines, but the limit's
+    // derivatives (weights of magnitude above 1) overflow, after the output was opened.
+    std::string hugeCube(const std::string& name) const {
+        std::string text = readFile(dataMesh("cube.obj")), out;
+        size_t from = 0;
+        while (from < text.size()) {
+            const size_t end = text.find('\n', from);
+            std::string line = text.substr(from, end - from);
+            if (line.compare(0, 2, "v ") == 0) {
+                double x = 0, y = 0, z = 0;
+                std::sscanf(line.c_str(), "v %lf %lf %lf", &x, &y, &z);
+                char buf[128];
+                std::snprintf(buf, sizeof buf, "v %.17g %.17g %.17g", x * 1.7e308, y * 1.7e308, z * 1.7e308);
+                line = buf;
+            }
+            out += line + "\n";
+            from = end == std::string::npos ? text.size() : end + 1;
+        }
+        writeFile(tmp(name), out);
         return tmp(name);
     }
     // Runs a shell command line (for what CliTest::run cannot express); the exit status, -1 if
@@ -43,17 +56,20 @@ protected:
 };
 
 TEST_F(CliOutputs, AFailedRefineLeavesItsInputAsItWas) {
-    const std::string mesh = overflowingCube("cube.obj");
+    // Refused by the memory budget once the mesh is read; the output is the input.
+    const std::string mesh = tmp("cube.obj");
+    fs::copy_file(dataMesh("cube.obj"), mesh);
     const std::string before = readFile(mesh);
-    expectFailure("refine " + sh(mesh) + " --level 1 -o " + sh(mesh), 1, {"cube.obj", "non-finite"});
+    expectFailure("refine " + sh(mesh) + " --level 11 -o " + sh(mesh), 1, {"level 11"});
     EXPECT_EQ(readFile(mesh), before);
     EXPECT_EQ(temporaries(), 0);
 }
 
 TEST_F(CliOutputs, AFailedEvalLeavesItsLocationsAsTheyWere) {
-    const std::string mesh = overflowingCube("cube.obj"), locs = tmp("locs.txt");
+    const std::string mesh = hugeCube("cube.obj"), locs = tmp("locs.txt");
     writeFile(locs, "0 0.5 0.5\n");
-    expectFailure("eval " + sh(mesh) + " --at " + sh(locs) + " -o " + sh(locs), 1, {"locs.txt:1", "not finite"});
+    expectFailure("eval " + sh(mesh) + " --at " + sh(locs) + " --derivs -o " + sh(locs), 1,
+                  {"locs.txt:1", "not finite"});
     EXPECT_EQ(readFile(locs), "0 0.5 0.5\n");
     EXPECT_EQ(temporaries(), 0);
 }

@@ -54,7 +54,9 @@ Vec3 load(const std::vector<double>& a, int64_t i) { return {a[3 * i], a[3 * i +
 Vec3 cross(const Vec3& a, const Vec3& b) {
     return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
-double norm(const Vec3& a) { return std::sqrt(a.x * a.x + a.y * a.y + a.z * a.z); }
+// Without overflow or underflow in the squares (coordinates of 1e200 or 1e-200 are finite).
+double norm(const Vec3& a) { return std::hypot(a.x, a.y, a.z); }
+Vec3 scaled(const Vec3& a, double s) { return {a.x * s, a.y * s, a.z * s}; }
 
 struct Tessellation {
     int tess = 0;
@@ -222,9 +224,13 @@ Tessellation tessellate(far::LimitStencilFactory& factory, const ControlPoints& 
             for (int c = 0; c < 3; ++c) t.position[3 * g + c] = s.position[3 * n + c];
             const Vec3 du{s.du[3 * n], s.du[3 * n + 1], s.du[3 * n + 2]};
             const Vec3 dv{s.dv[3 * n], s.dv[3 * n + 1], s.dv[3 * n + 2]};
-            const Vec3 nn = cross(du, dv);
-            const double lu = norm(du), lv = norm(dv), ln = norm(nn);
-            const bool ok = std::isfinite(ln) && lu > tiny && lv > tiny && ln > 1e-12 * lu * lv;
+            // The cross product of the unit tangents: du x dv itself overflows or underflows for
+            // coordinates beyond about 1e77 or below 1e-100.
+            const double lu = norm(du), lv = norm(dv);
+            const bool tangents = std::isfinite(lu) && std::isfinite(lv) && lu > tiny && lv > tiny;
+            const Vec3 nn = tangents ? cross(scaled(du, 1 / lu), scaled(dv, 1 / lv)) : Vec3{};
+            const double ln = norm(nn);
+            const bool ok = tangents && ln > 1e-12;
             if (!ok) continue;
             t.valid[g] = 1;
             t.normal[3 * g] = nn.x / ln;

@@ -65,6 +65,7 @@ text("infinite_coordinate.obj", join(SQUARE[:3] + ["v 0 -inf 0", "f 1 2 3 4"]))
 text("vertex_value_count.obj", join(SQUARE[:1] + ["v 1 0"] + SQUARE[2:] + ["f 1 2 3 4"]))
 text("bad_weight.obj", join(SQUARE[:3] + ["v 0 1 0 -2", "f 1 2 3 4"]))
 text("zero_weight.obj", join(SQUARE[:3] + ["v 0 1 0 0", "f 1 2 3 4"]))
+text("rational_overflow.obj", "# w x = 1e310: finite numbers whose homogeneous product is not\n" + join(["v 1e10 0 0 1e300"] + SQUARE[1:] + ["f 1 2 3 4"]))
 
 # --- syntax: indices ----------------------------------------------------------------------
 text("missing_vertex.obj", "# the face names a fifth vertex that the file never defines\n" + join(SQUARE + ["f 1 2 3 5"]))
