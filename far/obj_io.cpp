@@ -12,6 +12,7 @@
 // - A line ending in '\' continues on the next one (OBJ spec); errors name the line on which the
 //   statement starts.
 // - '#' starts a comment anywhere on a line.
+// - Lines end at LF, CR LF or a lone CR (old Mac files).
 #include "obj_io.h"
 
 #include <cerrno>
@@ -85,17 +86,37 @@ public:
                 }
                 if (end_ == 0) return any;
             }
-            any = true;
             const char* start = buf_.data() + pos_;
-            const void* nl = std::memchr(start, '\n', end_ - pos_);
-            size_t n = nl ? static_cast<size_t>(static_cast<const char*>(nl) - start) : end_ - pos_;
+            if (afterCr_) {  // the '\n' of a CR LF pair that a chunk boundary split
+                afterCr_ = false;
+                if (*start == '\n') {
+                    ++pos_;
+                    continue;
+                }
+            }
+            any = true;
+            // Lines end at LF, CR LF, or a lone CR (old Mac files).
+            const void* lf = std::memchr(start, '\n', end_ - pos_);
+            size_t n = lf ? static_cast<size_t>(static_cast<const char*>(lf) - start) : end_ - pos_;
+            const void* cr = std::memchr(start, '\r', n);
+            const bool endsAtCr = cr != nullptr;
+            if (endsAtCr) n = static_cast<size_t>(static_cast<const char*>(cr) - start);
             if (line.size() + n > kMaxStatementBytes) {
                 tooLong = true;
                 return true;
             }
             line.append(start, n);
             pos_ += n;
-            if (nl) {
+            if (endsAtCr) {
+                ++pos_;
+                if (pos_ < end_) {
+                    if (buf_[pos_] == '\n') ++pos_;
+                } else {
+                    afterCr_ = true;
+                }
+                return true;
+            }
+            if (lf) {
                 ++pos_;
                 return true;
             }
@@ -108,6 +129,7 @@ private:
     std::vector<char> buf_;
     size_t pos_ = 0, end_ = 0;
     bool eof_ = false, failed_ = false;
+    bool afterCr_ = false;  // the last line ended at a CR that was the chunk's last byte
 };
 
 class Parser {
@@ -427,6 +449,7 @@ private:
                     k = 3;
                     break;
                 }
+                if (k == 2) break;  // a fourth part ("2/1/0/x")
                 pos = slash + 1;
             }
             if (k != 3)

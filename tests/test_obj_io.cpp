@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -196,6 +197,7 @@ TEST(ObjIo, IntervalTagCounts) {
     expectError("t interval 2/0/0 0 1\n", 1, "interval tag counts '2/0/0' must be 2/1/0");
     expectError("t interval 2/1 0 1 1\n", 1, "malformed tag counts '2/1'");
     expectError("t interval 2/1/x 0 1 1\n", 1, "malformed tag counts '2/1/x'");
+    expectError("t interval 2/1/0/garbage 0 1 1\n", 1, "malformed tag counts '2/1/0/garbage'");
     expectError("t interval\n", 1, "interval tag without counts");
     expectError("t interval 2/1/0 0 1\n", 1, "interval tag has 2 values after 2/1/0 (expected 3");
     expectError("t interval 2/1/0 0 1 1 1\n", 1, "interval tag has 4 values");
@@ -341,4 +343,35 @@ TEST(ObjIo, AbsurdLineLength) {
     text.append(size_t(65) << 20, 'a');
     text += "\n";
     expectError(text, 2, "line longer than 64 MiB");
+}
+
+TEST(ObjIo, LinesEndAtLfCrLfOrALoneCr) {
+    // The same quad with each line ending; errors name the same line in every one.
+    const std::string lines[] = {"v 0 0 0", "v 1 0 0", "v 1 1 0", "v 0 1 0", "f 1 2 3 4"};
+    for (const char* end : {"\n", "\r\n", "\r"}) {
+        SCOPED_TRACE(::testing::PrintToString(std::string(end)));
+        std::string text;
+        for (const std::string& l : lines) text += l + end;
+        const ObjData d = parse(text);
+        EXPECT_EQ(d.topology.numVertices, 4);
+        EXPECT_EQ(d.topology.faceVertexCounts.size(), 1u);
+        expectError("v 0 0 0" + std::string(end) + "v 1 x 0" + end, 2, "malformed number 'x'");
+    }
+}
+
+TEST(ObjIo, ACrLfSplitByTheReadersChunksIsOneLineEnd) {
+    // The reader takes 1 MiB at a time: put the CR of a CR LF at the last byte of the first chunk.
+    const size_t chunk = size_t(1) << 20;
+    std::string text = "v 0 0 0\r\n";
+    const std::string comment = "# padding\r\n";
+    while (text.size() + comment.size() < chunk - 16) text += comment;
+    std::string last = "v 1 0 0";
+    last += std::string(chunk - 1 - text.size() - last.size(), ' ');
+    text += last + "\r\n";
+    ASSERT_EQ(text[chunk - 1], '\r');
+    ASSERT_EQ(text[chunk], '\n');
+    const int line = static_cast<int>(std::count(text.begin(), text.end(), '\n')) + 1;
+    text += "v 1 1 0\r\nv 0 1 0\r\nf 1 2 3 4\r\nv 0 x 0\r\n";
+    // The LF after the split CR is not an empty line: the bad vertex is on the line counted by LFs.
+    expectError(text, line + 3, "malformed number 'x'");
 }

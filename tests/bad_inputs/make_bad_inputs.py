@@ -80,6 +80,7 @@ text("unknown_statement.obj", join(SQUARE + ["l 1 2", "f 1 2 3 4"]))
 # --- syntax: tags -------------------------------------------------------------------------
 text("unsupported_tag.obj", join(SQUARE + ["f 1 2 3 4", "t crease 1/1/0 0 1 2.5"]))
 text("bad_tag_counts.obj", join(SQUARE + ["f 1 2 3 4", "t interval 1/1/0 0 2"]))
+text("tag_counts_extra_part.obj", join(SQUARE + ["f 1 2 3 4", "t interval 2/1/0/garbage 0 1 1"]))
 text("tag_same_vertex.obj", join(SQUARE + ["f 1 2 3 4", "t interval 2/1/0 1 1 2"]))
 text("tag_vertex_out_of_range.obj", join(SQUARE + ["f 1 2 3 4", "t interval 2/1/0 0 9 2"]))
 text("tag_not_an_edge.obj", join(SQUARE + ["f 1 2 3 4", "t interval 2/1/0 0 2 2"]))
@@ -122,6 +123,8 @@ polygon = ["v %.6f %.6f 0" % (math.cos(2 * math.pi * i / 100), math.sin(2 * math
 text("huge_face.obj", "# one face with 100 corners\n" + join(polygon + ["f " + " ".join(str(i + 1) for i in range(100))]))
 
 # --- geometry (accepted) ------------------------------------------------------------------
+# Old Mac line endings (a lone CR): read like LF.
+text("cr_line_endings.obj", "\r".join(SQUARE + ["f 1 2 3 4", "t interval 2/1/0 0 1 2"]) + "\r")
 # The centre quad of a 3 x 3 grid collapsed to a point: zero area is geometry, not topology.
 text("zero_area_face.obj", "# the centre quad's four corners coincide\n" + join(grid(3, 3, z=None)).replace("v 1 1 0\nv 2 1 0", "v 1.5 1.5 0\nv 1.5 1.5 0").replace("v 1 2 0\nv 2 2 0", "v 1.5 1.5 0\nv 1.5 1.5 0"))
 
