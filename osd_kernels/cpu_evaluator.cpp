@@ -340,9 +340,10 @@ void CpuEvaluator::evalStencils(const Real* src, int64_t srcCount, const BufferD
 
 template <class Real>
 void CpuEvaluator::evalLimitStencils(const Real* src, int64_t srcCount, const BufferDescriptor& srcDesc, Real* dst,
-                                     int64_t dstCount, const BufferDescriptor& dstDesc, Real* du, int64_t duCount,
-                                     const BufferDescriptor& duDesc, Real* dv, int64_t dvCount,
-                                     const BufferDescriptor& dvDesc, const far::LimitStencilTable<Real>& table,
+                                     int64_t dstCount, const BufferDescriptor& dstDesc,
+                                     detail::OptionalOut<Real> du, int64_t duCount, const BufferDescriptor& duDesc,
+                                     detail::OptionalOut<Real> dv, int64_t dvCount, const BufferDescriptor& dvDesc,
+                                     const far::LimitStencilTable<Real>& table,
                                      int start, int end) {
     end = detail::validateLimitCall("CpuEvaluator", src, srcCount, srcDesc, dst, dstCount, dstDesc, du, duCount,
                                     duDesc, dv, dvCount, dvDesc, table, start, end);
@@ -350,11 +351,12 @@ void CpuEvaluator::evalLimitStencils(const Real* src, int64_t srcCount, const Bu
 }
 
 template <class Real>
-void CpuEvaluator::evalLimitSecondDerivatives(const Real* src, int64_t srcCount, const BufferDescriptor& srcDesc,
-                                              Real* duu, int64_t duuCount, const BufferDescriptor& duuDesc, Real* duv,
-                                              int64_t duvCount, const BufferDescriptor& duvDesc, Real* dvv,
-                                              int64_t dvvCount, const BufferDescriptor& dvvDesc,
-                                              const far::LimitStencilTable<Real>& table, int start, int end) {
+void CpuEvaluator::evalLimitSecondDerivatives(
+    const Real* src, int64_t srcCount, const BufferDescriptor& srcDesc,
+    detail::OptionalOut<Real> duu, int64_t duuCount, const BufferDescriptor& duuDesc,
+    detail::OptionalOut<Real> duv, int64_t duvCount, const BufferDescriptor& duvDesc,
+    detail::OptionalOut<Real> dvv, int64_t dvvCount, const BufferDescriptor& dvvDesc,
+    const far::LimitStencilTable<Real>& table, int start, int end) {
     end = detail::validateSecondDerivativeCall("CpuEvaluator", src, srcCount, srcDesc, duu, duuCount, duuDesc, duv,
                                                duvCount, duvDesc, dvv, dvvCount, dvvDesc, table, start, end);
     detail::evalSecondDerivativeRows(src, srcDesc, duu, duuDesc, duv, duvDesc, dvv, dvvDesc, table, start, end);

@@ -13,6 +13,7 @@
 #include "../far/limit_stencil_table.h"
 #include "../far/stencil_table.h"
 #include "buffer_descriptor.h"
+#include "non_deduced.h"
 
 namespace hnuss::osd {
 
@@ -26,18 +27,20 @@ struct CpuEvaluator {
     // null skips it) from the table's parallel derivative weights; the normal is du x dv.
     template <class Real>
     static void evalLimitStencils(const Real* src, int64_t srcCount, const BufferDescriptor& srcDesc, Real* dst,
-                                  int64_t dstCount, const BufferDescriptor& dstDesc, Real* du, int64_t duCount,
-                                  const BufferDescriptor& duDesc, Real* dv, int64_t dvCount,
-                                  const BufferDescriptor& dvDesc, const far::LimitStencilTable<Real>& table,
+                                  int64_t dstCount, const BufferDescriptor& dstDesc,
+                                  detail::OptionalOut<Real> du, int64_t duCount, const BufferDescriptor& duDesc,
+                                  detail::OptionalOut<Real> dv, int64_t dvCount, const BufferDescriptor& dvDesc,
+                                  const far::LimitStencilTable<Real>& table,
                                   int start = 0, int end = -1);
     // Second derivatives duu, duv, dvv (each its own buffer; null skips it) of a limit table built
     // with LimitOptions::secondDerivatives (else an error names the missing weights).
     template <class Real>
-    static void evalLimitSecondDerivatives(const Real* src, int64_t srcCount, const BufferDescriptor& srcDesc,
-                                           Real* duu, int64_t duuCount, const BufferDescriptor& duuDesc, Real* duv,
-                                           int64_t duvCount, const BufferDescriptor& duvDesc, Real* dvv,
-                                           int64_t dvvCount, const BufferDescriptor& dvvDesc,
-                                           const far::LimitStencilTable<Real>& table, int start = 0, int end = -1);
+    static void evalLimitSecondDerivatives(
+        const Real* src, int64_t srcCount, const BufferDescriptor& srcDesc,
+        detail::OptionalOut<Real> duu, int64_t duuCount, const BufferDescriptor& duuDesc,
+        detail::OptionalOut<Real> duv, int64_t duvCount, const BufferDescriptor& duvDesc,
+        detail::OptionalOut<Real> dvv, int64_t dvvCount, const BufferDescriptor& dvvDesc,
+        const far::LimitStencilTable<Real>& table, int start = 0, int end = -1);
 };
 
 }  // namespace hnuss::osd

@@ -58,9 +58,10 @@ void inBlocks(int start, int end, Rows&& rows) {
 
 template <class Real>
 void OmpEvaluator::evalLimitStencils(const Real* src, int64_t srcCount, const BufferDescriptor& srcDesc, Real* dst,
-                                     int64_t dstCount, const BufferDescriptor& dstDesc, Real* du, int64_t duCount,
-                                     const BufferDescriptor& duDesc, Real* dv, int64_t dvCount,
-                                     const BufferDescriptor& dvDesc, const far::LimitStencilTable<Real>& table,
+                                     int64_t dstCount, const BufferDescriptor& dstDesc,
+                                     detail::OptionalOut<Real> du, int64_t duCount, const BufferDescriptor& duDesc,
+                                     detail::OptionalOut<Real> dv, int64_t dvCount, const BufferDescriptor& dvDesc,
+                                     const far::LimitStencilTable<Real>& table,
                                      int start, int end) {
     end = detail::validateLimitCall("OmpEvaluator", src, srcCount, srcDesc, dst, dstCount, dstDesc, du, duCount,
                                     duDesc, dv, dvCount, dvDesc, table, start, end);
@@ -80,11 +81,12 @@ template void OmpEvaluator::evalLimitStencils<double>(const double*, int64_t, co
                                                       int, int);
 
 template <class Real>
-void OmpEvaluator::evalLimitSecondDerivatives(const Real* src, int64_t srcCount, const BufferDescriptor& srcDesc,
-                                              Real* duu, int64_t duuCount, const BufferDescriptor& duuDesc, Real* duv,
-                                              int64_t duvCount, const BufferDescriptor& duvDesc, Real* dvv,
-                                              int64_t dvvCount, const BufferDescriptor& dvvDesc,
-                                              const far::LimitStencilTable<Real>& table, int start, int end) {
+void OmpEvaluator::evalLimitSecondDerivatives(
+    const Real* src, int64_t srcCount, const BufferDescriptor& srcDesc,
+    detail::OptionalOut<Real> duu, int64_t duuCount, const BufferDescriptor& duuDesc,
+    detail::OptionalOut<Real> duv, int64_t duvCount, const BufferDescriptor& duvDesc,
+    detail::OptionalOut<Real> dvv, int64_t dvvCount, const BufferDescriptor& dvvDesc,
+    const far::LimitStencilTable<Real>& table, int start, int end) {
     end = detail::validateSecondDerivativeCall("OmpEvaluator", src, srcCount, srcDesc, duu, duuCount, duuDesc, duv,
                                                duvCount, duvDesc, dvv, dvvCount, dvvDesc, table, start, end);
     inBlocks(start, end, [&](int lo, int hi) {

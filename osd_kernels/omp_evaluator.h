@@ -8,6 +8,7 @@
 #include "../far/limit_stencil_table.h"
 #include "../far/stencil_table.h"
 #include "buffer_descriptor.h"
+#include "non_deduced.h"
 
 namespace hnuss::osd {
 
@@ -19,17 +20,19 @@ struct OmpEvaluator {
     // As CpuEvaluator::evalLimitStencils.
     template <class Real>
     static void evalLimitStencils(const Real* src, int64_t srcCount, const BufferDescriptor& srcDesc, Real* dst,
-                                  int64_t dstCount, const BufferDescriptor& dstDesc, Real* du, int64_t duCount,
-                                  const BufferDescriptor& duDesc, Real* dv, int64_t dvCount,
-                                  const BufferDescriptor& dvDesc, const far::LimitStencilTable<Real>& table,
+                                  int64_t dstCount, const BufferDescriptor& dstDesc,
+                                  detail::OptionalOut<Real> du, int64_t duCount, const BufferDescriptor& duDesc,
+                                  detail::OptionalOut<Real> dv, int64_t dvCount, const BufferDescriptor& dvDesc,
+                                  const far::LimitStencilTable<Real>& table,
                                   int start = 0, int end = -1);
     // As CpuEvaluator::evalLimitSecondDerivatives.
     template <class Real>
-    static void evalLimitSecondDerivatives(const Real* src, int64_t srcCount, const BufferDescriptor& srcDesc,
-                                           Real* duu, int64_t duuCount, const BufferDescriptor& duuDesc, Real* duv,
-                                           int64_t duvCount, const BufferDescriptor& duvDesc, Real* dvv,
-                                           int64_t dvvCount, const BufferDescriptor& dvvDesc,
-                                           const far::LimitStencilTable<Real>& table, int start = 0, int end = -1);
+    static void evalLimitSecondDerivatives(
+        const Real* src, int64_t srcCount, const BufferDescriptor& srcDesc,
+        detail::OptionalOut<Real> duu, int64_t duuCount, const BufferDescriptor& duuDesc,
+        detail::OptionalOut<Real> duv, int64_t duvCount, const BufferDescriptor& duvDesc,
+        detail::OptionalOut<Real> dvv, int64_t dvvCount, const BufferDescriptor& dvvDesc,
+        const far::LimitStencilTable<Real>& table, int start = 0, int end = -1);
     // Threads an evaluation uses (omp_get_max_threads: OMP_NUM_THREADS or the cores).
     static int numThreads();
 };

@@ -131,11 +131,14 @@ TEST(OmpEvaluator, LimitTablesMatchTheReferenceAndTheSerialEvaluator) {
                                   std::abs(u[i] - ref.du[i]) / (1 + std::abs(ref.du[i])),
                                   std::abs(v[i] - ref.dv[i]) / (1 + std::abs(ref.dv[i]))});
             EXPECT_LT(worst, 1e-12) << f << " length " << len;
-            // A subrange writes only its rows; du and dv may be skipped.
-            std::vector<double> q(count, -7.0);
-            OmpEvaluator::evalLimitStencils(src.data(), int64_t(src.size()), d, q.data(), count, d,
-                                            static_cast<double*>(nullptr), 0, d, static_cast<double*>(nullptr), 0,
-                                            d, t, n / 3, 2 * n / 3);
+            // A subrange writes only its rows; du and dv may be skipped with a plain nullptr (the
+            // element type comes from the other arguments; this did not compile before).
+            std::vector<double> q(count, -7.0), serial(count, -7.0);
+            OmpEvaluator::evalLimitStencils(src.data(), int64_t(src.size()), d, q.data(), count, d, nullptr, 0, d,
+                                            nullptr, 0, d, t, n / 3, 2 * n / 3);
+            CpuEvaluator::evalLimitStencils(src.data(), int64_t(src.size()), d, serial.data(), count, d, nullptr, 0, d,
+                                            nullptr, 0, d, t, n / 3, 2 * n / 3);
+            EXPECT_EQ(q, serial);
             for (int r = 0; r < n; ++r)
                 for (int i = 0; i < len; ++i) {
                     const size_t at = static_cast<size_t>(r) * len + i;
@@ -192,8 +195,8 @@ TEST(OmpEvaluator, SecondDerivativesMatchTheReferenceAndTheSerialEvaluator) {
     std::printf("  %d locations, worst error / (|terms| x 1e-16 x size) %.3f\n", n, worst);
     // Only dvv, a subrange: nothing else written.
     std::vector<double> c(count, -7.0);
-    OmpEvaluator::evalLimitSecondDerivatives(src.data(), int64_t(src.size()), s, static_cast<double*>(nullptr), 0, duu,
-                                             static_cast<double*>(nullptr), 0, duv, c.data(), count, dvv, t, n / 4,
+    OmpEvaluator::evalLimitSecondDerivatives(src.data(), int64_t(src.size()), s, nullptr, 0, duu,
+                                             nullptr, 0, duv, c.data(), count, dvv, t, n / 4,
                                              n / 2);
     for (int64_t i = 0; i < count; ++i) {
         const int r = int(i / 9), o = int(i % 9) / 3;
@@ -204,7 +207,7 @@ TEST(OmpEvaluator, SecondDerivativesMatchTheReferenceAndTheSerialEvaluator) {
     const hnuss::far::LimitStencilTable<double> firstOnly = factory.create(locs);
     try {
         CpuEvaluator::evalLimitSecondDerivatives(src.data(), int64_t(src.size()), s, a.data(), count, duu,
-                                                 static_cast<double*>(nullptr), 0, duv, static_cast<double*>(nullptr),
+                                                 nullptr, 0, duv, nullptr,
                                                  0, dvv, firstOnly);
         FAIL() << "no error";
     } catch (const hnuss::far::Error& e) {
