@@ -150,3 +150,20 @@ TEST_F(CliOutputs, ARefinedMeshCutShortIsRefusedWhenRead) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST_F(CliOutputs, JsonStaysValidForFileNamesThatAreNotUtf8) {
+    // "café.obj" in Latin-1 (0xE9) next to "ü.obj" in UTF-8: the first byte becomes U+FFFD, the
+    // second name is kept; nothing else of the output changes.
+    const std::string latin1 = tmp("caf\xe9.obj"), utf8 = tmp("\xc3\xbc.obj");
+    fs::copy_file(dataMesh("cube.obj"), latin1);
+    fs::copy_file(dataMesh("cube.obj"), utf8);
+    const Result a = expectSuccess("info " + sh(latin1) + " --json");
+    EXPECT_TRUE(contains(a.out, "caf\\ufffd.obj")) << a.out.substr(0, 200);
+    for (unsigned char c : a.out) EXPECT_LT(c, 0x80) << "a raw non-ASCII byte in: " << a.out.substr(0, 200);
+    const Result b = expectSuccess("info " + sh(utf8) + " --json");
+    EXPECT_TRUE(contains(b.out, "\xc3\xbc.obj")) << b.out.substr(0, 200);
+}
+
+}  // namespace
