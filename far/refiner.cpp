@@ -132,6 +132,22 @@ void Refiner::refineTo(int level) {
     }
 }
 
+void Refiner::checkRefinementTo(int level) {
+    if (level < 0) throw Error("negative refinement level " + std::to_string(level));
+    if (level > kMaxLevel)
+        throw Error("refinement level " + std::to_string(level) + " exceeds the maximum " +
+                    std::to_string(kMaxLevel));
+    if (maxLevel() >= level) return;
+    checkRefinable();
+    if (maxLevel() == 0 && needsNurssStep(mesh(0))) {
+        checkEstimate(mesh(0), 0, level, true);
+        return;
+    }
+    refineHybrid();
+    const Mesh& parent = maxLevel() == hybridBaseLevel_ ? *hybrid_->mesh : mesh(maxLevel());
+    checkEstimate(parent, maxLevel(), level, false);
+}
+
 void Refiner::refineHybrid() {
     if (hybrid_) return;
     checkRefinable();

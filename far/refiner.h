@@ -38,6 +38,10 @@ public:
     // allocating. A vertex of valence, or a face with more corners, above
     // RefineOptions::maxValence is refused (naming it) before the first step.
     void refineTo(int level);
+    // The checks refineTo(level) makes before its first step (levels, valence, the memory and
+    // index estimate of the whole request), without refining beyond the hybrid step: for callers
+    // that then refine one level at a time, so that a request that cannot finish is refused at once.
+    void checkRefinementTo(int level);
     // The hybrid step alone (after the NURSS step if the mesh needs one), without the first
     // split: validates what the first level needs and gives hybridMesh().
     void refineHybrid();

@@ -916,6 +916,9 @@ TEST_F(Cli, MemoryBudgetFlag) {
     // The default (8 GiB) refuses what would need more, whatever the vertex limit says.
     expectFailure("refine " + sh(dataMesh("torus_nonuniform.obj")) + " --level 11 -o " + out, 1,
                   {"refining to level 11"});
+    // stencils refines one level at a time, but the whole request is estimated first: before, it
+    // built levels 1 to 10 (seconds, gigabytes) and was refused at level 11.
+    expectFailure("stencils " + cube + " --level 12", 1, {"refining to level 12", "needs an estimated"});
 }
 
 TEST_F(Cli, UnwritableOutput) {

@@ -133,10 +133,15 @@ int runStencils(const ParsedArgs& args) {
             far::StencilTable<double> t = refiner.factorizedTable(level);
             rows.push_back(stats(level, t, msSince(t0)));
         } else {
+            // The whole request is checked before the first level; the check makes the hybrid
+            // step, whose time is level 1's.
+            const auto tCheck = Clock::now();
+            refiner.checkRefinementTo(level);
+            const double checkMs = msSince(tCheck);
             for (int k = 1; k <= level; ++k) {
                 const auto t0 = Clock::now();
                 refiner.refineTo(k);
-                const double ms = msSince(t0);
+                const double ms = msSince(t0) + (k == 1 ? checkMs : 0.0);
                 rows.push_back(stats(k, refiner.levelTable(k), ms));
             }
         }
