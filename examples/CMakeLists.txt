@@ -2,8 +2,10 @@
 # brings its own CMakeLists.txt (viewer, poisson, ...).
 
 if(HNUSS_EXAMPLES)
-    # What the tools share: where the bundled meshes are, and outputs that are never written in place.
-    add_library(hnuss_examples_common STATIC common/output_file.cpp common/output_file.h common/data_directory.h)
+    # What the tools share: where the bundled meshes are, outputs that are never written in place,
+    # and the progress line of long operations.
+    add_library(hnuss_examples_common STATIC common/output_file.cpp common/output_file.h common/progress.cpp
+                common/progress.h common/data_directory.h)
     target_link_libraries(hnuss_examples_common PUBLIC hnuss::far)
     target_include_directories(hnuss_examples_common PUBLIC "${PROJECT_SOURCE_DIR}")
     hnuss_target_warnings(hnuss_examples_common)

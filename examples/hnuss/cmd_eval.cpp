@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "examples/common/progress.h"
 #include "far/error.h"
 #include "far/limit_stencil_factory.h"
 #include "json.h"
@@ -214,8 +215,12 @@ int runEval(const ParsedArgs& args) {
     const std::string locsName = locsPath == "-" ? std::string("<stdin>") : locsPath;
 
     OutputFile out(outPath);
+    tools::Progress progress("hnuss eval", progressForced(args));
     for (size_t begin = 0; begin < locs.locations.size(); begin += kLimitBatch) {
         const size_t end = std::min(locs.locations.size(), begin + kLimitBatch);
+        progress.update("locations " + std::to_string(begin + 1) + " to " + std::to_string(end) + " of " +
+                            std::to_string(locs.locations.size()),
+                        double(begin) / double(locs.locations.size()));
         const std::vector<far::LimitLocation> batch(locs.locations.begin() + begin,
                                                     locs.locations.begin() + end);
         const LimitSamples s = evaluateLimit(*factory, points, batch, path, [&](size_t i) {
@@ -227,6 +232,7 @@ int runEval(const ParsedArgs& args) {
         }
     }
     out.commit();
+    progress.clear();
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     if (!out.isStdout())

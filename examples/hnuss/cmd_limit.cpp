@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "examples/common/progress.h"
 #include "far/error.h"
 #include "far/limit_stencil_factory.h"
 #include "json.h"
@@ -183,7 +184,7 @@ void fallbackNormals(Tessellation& t, double scale) {
 }
 
 Tessellation tessellate(far::LimitStencilFactory& factory, const ControlPoints& points,
-                        double scale, int tess, const std::string& meshPath) {
+                        double scale, int tess, const std::string& meshPath, tools::Progress& progress) {
     Tessellation t;
     t.tess = tess;
     t.faces = factory.numFaces();
@@ -205,6 +206,9 @@ Tessellation tessellate(far::LimitStencilFactory& factory, const ControlPoints& 
     std::vector<far::LimitLocation> batch;
     for (int f0 = 0; f0 < t.faces; f0 += facesPerBatch) {
         const int f1 = std::min(t.faces, f0 + facesPerBatch);
+        progress.update("faces " + std::to_string(f0) + " to " + std::to_string(f1 - 1) + " of " +
+                            std::to_string(t.faces),
+                        double(f0) / t.faces);
         batch.clear();
         for (int f = f0; f < f1; ++f)
             for (int j = 0; j < k1; ++j)
@@ -311,11 +315,14 @@ int runLimit(const ParsedArgs& args) {
         rethrowWithMesh(path, e);
     }
     warnFirstLevelFallbacks(path, factory->refiner());
-    const Tessellation t = tessellate(*factory, points, meshScale(m.obj.positions), tess, path);
+    tools::Progress progress("hnuss limit", progressForced(args));
+    const Tessellation t = tessellate(*factory, points, meshScale(m.obj.positions), tess, path, progress);
 
+    progress.update("writing " + outPath, -1);
     OutputFile out(outPath);
     writeTessellation(out, t, path, options);
     out.commit();
+    progress.clear();
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     if (!out.isStdout()) {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "examples/common/progress.h"
 #include "far/error.h"
 #include "far/refiner.h"
 #include "json.h"
@@ -77,15 +78,28 @@ int runRefine(const ParsedArgs& args) {
     LoadedMesh m = loadMesh(path);
     far::Refiner refiner(m.mesh, meshOptions(args, path, m));
     RefinedPoints p;
+    tools::Progress progress("hnuss refine", progressForced(args));
     try {
-        refiner.refineTo(level);
+        // One level at a time for the progress line, the whole request checked first. Each level
+        // has about 4 times the work of the one before: that is what the fraction counts.
+        refiner.checkRefinementTo(level);
+        const double total = (std::pow(4.0, level + 1) - 1) / 3;
+        for (int k = 1; k <= level; ++k) {
+            progress.update("level " + std::to_string(k) + " of " + std::to_string(level),
+                            (std::pow(4.0, k) - 1) / 3 / total);
+            refiner.refineTo(k);
+        }
+        progress.update("points of level " + std::to_string(level), -1);
         p = refinedPoints(refiner, level, m.obj);
     } catch (const far::Error& e) {
         rethrowWithMesh(path, e);
     }
+    progress.clear();
     warnFirstLevelFallbacks(path, refiner);
+    progress.update("writing " + outPath, -1);
     const far::Mesh& mesh = refiner.mesh(level);
     writeFile(outPath, mesh, p);
+    progress.clear();
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 

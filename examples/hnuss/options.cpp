@@ -14,6 +14,7 @@ const char* const kAlphaFlag = "--alpha";
 const char* const kFirstLevelFlag = "--first-level";
 const char* const kMemoryBudgetFlag = "--memory-budget";
 const char* const kFoldGuardFlag = "--fold-guard";
+const char* const kProgressFlag = "--progress";
 // Largest --memory-budget: 2^20 GiB (1 PiB) keeps the byte count far inside int64.
 constexpr double kMaxBudgetGib = 1048576.0;
 
@@ -126,6 +127,7 @@ ParsedArgs parseArgs(const std::string& command, const std::vector<std::string>&
     specs[kFirstLevelFlag] = Spec{true};
     specs[kMemoryBudgetFlag] = Spec{true};
     specs[kFoldGuardFlag] = Spec{true};
+    specs[kProgressFlag] = Spec{false};
 
     bool flagsDone = false;
     for (size_t i = 0; i < args.size(); ++i) {
@@ -171,6 +173,8 @@ ParsedArgs parseArgs(const std::string& command, const std::vector<std::string>&
     (void)foldGuardEnabled(out);
     return out;
 }
+
+bool progressForced(const ParsedArgs& args) { return args.has(kProgressFlag); }
 
 bool foldGuardEnabled(const ParsedArgs& args) {
     auto it = args.values.find(kFoldGuardFlag);
@@ -235,6 +239,9 @@ std::string schemeFlagsHelp() {
            "      memory budget in GiB (default " + std::to_string(defaults.memoryBudgetBytes >> 30) +
            "): refinement, factorized and limit tables whose\n"
            "      estimated memory is larger are refused before they are allocated\n"
+           "  " + kProgressFlag + "\n"
+           "      a progress line on stderr during long operations even when stderr is not a\n"
+           "      terminal (on a terminal it is shown anyway)\n"
            "  (refinement also refuses a vertex of valence, or a face with more corners, above " +
            std::to_string(defaults.maxValence) + ")\n";
 }

@@ -73,6 +73,8 @@ ParsedArgs parseArgs(const std::string& command, const std::vector<std::string>&
 far::RefineOptions schemeOptions(const ParsedArgs& args);
 // --fold-guard on|off (default on).
 bool foldGuardEnabled(const ParsedArgs& args);
+// --progress: show the progress line even where stderr is not a terminal.
+bool progressForced(const ParsedArgs& args);
 
 // Help text: the shared scheme flags, and a command's flags, one per line, indented.
 std::string schemeFlagsHelp();

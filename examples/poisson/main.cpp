@@ -13,6 +13,7 @@
 
 #include "examples/common/data_directory.h"
 #include "examples/common/output_file.h"
+#include "examples/common/progress.h"
 #include "discretization.h"
 #include "far/error.h"
 #include "far/obj_io.h"
@@ -46,6 +47,7 @@ const char* kHelp =
     "  --solver ldlt|cg        sparse LDLT (default) or conjugate gradients with incomplete Cholesky\n"
     "  --alpha corrected|printed, --first-level section42|section3   HNUSS scheme (as `hnuss`)\n"
     "  --json                  JSON on stdout instead of the tables\n"
+    "  --progress              a progress line on stderr even where it is not a terminal\n"
     "  --plot-data FILE.csv    also write one CSV row per mesh, solution, scheme and level\n"
     "  -h, --help\n";
 
@@ -57,6 +59,7 @@ struct Options {
     poisson::SolveOptions solve;
     far::RefineOptions refine;
     bool json = false;
+    bool progress = false;  // the progress line even where stderr is not a terminal
     std::string plotData;
 };
 
@@ -131,6 +134,8 @@ Options parse(int argc, char** argv) {
             if (v != "section42" && v != "section3")
                 throw UsageError("--first-level: '" + v + "' is not section42 or section3");
             o.refine.firstLevelRule = v == "section3" ? far::FirstLevelRule::Section3 : far::FirstLevelRule::Section42;
+        } else if (a == "--progress") {
+            o.progress = true;
         } else if (a == "--json") {
             o.json = true;
         } else if (a == "--plot-data") {
@@ -291,12 +296,22 @@ int main(int argc, char** argv) {
         std::vector<const poisson::Solution*> sols;
         for (const std::string& s : o.solutions) sols.push_back(&poisson::manufacturedSolution(s));
         std::vector<Run> runs;
+        // Progress by solves, each level weighing 4 times the one before (its DOFs).
+        tools::Progress progress("hnuss_poisson", o.progress);
+        double done = 0, total = 0;
+        for (int l = o.firstLevel; l <= o.lastLevel; ++l) total += std::pow(4.0, l);
+        total *= double(o.meshes.size()) * ((o.hnuss ? 1 : 0) + (o.catmark ? 1 : 0));
+        auto step = [&](const std::string& path, const char* scheme, int l) {
+            progress.update(baseName(path) + ", " + scheme + " level " + std::to_string(l), done / total);
+            done += std::pow(4.0, l);
+        };
         for (const std::string& path : o.meshes) {
             const far::ObjData obj = far::readObj(path);
             if (o.hnuss) {
                 poisson::HnussBasisFamily family(obj, o.refine);
                 Run run{baseName(path), poisson::Scheme::Hnuss, {}};
                 for (int l = o.firstLevel; l <= o.lastLevel; ++l) {
+                    step(path, "hnuss", l);
                     std::unique_ptr<poisson::Discretization> d = family.atLevel(l);
                     run.levels.push_back(poisson::solvePoisson(*d, sols, o.solve));
                 }
@@ -305,12 +320,14 @@ int main(int argc, char** argv) {
             if (o.catmark) {
                 Run run{baseName(path), poisson::Scheme::Catmark, {}};
                 for (int l = o.firstLevel; l <= o.lastLevel; ++l) {
+                    step(path, "catmark", l);
                     std::unique_ptr<poisson::Discretization> d = poisson::catmarkDiscretization(obj, l);
                     run.levels.push_back(poisson::solvePoisson(*d, sols, o.solve));
                 }
                 runs.push_back(std::move(run));
             }
         }
+        progress.clear();
         if (!o.plotData.empty()) writePlotData(o.plotData, sols, runs);
         if (o.json) printJson(o, sols, runs);
         else printTables(o, sols, runs);
