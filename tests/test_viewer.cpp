@@ -154,10 +154,11 @@ Difference difference(const Image& a, const Image& b) {
 #ifdef HNUSS_VIEWER
 
 // Renders with `flags`, checks the run, and returns the image (empty after a failure).
-Image screenshot(const std::string& tag, const std::string& flags, RunResult* result = nullptr) {
+Image screenshot(const std::string& tag, const std::string& flags, RunResult* result = nullptr,
+                 int frames = kFrames) {
     const fs::path png = workDir() / (tag + ".png");
     fs::remove(png);
-    const RunResult r = run("xvfb-run -a " + sh(kViewer) + " --frames " + std::to_string(kFrames) +
+    const RunResult r = run("xvfb-run -a " + sh(kViewer) + " --frames " + std::to_string(frames) +
                                 " --size " + kSize + " --screenshot " + sh(png.string()) + " " + flags,
                             tag);
     if (result) *result = r;
@@ -228,6 +229,20 @@ TEST(Viewer, ScalingAStripIntervalMovesTheSurface) {
     std::printf("[ viewer   ] strip 0 x 8 vs file intervals: %.2f%% of the pixels differ by more than %d\n",
                 100 * d.fractionOver, kPixelThreshold);
     EXPECT_GT(d.fractionOver, 0.02) << "the interval change did not show";
+}
+
+TEST(Viewer, APanelScreenshotOfOneFrameShowsThePanel) {
+    // Dear ImGui draws a new window from its second frame: --frames 1 --panel used to be the
+    // picture without the panel.
+    ASSERT_TRUE(haveXvfbRun()) << "xvfb-run not found: install xvfb and xauth";
+    const Image plain = screenshot("one-frame", "--backend serial", nullptr, 1);
+    const Image withPanel = screenshot("one-frame-panel", "--backend serial --panel", nullptr, 1);
+    ASSERT_FALSE(plain.rgba.empty());
+    ASSERT_FALSE(withPanel.rgba.empty());
+    const Difference d = difference(plain, withPanel);
+    std::printf("[ viewer   ] one frame with the panel vs without: %.2f%% of the pixels differ by more than %d\n",
+                100 * d.fractionOver, kPixelThreshold);
+    EXPECT_GT(d.fractionOver, 0.02) << "the panel did not show in a one-frame screenshot";
 }
 
 TEST(Viewer, NoDisplayIsAOneLineError) {

@@ -30,6 +30,13 @@ int runHeadless(const ViewerOptions& options) {
     if (options.panel) {
         imgui = std::make_unique<ImGuiLayer>(window.handle(), false);
         panel.models = meshesIn(bundledMeshDirectory());
+        // Dear ImGui lays a new window out in its first frame and draws it from the second: one
+        // frame first (its pixels are cleared by the scene's first frame), so that even
+        // --frames 1 screenshots the panel.
+        target.bind();
+        imgui->beginFrame();
+        drawViewerPanel(session, panel, aspect);
+        imgui->endFrame();
     }
     for (int frame = 0; frame < options.frames; ++frame) {
         target.bind();
