@@ -115,3 +115,11 @@ add_test(NAME PublicHeaders.CompileAloneAndKeepTheLayers
          COMMAND "${CMAKE_COMMAND}" "-DCXX=${CMAKE_CXX_COMPILER}" "-DSOURCE_DIR=${PROJECT_SOURCE_DIR}"
                  "-DINCLUDE_DIRS=${_header_includes}" "-DHEADERS=${_public_headers}"
                  -P "${CMAKE_CURRENT_SOURCE_DIR}/check_headers.cmake")
+
+# The README's quick start, on the cube: six faces, one limit point each.
+if(TARGET hnuss_quickstart)
+    add_test(NAME Quickstart.PrintsTheLimitAtEveryFaceCentre
+             COMMAND hnuss_quickstart "${PROJECT_SOURCE_DIR}/examples/data/cube.obj")
+    set_tests_properties(Quickstart.PrintsTheLimitAtEveryFaceCentre PROPERTIES
+        PASS_REGULAR_EXPRESSION "face 5: [-0-9.]+ [-0-9.]+ [-0-9.]+\n$")
+endif()
