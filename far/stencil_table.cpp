@@ -71,6 +71,31 @@ int64_t composedEntries(const StencilTable<double>& outer, const StencilTable<do
     return std::min(upper, sampled * rows / samples + sampled * rows / samples / 16 + 64);
 }
 
+// The exact number of distinct (row, source) pairs of outer ∘ inner: an upper bound of its entries
+// (exact cancellations are dropped after), so the product is allocated once. A symbolic pass
+// over every row, about 15% of the product's time (level 7 of the torus: 140 of 920 ms); a short
+// estimate instead cost a reallocation near the end, twice the table's memory for a moment.
+int64_t exactComposedEntries(const StencilTable<double>& outer, const StencilTable<double>& inner,
+                             std::vector<int>& stamp) {
+    int64_t total = 0;
+    for (int r = 0; r < outer.numStencils(); ++r) {
+        const int64_t b = outer.offsets[r], e = b + outer.sizes[r];
+        for (int64_t k = b; k < e; ++k) {
+            const int j = outer.indices[k];
+            const int64_t ib = inner.offsets[j], ie = ib + inner.sizes[j];
+            for (int64_t m = ib; m < ie; ++m) {
+                const int i = inner.indices[m];
+                if (stamp[i] != r) {
+                    stamp[i] = r;
+                    ++total;
+                }
+            }
+        }
+    }
+    std::fill(stamp.begin(), stamp.end(), -1);
+    return total;
+}
+
 }  // namespace
 
 int64_t estimateComposedEntries(const StencilTable<double>& outer, const StencilTable<double>& inner) {
@@ -129,9 +154,9 @@ StencilTable<double> composeTables(const StencilTable<double>& outer,
     std::vector<int> stamp(static_cast<size_t>(n), -1);
     std::vector<int> touched;
 
-    const int64_t estimate = composedEntries(outer, inner, stamp);
-    out.indices.reserve(static_cast<size_t>(estimate));
-    out.weights.reserve(static_cast<size_t>(estimate));
+    const int64_t entries = exactComposedEntries(outer, inner, stamp);
+    out.indices.reserve(static_cast<size_t>(entries));
+    out.weights.reserve(static_cast<size_t>(entries));
 
     for (int r = 0; r < rows; ++r) {
         touched.clear();
@@ -155,16 +180,6 @@ StencilTable<double> composeTables(const StencilTable<double>& outer,
         // Sorted output: deterministic and cache-friendly for the evaluators.
         std::sort(touched.begin(), touched.end());
         const size_t size = out.indices.size();
-        if (size + touched.size() > out.indices.capacity()) {
-            // Short estimate: extrapolate from the rows done so far rather than doubling.
-            const size_t perRow = size / static_cast<size_t>(r + 1) + 1;
-            // At least 1.5x growth keeps reallocation amortised if later rows are longer.
-            const size_t want =
-                std::max(size + touched.size() + perRow * static_cast<size_t>(rows - r) / 16 * 17,
-                         size + size / 2);
-            out.indices.reserve(want);
-            out.weights.reserve(want);
-        }
         out.offsets[r] = static_cast<int64_t>(size);
         for (int i : touched) {
             if (acc[i] == 0.0) continue;  // exact cancellation
@@ -173,7 +188,7 @@ StencilTable<double> composeTables(const StencilTable<double>& outer,
         }
         out.sizes[r] = static_cast<int>(static_cast<int64_t>(out.indices.size()) - out.offsets[r]);
     }
-    // Give back a large overshoot of the reservation (the estimate was capped by the upper bound).
+    // Give back a large overshoot of the reservation (many exact cancellations).
     if (out.indices.capacity() > out.indices.size() + out.indices.size() / 4 + 1024) {
         out.indices.shrink_to_fit();
         out.weights.shrink_to_fit();

@@ -44,7 +44,9 @@ TableStats stats(int level, const far::StencilTable<double>& t, double buildMs) 
     s.averageSize = s.stencils ? static_cast<double>(s.weights) / s.stencils : 0.0;
     s.maxSize = t.sizes.empty() ? 0 : *std::max_element(t.sizes.begin(), t.sizes.end());
     s.bytesDouble = t.byteSize();
-    s.bytesFloat = far::convertTable<float>(t).byteSize();
+    // convertTable<float> keeps every entry: the same arrays with 4-byte weights. Counted, not
+    // built (building it took a second table's memory beside the budgeted one).
+    s.bytesFloat = s.bytesDouble - static_cast<int64_t>(t.weights.size() * (sizeof(double) - sizeof(float)));
     s.buildMs = buildMs;
     return s;
 }
