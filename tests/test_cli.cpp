@@ -193,6 +193,8 @@ TEST_F(Cli, InfoBackendsListsEveryEvaluator) {
     EXPECT_FALSE(contains(r.out, "not implemented")) << r.out;
     Result both = expectSuccess("info --backends " + sh(dataMesh("cube.obj")));
     EXPECT_TRUE(contains(both.out, "threaded CPU:") && contains(both.out, "vertices:")) << both.out;
+    // JSON is one object: with a mesh too it used to print the backends as text, then the JSON.
+    expectFailure("info --backends " + sh(dataMesh("cube.obj")) + " --json", 2, {"--backends --json"});
 }
 
 TEST_F(Cli, InfoCube) {

@@ -20,7 +20,7 @@
 #include "far/limit_stencil_factory.h"
 #include "far/stencil_table.h"
 #include "far/topology_descriptor.h"
-#include "json.h"
+#include "examples/common/json.h"
 #include "osd_kernels/backends/backends.h"
 #include "tests/mesh_generators.h"
 #ifdef HNUSS_HAVE_OPENSUBDIV

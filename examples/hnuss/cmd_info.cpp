@@ -12,7 +12,7 @@
 
 #include "far/error.h"
 #include "far/fold_guard.h"
-#include "json.h"
+#include "examples/common/json.h"
 #include "osd_kernels/backends/backends.h"
 
 namespace hnuss::cli {
@@ -199,8 +199,11 @@ void printBackends(bool json) {
 
 int runInfo(const ParsedArgs& args) {
     if (args.has("--backends")) {
-        // With a mesh too, the mesh's JSON follows on its own (one object per line group).
-        printBackends(args.has("--json") && args.positional.empty());
+        // JSON output is one object: the backends' or the mesh's, not both.
+        if (args.has("--json") && !args.positional.empty())
+            throw UsageError("info: --backends --json lists the backends alone; run `hnuss info MESH.obj --json` "
+                             "for the mesh");
+        printBackends(args.has("--json"));
         if (args.positional.empty()) return kExitOk;
     }
     const std::string& path = args.meshPath();

@@ -26,7 +26,7 @@
 #include "examples/common/progress.h"
 #include "far/error.h"
 #include "far/limit_stencil_factory.h"
-#include "json.h"
+#include "examples/common/json.h"
 #include "limit_eval.h"
 
 namespace hnuss::cli {

@@ -13,7 +13,7 @@
 #include "examples/common/progress.h"
 #include "far/error.h"
 #include "far/refiner.h"
-#include "json.h"
+#include "examples/common/json.h"
 #include "limit_eval.h"
 
 namespace hnuss::cli {

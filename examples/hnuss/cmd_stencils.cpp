@@ -11,7 +11,7 @@
 #include "far/error.h"
 #include "far/refiner.h"
 #include "far/stencil_table.h"
-#include "json.h"
+#include "examples/common/json.h"
 
 namespace hnuss::cli {
 

@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "examples/common/json.h"
 #include "far/error.h"
 #include "far/mesh.h"
 #include "far/obj_io.h"
@@ -10,6 +11,13 @@
 #include "options.h"
 
 namespace hnuss::cli {
+
+// The JSON and number formatting the tools share (examples/common/json.h).
+using tools::jsonBool;
+using tools::jsonNumber;
+using tools::jsonShortNumber;
+using tools::jsonString;
+using tools::shortNumber;
 
 struct Command {
     std::string name;

@@ -8,7 +8,7 @@
 #include <system_error>
 
 #include "far/error.h"
-#include "json.h"
+#include "examples/common/json.h"
 
 namespace hnuss::cli {
 

@@ -1,6 +1,7 @@
 // hnuss_poisson: the convergence study of the paper's Section 5 (Poisson on HNUSS bases against
 // Catmull–Clark), see README.md here. Errors are one line on stderr: exit 1 for a failed input or
 // computation, 2 for bad usage.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "examples/common/data_directory.h"
+#include "examples/common/json.h"
 #include "examples/common/output_file.h"
 #include "examples/common/progress.h"
 #include "discretization.h"
@@ -107,7 +109,8 @@ Options parse(int argc, char** argv) {
                 }
                 if (s != "sin" && s != "exp" && s != "linear" && s != "bubble")
                     throw UsageError("--solution: '" + s + "' is not sin, exp, linear, bubble or all");
-                o.solutions.push_back(s);
+                // Each once (a repeat would be a duplicate key in the JSON).
+                if (std::find(o.solutions.begin(), o.solutions.end(), s) == o.solutions.end()) o.solutions.push_back(s);
             }
             if (o.solutions.empty()) throw UsageError("--solution: empty list");
         } else if (a == "--scheme") {
@@ -232,10 +235,10 @@ void printJson(const Options& o, const std::vector<const poisson::Solution*>& so
     j << "{\n  \"gaussPoints\": " << o.solve.gaussPoints << ",\n  \"epSubdivisions\": " << o.solve.epSubdivisions
       << ",\n  \"solver\": \"" << (o.solve.solver == poisson::Solver::Cg ? "cg" : "ldlt")
       << "\",\n  \"h1\": \"full norm\",\n  \"solutions\": [";
-    for (size_t s = 0; s < sols.size(); ++s) j << (s ? ", " : "") << "\"" << sols[s]->name << "\"";
+    for (size_t s = 0; s < sols.size(); ++s) j << (s ? ", " : "") << tools::jsonString(sols[s]->name);
     j << "],\n  \"runs\": [";
     for (size_t r = 0; r < runs.size(); ++r) {
-        j << (r ? "," : "") << "\n    {\"mesh\": \"" << runs[r].mesh << "\", \"scheme\": \""
+        j << (r ? "," : "") << "\n    {\"mesh\": " << tools::jsonString(runs[r].mesh) << ", \"scheme\": \""
           << poisson::schemeName(runs[r].scheme) << "\", \"levels\": [";
         for (size_t l = 0; l < runs[r].levels.size(); ++l) {
             const auto& L = runs[r].levels[l];
@@ -252,7 +255,7 @@ void printJson(const Options& o, const std::vector<const poisson::Solution*>& so
             j << ", \"errors\": {";
             for (size_t s = 0; s < sols.size(); ++s) {
                 const auto& e = L.errors[s];
-                j << (s ? ", " : "") << "\"" << sols[s]->name << "\": {\"l2\": " << num(e.l2) << ", \"h1\": " << num(e.h1)
+                j << (s ? ", " : "") << tools::jsonString(sols[s]->name) << ": {\"l2\": " << num(e.l2) << ", \"h1\": " << num(e.h1)
                   << ", \"h1Semi\": " << num(e.h1Semi);
                 if (l > 0) {
                     const auto& c = runs[r].levels[l - 1].errors[s];

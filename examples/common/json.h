@@ -1,11 +1,12 @@
 #pragma once
-// Minimal hand-written JSON output: escaped strings and numbers (%.17g, null if not finite).
+// Minimal hand-written JSON output for the tools: escaped strings and numbers (%.17g, null if not
+// finite). docs/json.md describes what each tool writes with it.
 #include <cmath>
 #include <cstddef>
 #include <cstdio>
 #include <string>
 
-namespace hnuss::cli {
+namespace hnuss::tools {
 
 // Length of the well-formed UTF-8 sequence at s[i] (RFC 3629: no overlong forms, no surrogates,
 // nothing above U+10FFFF), 0 if the bytes there are not one.
@@ -92,4 +93,4 @@ inline std::string shortNumber(double x) {
     return buf;
 }
 
-}  // namespace hnuss::cli
+}  // namespace hnuss::tools
