@@ -46,6 +46,17 @@ int64_t tableCapacityBytes(const StencilTable<Real>& t) {
 
 }  // namespace
 
+namespace {
+
+void checkLevelInRange(int level) {
+    if (level < 0) throw Error("negative refinement level " + std::to_string(level));
+    if (level > Refiner::kMaxLevel)
+        throw Error("refinement level " + std::to_string(level) + " exceeds the maximum " +
+                    std::to_string(Refiner::kMaxLevel));
+}
+
+}  // namespace
+
 void Refiner::checkRefinable() {
     if (refinableChecked_) return;
     // Valence and face-size limits (RefineOptions::maxValence says why): before any step, so that
@@ -96,10 +107,7 @@ int64_t Refiner::memoryBytes() const {
 }
 
 void Refiner::refineTo(int level) {
-    if (level < 0) throw Error("negative refinement level " + std::to_string(level));
-    if (level > kMaxLevel)
-        throw Error("refinement level " + std::to_string(level) + " exceeds the maximum " +
-                    std::to_string(kMaxLevel));
+    checkLevelInRange(level);
     if (maxLevel() >= level) return;
     checkRefinable();
     while (maxLevel() < level) {
@@ -133,10 +141,7 @@ void Refiner::refineTo(int level) {
 }
 
 void Refiner::checkRefinementTo(int level) {
-    if (level < 0) throw Error("negative refinement level " + std::to_string(level));
-    if (level > kMaxLevel)
-        throw Error("refinement level " + std::to_string(level) + " exceeds the maximum " +
-                    std::to_string(kMaxLevel));
+    checkLevelInRange(level);
     if (maxLevel() >= level) return;
     checkRefinable();
     if (maxLevel() == 0 && needsNurssStep(mesh(0))) {

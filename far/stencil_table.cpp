@@ -37,6 +37,26 @@ void validateTable(const StencilTable<Real>& t, const char* what) {
     }
 }
 
+// Distinct sources of row r of outer ∘ inner, marked in `stamp` with r (inner.numSources
+// entries; a row never sees its own mark from before, so rows need no clearing in between).
+int64_t distinctSourcesOfRow(const StencilTable<double>& outer, const StencilTable<double>& inner, int r,
+                             std::vector<int>& stamp) {
+    int64_t count = 0;
+    const int64_t b = outer.offsets[r], e = b + outer.sizes[r];
+    for (int64_t k = b; k < e; ++k) {
+        const int j = outer.indices[k];
+        const int64_t ib = inner.offsets[j], ie = ib + inner.sizes[j];
+        for (int64_t m = ib; m < ie; ++m) {
+            const int i = inner.indices[m];
+            if (stamp[i] != r) {
+                stamp[i] = r;
+                ++count;
+            }
+        }
+    }
+    return count;
+}
+
 // Entries of outer ∘ inner (tables already validated): the unmerged count is an exact upper
 // bound but can overshoot several-fold (merging is the point of factorizing), so estimate from a
 // symbolic pass over evenly spaced rows (with a 1/16 margin); `stamp` (inner.numSources entries,
@@ -54,18 +74,7 @@ int64_t composedEntries(const StencilTable<double>& outer, const StencilTable<do
     int64_t sampled = 0;
     for (int s = 0; s < samples; ++s) {
         const int r = static_cast<int>(static_cast<int64_t>(s) * rows / samples);
-        const int64_t b = outer.offsets[r], e = b + outer.sizes[r];
-        for (int64_t k = b; k < e; ++k) {
-            const int j = outer.indices[k];
-            const int64_t ib = inner.offsets[j], ie = ib + inner.sizes[j];
-            for (int64_t m = ib; m < ie; ++m) {
-                const int i = inner.indices[m];
-                if (stamp[i] != r) {
-                    stamp[i] = r;
-                    ++sampled;
-                }
-            }
-        }
+        sampled += distinctSourcesOfRow(outer, inner, r, stamp);
     }
     std::fill(stamp.begin(), stamp.end(), -1);
     return std::min(upper, sampled * rows / samples + sampled * rows / samples / 16 + 64);
@@ -78,20 +87,7 @@ int64_t composedEntries(const StencilTable<double>& outer, const StencilTable<do
 int64_t exactComposedEntries(const StencilTable<double>& outer, const StencilTable<double>& inner,
                              std::vector<int>& stamp) {
     int64_t total = 0;
-    for (int r = 0; r < outer.numStencils(); ++r) {
-        const int64_t b = outer.offsets[r], e = b + outer.sizes[r];
-        for (int64_t k = b; k < e; ++k) {
-            const int j = outer.indices[k];
-            const int64_t ib = inner.offsets[j], ie = ib + inner.sizes[j];
-            for (int64_t m = ib; m < ie; ++m) {
-                const int i = inner.indices[m];
-                if (stamp[i] != r) {
-                    stamp[i] = r;
-                    ++total;
-                }
-            }
-        }
-    }
+    for (int r = 0; r < outer.numStencils(); ++r) total += distinctSourcesOfRow(outer, inner, r, stamp);
     std::fill(stamp.begin(), stamp.end(), -1);
     return total;
 }
