@@ -183,6 +183,7 @@ install(FILES
 # The bundled meshes, for the installed tools (they look in ../share/hnuss/data beside their bin/).
 install(DIRECTORY "${PROJECT_SOURCE_DIR}/examples/data/" DESTINATION "${CMAKE_INSTALL_DATADIR}/hnuss/data"
         FILES_MATCHING PATTERN "*.obj")
+install(FILES "${PROJECT_SOURCE_DIR}/LICENSE" DESTINATION "${CMAKE_INSTALL_DOCDIR}")
 
 # ---------------------------------------------------------------------------------------------
 # Summary
