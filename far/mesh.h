@@ -84,7 +84,7 @@ public:
     // (EP, corner, or an interior edge arriving at the boundary).
     int continuationEdge(int v, int e) const;
     // Interval of continuationEdge(w, e). Where the line ends at w: on the boundary the interval of
-    // e itself (the mirrored phantom of the open end condition, README "Open boundaries"); at an EP,
+    // e itself (the mirrored phantom of the open end condition, docs/scheme.md "Open boundaries"); at an EP,
     // where e is spoke i, (d_{i-2} + d_{i+2}) / 2, the average Eq 5 uses in ω_i (docs/shape.md).
     double intervalBeyond(int w, int e) const;
     // The vertex at the other end of edge e from v.

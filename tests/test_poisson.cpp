@@ -173,7 +173,7 @@ TEST(PoissonRegular, BothSchemesAreTheSameBSplinesAndSinIsOptimal) {
 }
 
 // Why exp is not optimal: at an open boundary both schemes extend the net by the mirrored phantom
-// P_-1 = 2 P_0 - P_1 (README "Open boundaries"; OpenSubdiv's boundary patches do the same), so
+// P_-1 = 2 P_0 - P_1 (docs/scheme.md "Open boundaries"; OpenSubdiv's boundary patches do the same), so
 // every function of the space has a zero second derivative across the boundary in the parameter:
 // the natural end condition. exp has u_nn = u / 4 there, which no function of the space matches:
 // a layer of width h with an O(1) second-derivative error, O(h^2.5) in L2 and O(h^1.5) in H1.

@@ -1,4 +1,4 @@
-# hnuss_pictures: writes the sample data (CSV) of the README's shape-quality pictures; render.py
+# hnuss_pictures: writes the sample data (CSV) of the shape pictures of docs/shape.md; render.py
 # (matplotlib, not needed by the build or CI) turns it into docs/images/*.png. See README.md here.
 add_executable(hnuss_pictures hnuss_pictures.cpp)
 target_link_libraries(hnuss_pictures PRIVATE hnuss::far)

@@ -1,4 +1,4 @@
-// hnuss_pictures OUTDIR [MESH.obj]: sample data for the README's shape-quality pictures
+// hnuss_pictures OUTDIR [MESH.obj]: sample data for the shape pictures of docs/shape.md
 // (examples/pictures/render.py turns it into PNGs; see examples/pictures/README.md).
 //
 // Written to OUTDIR, for each first-level rule R in {section3, section42}:

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Render the README's shape-quality pictures from the CSV files of hnuss_pictures.
+"""Render the shape pictures of docs/shape.md from the CSV files of hnuss_pictures.
 
 Usage:  python3 render.py DATA_DIR [OUT_DIR]     (OUT_DIR default: docs/images of this repository)
 

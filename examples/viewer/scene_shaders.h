@@ -32,7 +32,7 @@ uniform vec3 backColor;
 uniform float patchLines;  // 0: off, 1: on
 out vec4 fragColor;
 void main() {
-    // Two-sided: an open mesh shows its back, and a coarse closed one may fold (README).
+    // Two-sided: an open mesh shows its back, and a coarse closed one may fold (docs/shape.md).
     vec3 n = normalize(viewNormal);
     if (!gl_FrontFacing) n = -n;
     vec3 base = gl_FrontFacing ? frontColor : backColor;

@@ -7,7 +7,7 @@
 // Knot vectors run along the parametric lines of the mesh: chains of edges through interior
 // valence-4 vertices and along the boundary through boundary vertices of valence 3
 // (Mesh::continuationEdge). Where a line ends at an open boundary the mirrored phantom repeats the
-// first two intervals (README "Open boundaries"), so r zero intervals at that end count as
+// first two intervals (docs/scheme.md "Open boundaries"), so r zero intervals at that end count as
 // r + min(r, 2): one zero strip at the boundary is a triple knot (the clamped end of NURBS IGA),
 // two are a knot of multiplicity 5.
 #include <string>

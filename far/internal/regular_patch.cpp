@@ -63,7 +63,7 @@ bool gatherGrid(const Mesh& m, int f, bool strictEps, PatchGrid& out) {
             if (x >= 0 && !isRegularVertex(m, x)) return false;
     // Knot intervals along corner 0's two edges (opposite edges of quads are equal). Where the
     // line ends at the boundary the phantom carries the first edge's interval and beyond it the
-    // second's (README, "Open boundaries").
+    // second's (docs/scheme.md "Open boundaries").
     auto line = [&](int edge, int from, int to, double* e) {
         e[2] = m.edgeInterval(edge);
         const int before = m.continuationEdge(from, edge), after = m.continuationEdge(to, edge);

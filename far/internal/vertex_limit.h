@@ -1,6 +1,6 @@
 #pragma once
-// The limit of a cubic B-spline at a control point, in knot-interval form (README "Knot
-// intervals": P_i is the blossom b(t_{i+1}, t_{i+2}, t_{i+3})). On the line
+// The limit of a cubic B-spline at a control point, in knot-interval form (docs/scheme.md
+// "Knot intervals": P_i is the blossom b(t_{i+1}, t_{i+2}, t_{i+3})). On the line
 // ..P_L -dL- P -dR- P_R.. with dLL beyond P_L and dRR beyond P_R, P = b(t0, t1, t2) with
 // t1 - t0 = dL, t2 - t1 = dR, and its limit is the curve at t1:
 //   A = b(t0, t1, t1) = P_L + (dLL + dL) / (dLL + dL + dR) (P - P_L)
