@@ -36,6 +36,13 @@ struct RefineOptions {
     // 8 GiB rather than a fraction of this machine's memory, so that a command is accepted or
     // refused the same way everywhere (tests, CI, users' reports); `hnuss --memory-budget GIB`.
     int64_t memoryBudgetBytes = int64_t(8) << 30;
+    // What the caller holds besides the Refiner, counted against the same budget by refinement's
+    // estimate: bytes held already (the control points it will refine, say), and bytes per vertex
+    // of the finest level requested (refinePoints' output and the level before it: 4 doubles per
+    // vertex for 3-element points, 9 for homogeneous ones that are then projected). The tools set
+    // them so that --memory-budget bounds the whole command, not the Refiner alone.
+    int64_t callerHeldBytes = 0;
+    int64_t callerBytesPerFinestVertex = 0;
     // Refinement refuses a vertex of higher valence and a face with more corners (whose NURSS
     // face point would have that valence). An EP of valence n builds dense local matrices of
     // order ~10 n (2n x 2n for the Section 4.2 rule, the stationary local scheme of limit

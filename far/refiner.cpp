@@ -83,8 +83,13 @@ void Refiner::checkEstimate(const Mesh& parent, int parentLevel, int level, bool
         throw Error("refining to level " + std::to_string(level) + ": level " +
                     std::to_string(e.overflowLevel) + " would have more than 2^31-1 " + e.overflow +
                     " (up to " + std::to_string(e.overflowCount) + "), beyond 32-bit indices");
-    const int64_t held = memoryBytes();
-    const int64_t total = e.bytes > INT64_MAX - held ? INT64_MAX : e.bytes + held;
+    // Saturating: the projections of absurd requests are already near INT64_MAX / 4.
+    const auto add = [](int64_t a, int64_t b) { return a > INT64_MAX - b ? INT64_MAX : a + b; };
+    const int64_t perVertex = std::max<int64_t>(options_.callerBytesPerFinestVertex, 0);
+    const int64_t callerPoints =
+        perVertex != 0 && e.finest.vertices > INT64_MAX / perVertex ? INT64_MAX : e.finest.vertices * perVertex;
+    const int64_t total = add(add(e.bytes, memoryBytes()),
+                              add(std::max<int64_t>(options_.callerHeldBytes, 0), callerPoints));
     if (total > options_.memoryBudgetBytes)
         throw Error("refining to level " + std::to_string(level) + " needs an estimated " +
                     formatBytes(total) + " (up to " + std::to_string(e.finest.vertices) +
@@ -208,7 +213,7 @@ StencilTable<double> Refiner::factorizedTable(int level) const {
         const int64_t entries = estimateComposedEntries(outer, t);
         const int64_t product = tableBytes(outer.numStencils(), entries, 8) +
                                 int64_t(t.numSources) * (8 + 4);
-        const int64_t held = memoryBytes() + tableCapacityBytes(t);
+        const int64_t held = memoryBytes() + tableCapacityBytes(t) + std::max<int64_t>(options_.callerHeldBytes, 0);
         if (product > options_.memoryBudgetBytes - std::min(held, options_.memoryBudgetBytes))
             throw Error("the factorized table of level " + std::to_string(level) + " needs an estimated " +
                         formatBytes(product) + " at level " + std::to_string(k) + " (" +

@@ -142,6 +142,23 @@ TEST(MemoryBudget, RefinementAboveTheBudgetIsRefusedBeforeTheFirstStep) {
     EXPECT_NO_THROW(r.refineTo(3));
 }
 
+TEST(MemoryBudget, WhatTheCallerHoldsCountsAgainstTheBudget) {
+    // Level 3 of a 16 x 16 grid (16641 vertices) fits 8 MiB by itself; 7 MiB held by the caller,
+    // or 512 bytes per finest vertex (8.1 MiB), does not.
+    const Mesh control = Mesh::fromDescriptor(grid(16, 16));
+    far::RefineOptions o;
+    o.memoryBudgetBytes = int64_t(8) << 20;
+    EXPECT_NO_THROW(Refiner(control, o).checkRefinementTo(3));
+    far::RefineOptions held = o;
+    held.callerHeldBytes = int64_t(7) << 20;
+    expectError([&] { Refiner(control, held).checkRefinementTo(3); }, {"refining to level 3", "above the memory budget"});
+    far::RefineOptions perVertex = o;
+    perVertex.callerBytesPerFinestVertex = 512;
+    expectError([&] { Refiner(control, perVertex).checkRefinementTo(3); }, {"up to 16641 vertices", "above the memory budget"});
+    perVertex.callerBytesPerFinestVertex = INT64_MAX;  // saturates, does not wrap
+    expectError([&] { Refiner(control, perVertex).checkRefinementTo(3); }, {"above the memory budget"});
+}
+
 TEST(MemoryBudget, DefaultIsEightGibAndRefusesLevelTwelveOfACube) {
     EXPECT_EQ(far::RefineOptions{}.memoryBudgetBytes, int64_t(8) << 30);
     // Level 12 of a cube: 2.5e7 vertices, fewer than maxVertices' 5e7, but ~50 GiB.

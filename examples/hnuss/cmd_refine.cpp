@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "commands.h"
@@ -76,7 +77,14 @@ int runRefine(const ParsedArgs& args) {
 
     const auto t0 = std::chrono::steady_clock::now();
     LoadedMesh m = loadMesh(path);
-    far::Refiner refiner(m.mesh, meshOptions(args, path, m));
+    far::RefineOptions options = meshOptions(args, path, m);
+    // --memory-budget bounds the whole command: the control points it keeps and the refined
+    // points it makes count too; the file's topology is in the mesh now and is dropped, and the
+    // mesh moves into the Refiner rather than being copied.
+    m.obj.topology = {};
+    options.callerHeldBytes = int64_t(sizeof(double)) * int64_t(m.obj.positions.capacity() + m.obj.weights.capacity());
+    options.callerBytesPerFinestVertex = int64_t(sizeof(double)) * (m.obj.weights.empty() ? 4 : 9);
+    far::Refiner refiner(std::move(m.mesh), options);
     RefinedPoints p;
     tools::Progress progress("hnuss refine", progressForced(args));
     try {

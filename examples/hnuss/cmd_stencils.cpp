@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <iostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "commands.h"
@@ -125,7 +126,7 @@ int runStencils(const ParsedArgs& args) {
 
     LoadedMesh m = loadMesh(path);
     const far::RefineOptions options = meshOptions(args, path, m);
-    far::Refiner refiner(m.mesh, options);
+    far::Refiner refiner(std::move(m.mesh), options);  // not copied: --memory-budget counts one
     std::vector<TableStats> rows;
     try {
         if (factorize) {
