@@ -14,10 +14,16 @@
 #include "../far/stencil_table.h"
 #include "buffer_descriptor.h"
 #include "non_deduced.h"
+#include "vertex_span.h"
 
 namespace hnuss::osd {
 
-struct CpuEvaluator {
+// Each call also takes VertexSpans (vertex_span.h): {data, count, descriptor} per buffer.
+struct CpuEvaluator : detail::SpanCalls<CpuEvaluator> {
+    using SpanCalls::evalLimitSecondDerivatives;
+    using SpanCalls::evalLimitStencils;
+    using SpanCalls::evalStencils;
+
     // srcCount / dstCount: number of Real elements available in each buffer (for size checks).
     template <class Real>
     static void evalStencils(const Real* src, int64_t srcCount, const BufferDescriptor& srcDesc,

@@ -9,10 +9,16 @@
 #include "../far/stencil_table.h"
 #include "buffer_descriptor.h"
 #include "non_deduced.h"
+#include "vertex_span.h"
 
 namespace hnuss::osd {
 
-struct OmpEvaluator {
+// Each call also takes VertexSpans (vertex_span.h): {data, count, descriptor} per buffer.
+struct OmpEvaluator : detail::SpanCalls<OmpEvaluator> {
+    using SpanCalls::evalLimitSecondDerivatives;
+    using SpanCalls::evalLimitStencils;
+    using SpanCalls::evalStencils;
+
     template <class Real>
     static void evalStencils(const Real* src, int64_t srcCount, const BufferDescriptor& srcDesc,
                              Real* dst, int64_t dstCount, const BufferDescriptor& dstDesc,

@@ -18,8 +18,8 @@ int main(int argc, char** argv) try {
     const far::LimitStencilTable<double> table = factory.create(at);    // once per mesh
     std::vector<double> limit(3 * at.size());                            // every frame: apply it
     const osd::BufferDescriptor xyz(0, 3, 3);
-    osd::CpuEvaluator::evalLimitStencils(obj.positions.data(), int64_t(obj.positions.size()), xyz, limit.data(),
-                                         int64_t(limit.size()), xyz, nullptr, 0, xyz, nullptr, 0, xyz, table);
+    osd::CpuEvaluator::evalLimitStencils({obj.positions.data(), int64_t(obj.positions.size()), xyz},
+                                         {{limit.data(), int64_t(limit.size()), xyz}}, table);  // du, dv: none
     for (size_t i = 0; i < at.size(); ++i)
         std::printf("face %d: %.6f %.6f %.6f\n", at[i].face, limit[3 * i], limit[3 * i + 1], limit[3 * i + 2]);
     return 0;
