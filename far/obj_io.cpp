@@ -15,6 +15,7 @@
 // - Lines end at LF, CR LF or a lone CR (old Mac files).
 #include "obj_io.h"
 
+#include <array>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -186,6 +187,7 @@ private:
     std::string source_;
     std::string name_;  // for messages
     int line_ = 0;
+    int boundaryLine_ = 0;  // of the interpolateboundary tag, for a conflicting one
     ObjData data_;
     int64_t numVertices_ = 0;
     bool haveWeights_ = false;
@@ -428,11 +430,41 @@ private:
     void tag() {
         if (tokens_.size() < 2) fail("tag without a name");
         std::string_view name = tokens_[1];
-        if (name != "interval") fail("unsupported tag " + quote(name));
-        if (tokens_.size() < 3) fail("interval tag without counts (expected 2/1/0 i j d)");
-        // "numInts/numFloats/numStrings": exactly three non-negative integers.
-        std::string_view c = tokens_[2];
-        int64_t counts[3] = {-1, -1, -1};
+        if (name == "interval")
+            intervalTag();
+        else if (name == "interpolateboundary")
+            boundaryTag();
+        else
+            fail("unsupported tag " + quote(name));
+    }
+
+    // "t interpolateboundary 1/0/0 N": OpenSubdiv's boundary mode (refine_options.h), N = 0, 1, 2.
+    void boundaryTag() {
+        if (tokens_.size() < 3) fail("interpolateboundary tag without counts (expected 1/0/0 N)");
+        const std::array<int64_t, 3> counts = tagCounts(tokens_[2]);
+        if (counts[0] != 1 || counts[1] != 0 || counts[2] != 0)
+            fail("interpolateboundary tag counts " + quote(tokens_[2]) + " must be 1/0/0 (one integer)");
+        if (tokens_.size() != 4)
+            fail("interpolateboundary tag has " + std::to_string(tokens_.size() - 3) +
+                 " values after 1/0/0 (expected 1: 0 none, 1 edge and corner, 2 edge only)");
+        const int64_t n = parseInt(tokens_[3], "interpolateboundary tag");
+        if (n < 0 || n > 2)
+            fail("interpolateboundary " + std::to_string(n) +
+                 " is not a boundary mode (0 none, 1 edge and corner, 2 edge only)");
+        const BoundaryInterpolation mode = n == 0   ? BoundaryInterpolation::None
+                                           : n == 1 ? BoundaryInterpolation::EdgeAndCorner
+                                                    : BoundaryInterpolation::EdgeOnly;
+        if (data_.boundaryInterpolation && *data_.boundaryInterpolation != mode)
+            fail("interpolateboundary " + std::to_string(n) + " conflicts with interpolateboundary " +
+                 std::to_string(boundaryInterpolationTagValue(*data_.boundaryInterpolation)) + " on line " +
+                 std::to_string(boundaryLine_));
+        data_.boundaryInterpolation = mode;
+        boundaryLine_ = line_;
+    }
+
+    // "numInts/numFloats/numStrings": exactly three non-negative integers.
+    std::array<int64_t, 3> tagCounts(std::string_view c) const {
+        std::array<int64_t, 3> counts = {-1, -1, -1};
         {
             size_t pos = 0;
             int k = 0;
@@ -455,6 +487,13 @@ private:
             if (k != 3)
                 fail("malformed tag counts " + quote(c) + " (expected ints/floats/strings)");
         }
+        return counts;
+    }
+
+    void intervalTag() {
+        if (tokens_.size() < 3) fail("interval tag without counts (expected 2/1/0 i j d)");
+        std::string_view c = tokens_[2];
+        const std::array<int64_t, 3> counts = tagCounts(c);
         if (counts[0] != 2 || counts[1] != 1 || counts[2] != 0)
             fail("interval tag counts " + quote(c) + " must be 2/1/0 (two vertices, one interval)");
         if (tokens_.size() != 6)
@@ -524,7 +563,7 @@ ObjData readObj(const std::string& path) {
 }
 
 void writeObj(std::ostream& out, const Mesh& mesh, const std::vector<double>& positions,
-              const std::vector<double>* weights) {
+              const std::vector<double>* weights, std::optional<BoundaryInterpolation> boundary) {
     const int nv = mesh.numVertices();
     if (positions.size() != static_cast<size_t>(nv) * 3)
         throw Error("writeObj: " + std::to_string(positions.size()) + " position values for " +
@@ -584,6 +623,11 @@ void writeObj(std::ostream& out, const Mesh& mesh, const std::vector<double>& po
                                 mesh.edgeInterval(e));
         buf.append(tmp, static_cast<size_t>(len));
         flush(false);
+    }
+    if (boundary) {
+        const int len = std::snprintf(tmp, sizeof tmp, "t interpolateboundary 1/0/0 %d\n",
+                                      boundaryInterpolationTagValue(*boundary));
+        buf.append(tmp, static_cast<size_t>(len));
     }
     buf += kEndLine;
     buf += '\n';

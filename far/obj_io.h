@@ -1,10 +1,13 @@
 #pragma once
 // OBJ with OpenSubdiv-style tags (docs/conventions.md §1): "v x y z [w]", "f a b c ..." (1-based, a/b/c forms
-// accepted), "t interval 2/1/0 i j d" (0-based vertex indices). Unknown "t" tags are errors.
+// accepted), "t interval 2/1/0 i j d" (0-based vertex indices), "t interpolateboundary 1/0/0 N"
+// (OpenSubdiv's boundary mode). Other "t" tags are errors.
 #include <iosfwd>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "refine_options.h"
 #include "topology_descriptor.h"
 
 namespace hnuss::far {
@@ -15,6 +18,9 @@ struct ObjData {
     TopologyDescriptor topology;
     std::vector<double> positions;  // 3 per vertex
     std::vector<double> weights;    // 1 per vertex if any "v" line had a w, else empty
+    // "t interpolateboundary 1/0/0 N" if the file has one (OpenSubdiv's boundary mode,
+    // refine_options.h); repeated tags must agree.
+    std::optional<BoundaryInterpolation> boundaryInterpolation;
 };
 
 // Throws Error("FILE:LINE: what is wrong") on malformed input.
@@ -25,7 +31,10 @@ ObjData parseObj(std::istream& in, const std::string& sourceName);
 // "t interval" tag per edge of the mesh, so that the file reloads with the same intervals; the
 // first line gives the counts and the last ends the file, so that parseObj refuses a copy that was
 // cut short (docs/conventions.md §1).
+// With `boundary`, the file ends with its "t interpolateboundary" tag, so that it reloads with
+// that mode.
 void writeObj(std::ostream& out, const Mesh& mesh, const std::vector<double>& positions,
-              const std::vector<double>* weights = nullptr);
+              const std::vector<double>* weights = nullptr,
+              std::optional<BoundaryInterpolation> boundary = std::nullopt);
 
 }  // namespace hnuss::far

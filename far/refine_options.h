@@ -16,6 +16,20 @@ enum class FirstLevelRule { Section42, Section3 };
 // which reproduces bicubic NURBS at n = 4 (docs/math.md §3); Printed: d_{j-1} d_{j+2} as printed.
 enum class AlphaVariant { Corrected, Printed };
 
+// What the limit does at an open boundary, with OpenSubdiv's names and meaning
+// (Sdc::Options::VtxBoundaryInterpolation; OBJ tag `t interpolateboundary 1/0/0 N` with
+// N = 0, 1, 2 as in OpenSubdiv's shapes: docs/conventions.md §1). EdgeAndCorner (hnuss's default
+// and, so far, its only boundary rule): the boundary is the B-spline curve of the boundary polygon
+// and corners (one face) are interpolated (docs/scheme.md "Open boundaries"). EdgeOnly: the same,
+// except that corners are smoothed, which needs the boundary-EP rules hnuss does not have yet: a
+// mesh with a corner is refused naming it. None: faces at the boundary are not part of the limit;
+// not supported yet, refused on any open mesh. On a closed mesh the three agree.
+enum class BoundaryInterpolation { None, EdgeOnly, EdgeAndCorner };
+// OpenSubdiv's tag value of each mode (0 none, 1 edge and corner, 2 edge only), and its name on
+// hnuss's command lines ("none", "edge-only", "edge-and-corner").
+int boundaryInterpolationTagValue(BoundaryInterpolation b);
+const char* boundaryInterpolationName(BoundaryInterpolation b);
+
 // A per-EP mixture of the selected first-level rule with Section 3's: the EP's points are
 // weight * (selected rule) + (1 - weight) * (Section 3). Made by guardFirstLevel (fold_guard.h)
 // where the selected rule would fold the surface around that EP.
@@ -28,6 +42,7 @@ struct FirstLevelBlend {
 struct RefineOptions {
     FirstLevelRule firstLevelRule = FirstLevelRule::Section42;
     AlphaVariant alpha = AlphaVariant::Corrected;
+    BoundaryInterpolation boundaryInterpolation = BoundaryInterpolation::EdgeAndCorner;
     // A level with more vertices than this is refused before it is allocated (about 230 bytes
     // per vertex of tables and topology were measured on a 256x256 grid at level 3).
     long long maxVertices = 50'000'000;

@@ -11,7 +11,27 @@
 
 namespace hnuss::far {
 
+void checkBoundaryInterpolation(const Mesh& m, BoundaryInterpolation mode) {
+    if (mode == BoundaryInterpolation::EdgeAndCorner) return;
+    const std::string tag = std::string("interpolateboundary ") + boundaryInterpolationName(mode) + " (" +
+                            std::to_string(boundaryInterpolationTagValue(mode)) + ")";
+    for (int v = 0; v < m.numVertices(); ++v) {
+        if (!m.isBoundaryVertex(v)) continue;
+        if (mode == BoundaryInterpolation::None)
+            throw Error(tag + ": faces at the boundary would not be part of the limit, which is not "
+                              "supported yet; vertex " + std::to_string(v) +
+                        " is on the boundary (edge-and-corner, 1, is supported)");
+        if (m.vertexFaceCount(v) == 1)
+            throw Error(tag + ": vertex " + std::to_string(v) +
+                        " is a corner (one face), which edge-only smooths; that needs boundary rules "
+                        "not supported yet (edge-and-corner, 1, interpolates it)");
+    }
+}
+
 Refiner::Refiner(Mesh control, RefineOptions options) : options_(options) {
+    // At construction, so that every user (limit stencils of regular faces included, which need
+    // no refinement) sees the refusal.
+    checkBoundaryInterpolation(control, options_.boundaryInterpolation);
     Level base;
     base.fromPrevious = identityTable(control.numVertices());
     base.mesh = std::make_unique<Mesh>(std::move(control));

@@ -138,6 +138,7 @@ bool runPipeline(const uint8_t* data, size_t size) {
         options.maxValence = kMaxValence;
         options.maxVertices = 200000;
         options.memoryBudgetBytes = int64_t(256) << 20;
+        if (obj.boundaryInterpolation) options.boundaryInterpolation = *obj.boundaryInterpolation;
 
         // Control points: xyz, or homogeneous (w x, w y, w z, w) for rational meshes.
         const int stride = obj.weights.empty() ? 3 : 4;

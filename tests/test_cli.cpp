@@ -961,6 +961,26 @@ TEST_F(Cli, RefinementErrorNamesTheMesh) {
     EXPECT_FALSE(fs::exists(out)) << "a failed refine left its output behind";
 }
 
+TEST_F(Cli, RefineKeepsTheBoundaryModeAndTheFlagOverridesTheFile) {
+    // The mode travels with the refined mesh (OpenSubdiv's tag), so that it reloads the same.
+    expectSuccess("refine " + sh(dataMesh("grid_open_6x5.obj")) + " --level 1 -o " + sh(tmp("g1.obj")));
+    EXPECT_TRUE(contains(readFile(tmp("g1.obj")), "\nt interpolateboundary 1/0/0 1\n"));
+    // Edge only on a mesh with corners has no rules yet; the flag overrides the file's tag.
+    writeFile(tmp("edge_only.obj"), readFile(dataMesh("grid_open_6x5.obj")) + "t interpolateboundary 1/0/0 2\n");
+    expectFailure("refine " + sh(tmp("edge_only.obj")) + " --level 1 -o " + sh(tmp("x.obj")), 1,
+                  {"edge_only.obj", "interpolateboundary edge-only (2)", "is a corner"});
+    expectSuccess("refine " + sh(tmp("edge_only.obj")) + " --level 1 --boundary-interpolation edge-and-corner -o " +
+                  sh(tmp("x.obj")));
+    EXPECT_TRUE(contains(readFile(tmp("x.obj")), "\nt interpolateboundary 1/0/0 1\n"));
+    // On a closed mesh every mode is accepted and kept.
+    writeFile(tmp("torus_none.obj"), readFile(dataMesh("torus_nonuniform.obj")) + "t interpolateboundary 1/0/0 0\n");
+    expectSuccess("refine " + sh(tmp("torus_none.obj")) + " --level 1 -o " + sh(tmp("c1.obj")));
+    EXPECT_TRUE(contains(readFile(tmp("c1.obj")), "\nt interpolateboundary 1/0/0 0\n"));
+    expectSuccess("refine " + sh(tmp("c1.obj")) + " --level 1 -o " + sh(tmp("c2.obj")));
+    expectFailure("refine " + sh(tmp("c1.obj")) + " --level 1 --boundary-interpolation corners -o " + sh(tmp("c2.obj")),
+                  2, {"--boundary-interpolation", "edge-and-corner|edge-only|none"});
+}
+
 TEST_F(Cli, GarbageNeverCrashes) {
     const std::string bin = tmp("garbage.obj");
     std::string bytes;

@@ -249,6 +249,13 @@ void warnFirstLevelFallbacks(const std::string& path, const far::Refiner& refine
 
 far::RefineOptions meshOptions(const ParsedArgs& args, const std::string& path, const LoadedMesh& m) {
     far::RefineOptions options = schemeOptions(args);
+    if (m.obj.boundaryInterpolation && !boundaryFlagGiven(args))
+        options.boundaryInterpolation = *m.obj.boundaryInterpolation;
+    try {
+        far::checkBoundaryInterpolation(m.mesh, options.boundaryInterpolation);
+    } catch (const far::Error& e) {
+        rethrowWithMesh(path, e);
+    }
     if (!foldGuardEnabled(args) || options.firstLevelRule != far::FirstLevelRule::Section42) return options;
     // Rational control points are refined in homogeneous coordinates: guard those.
     std::vector<double> points = m.obj.positions;

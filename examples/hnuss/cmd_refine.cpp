@@ -57,11 +57,12 @@ RefinedPoints refinedPoints(const far::Refiner& refiner, int level, const far::O
     return out;
 }
 
-void writeFile(const std::string& path, const far::Mesh& mesh, const RefinedPoints& p) {
+void writeFile(const std::string& path, const far::Mesh& mesh, const RefinedPoints& p,
+               far::BoundaryInterpolation boundary) {
     const std::vector<double>* w = p.weights.empty() ? nullptr : &p.weights;
     OutputFile out(path);  // a temporary file beside the target, renamed over it when complete
     try {
-        far::writeObj(out.stream(), mesh, p.positions, w);
+        far::writeObj(out.stream(), mesh, p.positions, w, boundary);  // the mode goes with the mesh
     } catch (const far::Error& e) {
         // writeObj's own messages do not name the file.
         const std::string what = e.what();
@@ -106,7 +107,7 @@ int runRefine(const ParsedArgs& args) {
     warnFirstLevelFallbacks(path, refiner);
     progress.update("writing " + outPath, -1);
     const far::Mesh& mesh = refiner.mesh(level);
-    writeFile(outPath, mesh, p);
+    writeFile(outPath, mesh, p, options.boundaryInterpolation);
     progress.clear();
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -14,6 +14,7 @@ const char* const kAlphaFlag = "--alpha";
 const char* const kFirstLevelFlag = "--first-level";
 const char* const kMemoryBudgetFlag = "--memory-budget";
 const char* const kFoldGuardFlag = "--fold-guard";
+const char* const kBoundaryFlag = "--boundary-interpolation";
 const char* const kProgressFlag = "--progress";
 // Largest --memory-budget: 2^20 GiB (1 PiB) keeps the byte count far inside int64.
 constexpr double kMaxBudgetGib = 1048576.0;
@@ -92,6 +93,20 @@ const std::vector<EnumValue<far::FirstLevelRule>>& firstLevelValues() {
     return v;
 }
 
+const std::vector<EnumValue<far::BoundaryInterpolation>>& boundaryValues() {
+    static const std::vector<EnumValue<far::BoundaryInterpolation>> v = {
+        {"edge-and-corner", far::BoundaryInterpolation::EdgeAndCorner,
+         "the boundary is the B-spline curve of the boundary polygon, corners interpolated\n"
+         "          (OpenSubdiv's VTX_BOUNDARY_EDGE_AND_CORNER, tag value 1; the default)"},
+        {"edge-only", far::BoundaryInterpolation::EdgeOnly,
+         "corners smoothed (tag value 2): not supported yet on meshes with corners"},
+        {"none", far::BoundaryInterpolation::None,
+         "faces at the boundary not part of the limit (tag value 0): not supported yet on\n"
+         "          open meshes"},
+    };
+    return v;
+}
+
 const char* toString(far::AlphaVariant a) { return enumName(alphaValues(), a); }
 const char* toString(far::FirstLevelRule r) { return enumName(firstLevelValues(), r); }
 
@@ -127,6 +142,7 @@ ParsedArgs parseArgs(const std::string& command, const std::vector<std::string>&
     specs[kFirstLevelFlag] = Spec{true};
     specs[kMemoryBudgetFlag] = Spec{true};
     specs[kFoldGuardFlag] = Spec{true};
+    specs[kBoundaryFlag] = Spec{true};
     specs[kProgressFlag] = Spec{false};
 
     bool flagsDone = false;
@@ -174,6 +190,8 @@ ParsedArgs parseArgs(const std::string& command, const std::vector<std::string>&
     return out;
 }
 
+bool boundaryFlagGiven(const ParsedArgs& args) { return args.values.count(kBoundaryFlag) != 0; }
+
 bool progressForced(const ParsedArgs& args) { return args.has(kProgressFlag); }
 
 bool foldGuardEnabled(const ParsedArgs& args) {
@@ -191,6 +209,9 @@ far::RefineOptions schemeOptions(const ParsedArgs& args) {
     it = args.values.find(kFirstLevelFlag);
     if (it != args.values.end())
         o.firstLevelRule = parseEnum(firstLevelValues(), args.command, kFirstLevelFlag, it->second);
+    it = args.values.find(kBoundaryFlag);
+    if (it != args.values.end())
+        o.boundaryInterpolation = parseEnum(boundaryValues(), args.command, kBoundaryFlag, it->second);
     it = args.values.find(kMemoryBudgetFlag);
     if (it != args.values.end()) {
         // GiB, fractions allowed ("0.5"); digits and one '.' only (no exponents, signs, inf, nan).
@@ -232,6 +253,8 @@ std::string schemeFlagsHelp() {
     const far::RefineOptions defaults;
     return enumHelp(kAlphaFlag, alphaValues(), "alpha_j of the zero-face rule") +
            enumHelp(kFirstLevelFlag, firstLevelValues(), "rule for the EP points of level 1") +
+           enumHelp(kBoundaryFlag, boundaryValues(),
+                    "boundary mode; overrides the file's \"t interpolateboundary\" tag") +
            "  " + kFoldGuardFlag + " on|off\n"
            "      fold guard for section42 (default on): where the rule folds the surface around an\n"
            "      EP for these control points, that EP blends it with section3 (warning on stderr)\n"

@@ -71,6 +71,8 @@ ParsedArgs parseArgs(const std::string& command, const std::vector<std::string>&
 // The scheme options from --alpha / --first-level / --memory-budget (defaults where absent).
 // The fold guard's per-EP blends need the control points: meshOptions (commands.h) adds them.
 far::RefineOptions schemeOptions(const ParsedArgs& args);
+// Whether --boundary-interpolation was given (it overrides the file's interpolateboundary tag).
+bool boundaryFlagGiven(const ParsedArgs& args);
 // --fold-guard on|off (default on).
 bool foldGuardEnabled(const ParsedArgs& args);
 // --progress: show the progress line even where stderr is not a terminal.

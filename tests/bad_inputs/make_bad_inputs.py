@@ -85,6 +85,15 @@ text("tag_same_vertex.obj", join(SQUARE + ["f 1 2 3 4", "t interval 2/1/0 1 1 2"
 text("tag_vertex_out_of_range.obj", join(SQUARE + ["f 1 2 3 4", "t interval 2/1/0 0 9 2"]))
 text("tag_not_an_edge.obj", join(SQUARE + ["f 1 2 3 4", "t interval 2/1/0 0 2 2"]))
 
+# --- OpenSubdiv's boundary mode: 0 none, 1 edge and corner, 2 edge only -----------------------
+text("boundary_mode_out_of_range.obj", join(SQUARE + ["f 1 2 3 4", "t interpolateboundary 1/0/0 3"]))
+text("boundary_mode_bad_counts.obj", join(SQUARE + ["f 1 2 3 4", "t interpolateboundary 0/0/0"]))
+text("boundary_mode_conflict.obj",
+     join(SQUARE + ["f 1 2 3 4", "t interpolateboundary 1/0/0 1", "t interpolateboundary 1/0/0 2"]))
+text("boundary_mode_edge_and_corner.obj", join(grid(2, 2) + ["t interpolateboundary 1/0/0 1"]))
+text("boundary_mode_none_open.obj", join(grid(2, 2) + ["t interpolateboundary 1/0/0 0"]))
+text("boundary_mode_edge_only_corner.obj", join(grid(2, 2) + ["t interpolateboundary 1/0/0 2"]))
+
 # --- intervals ----------------------------------------------------------------------------
 text("negative_interval.obj", join(grid(2, 2) + ["t interval 2/1/0 0 1 -0.5"]))
 text("nan_interval.obj", join(grid(2, 2) + ["t interval 2/1/0 0 1 nan"]))
