@@ -99,10 +99,12 @@ int Mesh::continuationEdge(int v, int e) const {
     const int slot = vertexEdgeSlot(v, e);
     if (slot < 0) return -1;
     if (!isBoundaryVertex(v)) return valence(v) == 4 ? vertexEdge(v, (slot + 2) % 4) : -1;
-    // Boundary valence 3: slots 0 and 2 are the boundary edges; the line along the boundary
-    // passes through, the interior edge (slot 1) ends here.
-    if (valence(v) != 3 || slot == 1) return -1;
-    return vertexEdge(v, 2 - slot);
+    // Boundary vertices with two faces or more: the first and last slots are the boundary edges,
+    // and the line along the boundary passes through (the boundary curve is one B-spline, also
+    // through a boundary EP); interior edges end here. A corner (one face) ends both lines.
+    const int last = valence(v) - 1;
+    if (last < 2 || (slot != 0 && slot != last)) return -1;
+    return vertexEdge(v, last - slot);
 }
 
 double Mesh::intervalBeyond(int w, int e) const {

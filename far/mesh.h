@@ -80,8 +80,8 @@ public:
     int vertexEdgeSlot(int v, int e) const;
 
     // The edge that continues the parametric line of edge e through v: across an interior valence-4
-    // vertex, or along the boundary through a valence-3 boundary vertex. -1 where the line ends
-    // (EP, corner, or an interior edge arriving at the boundary).
+    // vertex, or along the boundary through a boundary vertex of two faces or more (a boundary EP
+    // included). -1 where the line ends (EP, corner, or an interior edge arriving at the boundary).
     int continuationEdge(int v, int e) const;
     // Interval of continuationEdge(w, e). Where the line ends at w: on the boundary the interval of
     // e itself (the mirrored phantom of the open end condition, docs/scheme.md "Open boundaries"); at an EP,

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "far/error.h"
+#include "far/limit_stencil_factory.h"
 #include "far/mesh.h"
 #include "far/refiner.h"
 #include "mesh_generators.h"
@@ -155,7 +156,13 @@ TEST(Validation, BoundaryExtraordinaryVertex) {
         v = map[v];
     }
     d.numVertices = next;
-    expectError([&] { refine(d); }, {"boundary vertex", "valence 4", "not supported"});
+    // Refined (docs/math.md §8, tests/test_boundary_ep.cpp); its limit stencils are refused so far.
+    EXPECT_NO_THROW(refine(d));
+    expectError([&] { far::LimitStencilFactory f(Mesh::fromDescriptor(d)); },
+                {"boundary vertex 0", "valence 4", "limit stencils", "not supported yet"});
+    // Its spokes must be positive, as at an interior EP.
+    d.intervals.push_back({0, d.faceVertexIndices[1], 0.0, 0});
+    expectError([&] { refine(d); }, {"boundary extraordinary vertex 0", "has interval 0"});
 }
 
 TEST(Validation, ZeroIntervalsAwayFromEpsAreMultipleKnots) {

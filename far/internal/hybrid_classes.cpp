@@ -10,6 +10,19 @@ namespace {
 
 bool isExtraordinary(const Mesh& m, int v) { return !m.isBoundaryVertex(v) && m.valence(v) != 4; }
 
+// Virtual lines start at interior and boundary EPs.
+bool startsLines(const Mesh& m, int v) { return isExtraordinary(m, v) || isBoundaryExtraordinary(m, v); }
+
+void checkSpokes(const Mesh& m, int v, const char* what) {
+    const int n = m.valence(v);
+    for (int k = 0; k < n; ++k)
+        if (!(m.edgeInterval(m.vertexEdge(v, k)) > 0.0))
+            throw Error(std::string(what) + " " + std::to_string(v) + " (valence " + std::to_string(n) +
+                        "): spoke edge " + std::to_string(v) + "-" + std::to_string(m.vertexNeighbor(v, k)) +
+                        " has interval 0; intervals at EPs must be positive (Theorem 1; "
+                        "Lemma 1 fails for some zero patterns)");
+}
+
 std::string number(double x) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%g", x);
@@ -25,37 +38,30 @@ void validate(const Mesh& m) {
     for (int v = 0; v < m.numVertices(); ++v) {
         const int n = m.valence(v);
         if (m.isBoundaryVertex(v)) {
-            if (n > 3)
-                throw Error("boundary vertex " + std::to_string(v) + " has valence " +
-                            std::to_string(n) + ": extraordinary boundary vertices are not supported "
-                            "(boundary vertices need valence 3, corners valence 2)");
+            if (n > 3) checkSpokes(m, v, "boundary extraordinary vertex");
             continue;
         }
         if (n < 3)
             throw Error("interior vertex " + std::to_string(v) + " has valence " + std::to_string(n));
         if (n == 4) continue;
-        for (int k = 0; k < n; ++k)
-            if (!(m.edgeInterval(m.vertexEdge(v, k)) > 0.0))
-                throw Error("extraordinary vertex " + std::to_string(v) + " (valence " +
-                            std::to_string(n) + "): spoke edge " + std::to_string(v) + "-" +
-                            std::to_string(m.vertexNeighbor(v, k)) +
-                            " has interval 0; intervals at EPs must be positive (Theorem 1; "
-                            "Lemma 1 fails for some zero patterns)");
+        checkSpokes(m, v, "extraordinary vertex");
     }
 }
 
 std::vector<char> traceVirtualEdges(const Mesh& m) {
     std::vector<char> virt(m.numEdges(), 0);
     for (int v = 0; v < m.numVertices(); ++v) {
-        if (!isExtraordinary(m, v)) continue;
-        for (int k = 0; k < m.valence(v); ++k) {
+        if (!startsLines(m, v)) continue;
+        // At a boundary EP only the interior spokes start lines (the boundary is a line already).
+        const bool boundary = m.isBoundaryVertex(v);
+        for (int k = boundary ? 1 : 0; k < m.valence(v) - (boundary ? 1 : 0); ++k) {
             int e = m.vertexEdge(v, k), cur = v;
             // A line never repeats an edge, so at most numEdges steps; an edge already marked
             // means this line was traced from its other end.
             for (int steps = 0; steps <= m.numEdges() && !virt[e]; ++steps) {
                 virt[e] = 1;
                 const int w = m.otherVertex(e, cur);
-                if (isExtraordinary(m, w) || m.isBoundaryVertex(w)) break;
+                if (startsLines(m, w) || m.isBoundaryVertex(w)) break;
                 const int next = m.continuationEdge(w, e);
                 if (next < 0) break;
                 cur = w;
@@ -69,6 +75,10 @@ std::vector<char> traceVirtualEdges(const Mesh& m) {
 HybridVertexClass classifyVertex(const Mesh& m, int v, const std::vector<int>& slots) {
     if (slots.empty()) return HybridVertexClass::Unchanged;
     if (isExtraordinary(m, v)) return HybridVertexClass::Extraordinary;
+    if (isBoundaryExtraordinary(m, v)) {
+        if (static_cast<int>(slots.size()) != m.valence(v) - 2) throw Error("internal: boundary EP wedges");
+        return HybridVertexClass::BoundaryExtraordinary;
+    }
     if (m.isBoundaryVertex(v)) {
         if (m.valence(v) != 3 || slots.size() != 1 || slots[0] != 1) throw Error("internal: boundary wedge");
         return HybridVertexClass::BoundaryLineEnd;
@@ -79,6 +89,8 @@ HybridVertexClass classifyVertex(const Mesh& m, int v, const std::vector<int>& s
 }
 
 }  // namespace
+
+bool isBoundaryExtraordinary(const Mesh& m, int v) { return m.isBoundaryVertex(v) && m.valence(v) > 3; }
 
 HybridLevel classifyForHybrid(const Mesh& m, const RefineOptions& options) {
     validate(m);

@@ -17,8 +17,13 @@ enum class HybridVertexClass : unsigned char {
     BoundaryLineEnd, // a virtual line ends at this boundary vertex: two copies along the boundary
     OnLine,          // one virtual line passes through: two copies moved across it
     Crossing,        // two virtual lines cross: four copies (a zero quad)
+    BoundaryExtraordinary,  // boundary vertex of k >= 3 faces: k wedges around a zero k-gon on the
+                            // boundary (docs/math.md §8)
 };
-constexpr int kHybridVertexClasses = 5;
+constexpr int kHybridVertexClasses = 6;
+
+// A boundary vertex with three faces or more (boundary valence > 3).
+bool isBoundaryExtraordinary(const Mesh& m, int v);
 
 struct HybridLevel {
     const Mesh& mesh;
@@ -29,8 +34,8 @@ struct HybridLevel {
     std::vector<const FirstLevelBlend*> blendOf;  // per vertex: options.firstLevelBlends entry
 };
 
-// Checks what the first level needs (all faces quads, no EP on the boundary, positive spoke
-// intervals at EPs, blends only at EPs and in [0, 1]) and classifies every vertex. Throws Error
+// Checks what the first level needs (all faces quads, positive spoke intervals at EPs, interior
+// and boundary, blends only at interior EPs and in [0, 1]) and classifies every vertex. Throws Error
 // naming the face or vertex.
 HybridLevel classifyForHybrid(const Mesh& control, const RefineOptions& options);
 

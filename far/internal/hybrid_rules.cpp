@@ -97,6 +97,36 @@ void crossing(const HybridLevel& h, int v, StencilBuilder& rows, std::vector<Fir
     }
 }
 
+// A boundary EP with k faces (slots 0 and k the boundary edges, face j between slots j and j+1):
+// wedge j is face j's corner (docs/math.md §8). The two wedges on the boundary are the copies of
+// a double knot inserted into the boundary curve (§1), so the boundary stays the B-spline of the
+// boundary polygon; the wedges inside are Section 3's P^{0,0}, a tensor product of double-knot
+// insertions along spokes j and j+1.
+void boundaryExtraordinary(const HybridLevel& h, int v, StencilBuilder& rows, std::vector<FirstLevelFallback>&) {
+    const Ring r(h.mesh, v);
+    const int k = r.n - 1;
+    for (int j = 0; j < k; ++j) {
+        if (j == 0 || j == k - 1) {
+            const int t = j == 0 ? 0 : k, o = k - t;  // along the boundary towards slot t
+            const double p = r.towards(t, o);
+            rows.add(v, 1 - p);
+            rows.add(r.nb(t), p);
+        } else {
+            // No spoke lies opposite another at a boundary EP (the fan spans a half turn): each
+            // spoke's own interval stands in for the one beyond V, as the boundary's mirrored
+            // phantom does. Section 3's reading (d_{j-1}, d_{j+2}, as at an interior EP) folded 5
+            // of 108 random open fans at level 4, this 1 (tests/test_boundary_ep.cpp).
+            const double p = zeroInsertionWeight(r.d(j + 1), r.d(j + 1), r.beyond(j + 1));
+            const double q = zeroInsertionWeight(r.d(j), r.d(j), r.beyond(j));
+            rows.add(v, (1 - p) * (1 - q));
+            rows.add(r.nb(j), (1 - p) * q);
+            rows.add(r.nb(j + 1), p * (1 - q));
+            rows.add(r.diagonal(j), p * q);
+        }
+        rows.finishRow();
+    }
+}
+
 // Indexed by HybridVertexClass.
 const HybridVertexRuleEntry kHybridRules[kHybridVertexClasses] = {
     {HybridVertexClass::Unchanged, "unchanged", unchanged},
@@ -104,6 +134,7 @@ const HybridVertexRuleEntry kHybridRules[kHybridVertexClasses] = {
     {HybridVertexClass::BoundaryLineEnd, "line end on the boundary", boundaryLineEnd},
     {HybridVertexClass::OnLine, "on a line", onLine},
     {HybridVertexClass::Crossing, "crossing of two lines", crossing},
+    {HybridVertexClass::BoundaryExtraordinary, "extraordinary point on the boundary", boundaryExtraordinary},
 };
 
 }  // namespace

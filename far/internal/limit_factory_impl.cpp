@@ -27,6 +27,14 @@ using namespace limit;
 
 LimitStencilFactory::Impl::Impl(const Mesh& control, RefineOptions options, bool localRefinement) : refiner(control, options) {
     base = needsNurssStep(control) ? 1 : 0;
+    // Refinement takes boundary EPs (docs/math.md §8); the limit there (the eigenstructure of the
+    // boundary k-gon's local scheme, its characteristic map) is not built yet: refuse, naming it,
+    // rather than evaluate the interior EP scheme on a half fan.
+    for (int v = 0; v < control.numVertices(); ++v)
+        if (control.isBoundaryVertex(v) && control.valence(v) > 3)
+            throw Error("boundary vertex " + std::to_string(v) + " has valence " + std::to_string(control.valence(v)) +
+                        ": limit stencils at extraordinary boundary vertices are not supported yet "
+                        "(refinement is: hnuss refine)");
     // The hybrid step validates the input for the first level. Without local refinement the
     // first split is made (and validated) here too; with it, splits are made where a
     // location needs them, and the submesh factory validates the neighbourhoods of EPs

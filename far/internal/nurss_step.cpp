@@ -29,9 +29,6 @@ void validate(const Mesh& m) {
         }
     for (int v = 0; v < m.numVertices(); ++v) {
         const int n = m.valence(v);
-        if (m.isBoundaryVertex(v) && n > 3)
-            throw Error("boundary vertex " + std::to_string(v) + " has valence " + std::to_string(n) +
-                        ": extraordinary boundary vertices are not supported");
         if (!m.isBoundaryVertex(v) && n < 3)
             throw Error("interior vertex " + std::to_string(v) + " has valence " + std::to_string(n));
     }
@@ -116,10 +113,12 @@ SplitResult nurssStep(const Mesh& m) {
             if (n == 2) {
                 rows.add(v, 1.0);
             } else {
-                const int e0 = m.vertexEdge(v, 0), e2 = m.vertexEdge(v, 2);
-                const auto w = vertexPointWeights(beyond(m, m.vertexNeighbor(v, 2), e2), d(2), d(0),
+                // The boundary curve's rule along the two boundary edges (slots 0 and n-1), for
+                // any number of faces: the boundary stays the B-spline of the boundary polygon.
+                const int l = n - 1, e0 = m.vertexEdge(v, 0), el = m.vertexEdge(v, l);
+                const auto w = vertexPointWeights(beyond(m, m.vertexNeighbor(v, l), el), d(l), d(0),
                                                   beyond(m, m.vertexNeighbor(v, 0), e0));
-                rows.add(m.vertexNeighbor(v, 2), w[0]);
+                rows.add(m.vertexNeighbor(v, l), w[0]);
                 rows.add(v, w[1]);
                 rows.add(m.vertexNeighbor(v, 0), w[2]);
             }

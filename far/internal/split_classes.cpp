@@ -38,7 +38,47 @@ void classifyFaces(SplitLevel& s) {
     }
 }
 
-// Corners of extraordinary n-gons: the zero-face rule's weights over the n-gon's corners.
+// The boundary edge (face edge index) of zero face f if f is a boundary EP's k-gon, else -1. The
+// k-gon has one boundary edge, and its two ends have three faces each (a face of the fan, the
+// strip of the first interior spoke, the k-gon); a zero quad that a user's zero intervals make at
+// the boundary has boundary corners of two faces, and keeps the tensor rules.
+int boundaryNgonEdge(const Mesh& m, int f) {
+    int found = -1, count = 0;
+    for (int k = 0; k < m.faceSize(f); ++k)
+        if (m.heTwin(m.faceOffset(f) + k) < 0) {
+            found = k;
+            ++count;
+        }
+    if (count != 1) return -1;
+    const int a = m.faceVertex(f, found), b = m.faceVertex(f, (found + 1) % m.faceSize(f));
+    return m.vertexFaceCount(a) == 3 && m.vertexFaceCount(b) == 3 ? found : -1;
+}
+
+// The interval of the boundary edge at boundary vertex v other than edge `except`.
+double otherBoundaryInterval(const Mesh& m, int v, int except) {
+    const int first = m.vertexEdge(v, 0), last = m.vertexEdge(v, m.valence(v) - 1);
+    return m.edgeInterval(first == except ? last : first);
+}
+
+// The zero k-gon of a boundary EP (docs/math.md §8): weights in face-corner order.
+std::vector<double> boundaryNgonWeights(const Mesh& m, int f, int boundaryEdge) {
+    const int k = m.faceSize(f);
+    // Z_0 follows the boundary edge, Z_{k-1} precedes it.
+    const auto corner = [&](int i) { return (boundaryEdge + 1 + i) % k; };
+    const int e = m.faceEdge(f, boundaryEdge);
+    const double d0 = otherBoundaryInterval(m, m.faceVertex(f, corner(0)), e);
+    const double dk = otherBoundaryInterval(m, m.faceVertex(f, corner(k - 1)), e);
+    if (!(d0 > 0 && dk > 0))
+        throw Error("zero face " + std::to_string(f) + " on the boundary: a boundary interval next to it is 0");
+    const std::vector<double> z = boundaryZeroFaceCornerWeights(k, d0, dk);
+    std::vector<double> w(static_cast<size_t>(k) * k);
+    for (int i = 0; i < k; ++i)
+        for (int j = 0; j < k; ++j) w[static_cast<size_t>(corner(i)) * k + corner(j)] = z[static_cast<size_t>(i) * k + j];
+    return w;
+}
+
+// Corners of extraordinary n-gons, inside or on the boundary: the zero-face rule's weights over
+// the n-gon's corners.
 void findZeroFaceCorners(SplitLevel& s) {
     const Mesh& m = s.mesh;
     s.ngonOf.assign(m.numVertices(), -1);
@@ -46,7 +86,20 @@ void findZeroFaceCorners(SplitLevel& s) {
     s.ngonWeights.assign(m.numFaces(), {});
     for (int f = 0; f < m.numFaces(); ++f) {
         const int n = m.faceSize(f);
-        if (n == 4) continue;
+        if (s.faces[f] != FaceClass::Zero) continue;
+        const int boundaryEdge = boundaryNgonEdge(m, f);
+        if (boundaryEdge >= 0) {  // a boundary EP's k-gon (a zero quad for k = 4)
+            for (int k = 0; k < n; ++k) {
+                const int c = m.faceVertex(f, k);
+                if (s.ngonOf[c] >= 0)
+                    throw Error("vertex " + std::to_string(c) + " touches two extraordinary zero faces");
+                s.ngonOf[c] = f;
+                s.cornerIndex[c] = k;
+            }
+            s.ngonWeights[f] = boundaryNgonWeights(m, f, boundaryEdge);
+            continue;
+        }
+        if (n == 4) continue;  // a zero quad where two lines cross, or of zero intervals: tensor rules
         std::vector<double> d(n);
         for (int k = 0; k < n; ++k) {
             const int t = m.heTwin(m.faceOffset(f) + k);

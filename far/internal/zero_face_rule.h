@@ -19,6 +19,16 @@ std::vector<double> zeroFaceAlpha(const std::vector<double>& d, AlphaVariant var
 // Row-major n x n weights of P̄^{0,0}_j over P^{0,0}_0..n-1 (Q_n of Eq 17). Requires d_j > 0.
 std::vector<double> zeroFaceCornerWeights(const std::vector<double>& d, AlphaVariant variant);
 
+// The zero k-gon of a boundary EP with k faces (docs/math.md §8): corners Z_0 .. Z_{k-1} in order,
+// Z_0 and Z_{k-1} on the boundary, joined by the k-gon's boundary edge; d0 and dk are the
+// intervals of the boundary edges leaving Z_0 and Z_{k-1} outwards. Row-major k x k weights of
+// the new corners over the old: Z_0 and Z_{k-1} by the 1D rule of a double knot (§1), so the
+// boundary curve is knot insertion; the others keep C_b (the boundary limit point) and scale the
+// tangent plane {a, b} by 1/2 and what is left by 1/4, with a along the boundary and b fitted to
+// designed positions at angles π i / (k-1). Eigenvalues 1, 1/2, 1/2, 1/4 (k-3 times).
+// Requires k >= 3 and d0, dk > 0.
+std::vector<double> boundaryZeroFaceCornerWeights(int k, double d0, double dk);
+
 // l with l · P^{0,0} the limit point of the n-gon: the left eigenvector of eigenvalue 1 of Q_n,
 // summing to 1 (the P^{0,0} block of the dominant left eigenvector of the Appendix's S_n, which is
 // block triangular; docs/math.md §5). It is not Eq 4's β for n >= 5 and non-uniform intervals. Returns

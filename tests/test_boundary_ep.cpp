@@ -1,0 +1,300 @@
+// Extraordinary boundary vertices (boundary vertices with k >= 3 faces) through refinement
+// (docs/math.md §8): the boundary stays the B-spline of the boundary polygon (Cox–de Boor on the
+// refined boundary against the control boundary, tests/bspline_reference.h, which uses nothing
+// from far/), the zero k-gon's corner rule has the eigenvalues it is designed for (read from the
+// refinement tables), the refined nets of open fans with random intervals do not fold, and limit
+// stencils there are refused until they exist.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "bspline_reference.h"
+#include "far/error.h"
+#include "far/limit_stencil_factory.h"
+#include "far/mesh.h"
+#include "far/refiner.h"
+#include "far/topology_descriptor.h"
+
+using namespace hnuss;
+using far::Mesh;
+using far::Refiner;
+
+namespace {
+
+const double kPi = std::acos(-1.0);
+
+// An open fan of k sectors over the half plane y >= 0: boundary EP V at the origin with spokes 0
+// and k along the x axis, each sector a g x g grid of quads over the parallelogram of its two
+// spokes; height z = h (x^2 - y^2). Random intervals per strip (log-uniform up to `ratio`:1).
+struct Fan {
+    far::TopologyDescriptor desc;
+    std::vector<double> points;  // xyz
+};
+
+Fan halfFan(int k, double h, double ratio, unsigned seed, int g = 2) {
+    Fan fan;
+    std::vector<std::array<double, 2>> xy;
+    const auto id = [&](double x, double y) {
+        for (size_t i = 0; i < xy.size(); ++i)
+            if (std::abs(xy[i][0] - x) < 1e-9 && std::abs(xy[i][1] - y) < 1e-9) return static_cast<int>(i);
+        xy.push_back({x, y});
+        return static_cast<int>(xy.size() - 1);
+    };
+    for (int j = 0; j < k; ++j) {
+        const double ax = std::cos(kPi * j / k), ay = std::sin(kPi * j / k);
+        const double bx = std::cos(kPi * (j + 1) / k), by = std::sin(kPi * (j + 1) / k);
+        const auto at = [&](int s, int t) {
+            const double u = double(s) / g, v = double(t) / g;
+            return id(u * ax + v * bx, u * ay + v * by);
+        };
+        for (int s = 0; s < g; ++s)
+            for (int t = 0; t < g; ++t) {
+                fan.desc.faceVertexCounts.push_back(4);
+                for (int c : {at(s, t), at(s + 1, t), at(s + 1, t + 1), at(s, t + 1)})
+                    fan.desc.faceVertexIndices.push_back(c);
+            }
+    }
+    fan.desc.numVertices = static_cast<int>(xy.size());
+    for (const auto& p : xy) fan.points.insert(fan.points.end(), {p[0], p[1], h * (p[0] * p[0] - p[1] * p[1])});
+    if (ratio > 1) {
+        // One tag per edge: Mesh refuses two different values on a strip, so tag each edge of the
+        // untagged strips only, found by trying (a strip's first edge decides).
+        std::mt19937 rng(seed);
+        std::uniform_real_distribution<double> ex(0.0, std::log(ratio));
+        const Mesh plain = Mesh::fromDescriptor(fan.desc);
+        std::vector<far::IntervalTag> tags;
+        for (int e = 0; e < plain.numEdges(); ++e) {
+            const auto ev = plain.edgeVertices(e);
+            std::vector<far::IntervalTag> trial = tags;
+            trial.push_back({ev[0], ev[1], std::exp(ex(rng)), 0});
+            far::TopologyDescriptor d = fan.desc;
+            d.intervals = trial;
+            try {
+                (void)Mesh::fromDescriptor(d);
+                tags = trial;
+            } catch (const far::Error&) {
+                // this strip already has its interval
+            }
+        }
+        fan.desc.intervals = tags;
+    }
+    return fan;
+}
+
+// The boundary chain from the vertex at (x0, 0) to the one at (-x0, 0) along the x axis.
+std::vector<int> axisChain(const Mesh& m, const std::vector<double>& p, double x0) {
+    int start = -1;
+    for (int v = 0; v < m.numVertices(); ++v)
+        if (m.isBoundaryVertex(v) && std::abs(p[3 * v] - x0) < 1e-12 && std::abs(p[3 * v + 1]) < 1e-12) start = v;
+    std::vector<int> chain = {start};
+    if (start < 0) return chain;
+    int prev = -1, cur = start;
+    while (std::abs(p[3 * cur] + x0) > 1e-12) {
+        int next = -1;
+        for (int slot : {0, m.valence(cur) - 1}) {
+            const int w = m.vertexNeighbor(cur, slot);
+            if (w != prev && std::abs(p[3 * w + 1]) < 1e-12) next = w;
+        }
+        if (next < 0 || chain.size() > static_cast<size_t>(m.numVertices())) return {};
+        prev = cur;
+        cur = next;
+        chain.push_back(cur);
+    }
+    return chain;
+}
+
+bspline_ref::Curve chainCurve(const Mesh& m, const std::vector<double>& p, const std::vector<int>& chain) {
+    std::vector<double> pts, iv;
+    for (size_t i = 0; i < chain.size(); ++i) {
+        pts.insert(pts.end(), {p[3 * chain[i]], p[3 * chain[i] + 1], p[3 * chain[i] + 2]});
+        if (i > 0) {
+            int e = -1;
+            for (int s = 0; s < m.valence(chain[i]); ++s)
+                if (m.vertexNeighbor(chain[i], s) == chain[i - 1]) e = m.vertexEdge(chain[i], s);
+            iv.push_back(m.edgeInterval(e));
+        }
+    }
+    return bspline_ref::extendOpen(pts, static_cast<int>(chain.size()), 3, iv);
+}
+
+TEST(BoundaryEp, TheBoundaryIsTheBSplineOfTheBoundaryPolygon) {
+    for (int k = 3; k <= 7; ++k)
+        for (unsigned seed : {1u, 2u}) {
+            SCOPED_TRACE("k = " + std::to_string(k) + ", seed " + std::to_string(seed));
+            const Fan fan = halfFan(k, 0.3, 10.0, seed);
+            const Mesh control = Mesh::fromDescriptor(fan.desc);
+            Refiner refiner(control);
+            constexpr int kLevel = 3;
+            refiner.refineTo(kLevel);
+            const std::vector<double> refined = far::refinePoints(refiner, kLevel, fan.points, 3);
+            const std::vector<int> c0 = axisChain(control, fan.points, 1.0);
+            const std::vector<int> cL = axisChain(refiner.mesh(kLevel), refined, 1.0);
+            ASSERT_EQ(c0.size(), 5u);
+            ASSERT_GT(cL.size(), 8u * 4);
+            const bspline_ref::Curve a = chainCurve(control, fan.points, c0);
+            const bspline_ref::Curve b = chainCurve(refiner.mesh(kLevel), refined, cL);
+            const int na = a.numPoints(), nb = b.numPoints();
+            // Each split halves every interval into two: the knot domain stays the same.
+            ASSERT_NEAR(b.knots[nb - 1] - b.knots[2], a.knots[na - 1] - a.knots[2], 1e-12);
+            for (int s = 0; s <= 200; ++s) {
+                const double t = a.knots[2] + (a.knots[na - 1] - a.knots[2]) * s / 200.0;
+                const std::vector<double> pa = bspline_ref::evaluate(a, t);
+                const std::vector<double> pb = bspline_ref::evaluate(b, b.knots[2] + (t - a.knots[2]));
+                for (int d = 0; d < 3; ++d) ASSERT_NEAR(pa[d], pb[d], 1e-12) << "sample " << s;
+            }
+        }
+}
+
+// The corners of the boundary k-gon at level 3 map to themselves at level 4 (a vertex point keeps
+// its index) with rows over the k-gon's corners only; that k x k block must have eigenvalues
+// 1, 1/2, 1/2 (the limit point and the tangent plane, which contains the boundary tangent) and
+// 1/4 for the rest.
+TEST(BoundaryEp, TheZeroPolygonRuleHasItsDesignedEigenvalues) {
+    for (int k = 3; k <= 8; ++k) {
+        SCOPED_TRACE("k = " + std::to_string(k));
+        const Fan fan = halfFan(k, 0.0, 10.0, 7);
+        Refiner refiner(Mesh::fromDescriptor(fan.desc));
+        refiner.refineTo(4);
+        const Mesh& m = refiner.mesh(3);
+        int ngon = -1;
+        for (int f = 0; f < m.numFaces(); ++f) {
+            bool zero = true, boundary = false;
+            for (int e = 0; e < m.faceSize(f); ++e) {
+                zero = zero && m.edgeInterval(m.faceEdge(f, e)) == 0.0;
+                boundary = boundary || m.heTwin(m.faceOffset(f) + e) < 0;
+            }
+            if (zero && boundary && m.faceSize(f) == k) ngon = f;
+        }
+        ASSERT_GE(ngon, 0) << "no zero " << k << "-gon on the boundary at level 3";
+        const far::StencilTable<double>& t = refiner.levelTable(4);
+        Eigen::MatrixXd W = Eigen::MatrixXd::Zero(k, k);
+        for (int i = 0; i < k; ++i) {
+            const int row = m.faceVertex(ngon, i);
+            for (int q = 0; q < t.sizes[row]; ++q) {
+                const int src = t.indices[t.offsets[row] + q];
+                int j = -1;
+                for (int c = 0; c < k; ++c)
+                    if (m.faceVertex(ngon, c) == src) j = c;
+                ASSERT_GE(j, 0) << "corner " << i << " reads vertex " << src << ", not a corner";
+                W(i, j) += t.weights[t.offsets[row] + q];
+            }
+        }
+        const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(W, false).eigenvalues();
+        std::vector<double> mod;
+        for (int i = 0; i < k; ++i) {
+            EXPECT_NEAR(ev[i].imag(), 0.0, 1e-12);
+            mod.push_back(ev[i].real());
+        }
+        std::sort(mod.rbegin(), mod.rend());
+        EXPECT_NEAR(mod[0], 1.0, 1e-12);
+        EXPECT_NEAR(mod[1], 0.5, 1e-12);
+        EXPECT_NEAR(mod[2], 0.5, 1e-12);
+        for (int i = 3; i < k; ++i) EXPECT_NEAR(mod[i], 0.25, 1e-12);
+    }
+}
+
+// The level-4 net of open fans of boundary valence 4-12 (k = 3-11 faces), flat and curved,
+// uniform and 12 sets of random intervals up to 10:1 each: every quad's normal (the cross product
+// of its diagonals) points up, except on one fan, k = 11 with seed 3 (sectors of 16 degrees,
+// adjacent spokes 6.9 and 1.6), which the first level folds at both heights: a known limit of the
+// first-level rule at boundary EPs (docs/math.md §8), counted here so that a change shows.
+TEST(BoundaryEp, RefinedNetsOfOpenFansFoldInOneKnownCase) {
+    std::vector<std::string> folding;
+    for (int k = 3; k <= 11; ++k)
+        for (double h : {0.0, 0.3})
+            for (double ratio : {1.0, 10.0})
+                for (unsigned seed = 1; seed <= 12; ++seed) {
+                    if (ratio == 1.0 && seed > 1) continue;
+                    const Fan fan = halfFan(k, h, ratio, seed);
+                    Refiner refiner(Mesh::fromDescriptor(fan.desc));
+                    refiner.refineTo(4);
+                    const std::vector<double> p = far::refinePoints(refiner, 4, fan.points, 3);
+                    const Mesh& m = refiner.mesh(4);
+                    int down = 0;
+                    for (int f = 0; f < m.numFaces(); ++f) {
+                        if (m.faceSize(f) != 4) continue;
+                        const int a = m.faceVertex(f, 0), b = m.faceVertex(f, 1), c = m.faceVertex(f, 2),
+                                  d = m.faceVertex(f, 3);
+                        const double u[2] = {p[3 * c] - p[3 * a], p[3 * c + 1] - p[3 * a + 1]};
+                        const double v[2] = {p[3 * d] - p[3 * b], p[3 * d + 1] - p[3 * b + 1]};
+                        // Zero faces (zero strips, the k-gon) shrink only in the limit: at level 4
+                        // their corners are apart, and a fold is a clear reversal, not round-off.
+                        if (u[0] * v[1] - u[1] * v[0] < -1e-12) ++down;
+                    }
+                    if (down > 0)
+                        folding.push_back("k " + std::to_string(k) + " h " + std::to_string(h) + " ratio " +
+                                          std::to_string(ratio) + " seed " + std::to_string(seed) + ": " +
+                                          std::to_string(down) + " quads");
+                }
+    std::string list;
+    for (const std::string& f : folding) list += f + "\n";
+    ASSERT_EQ(folding.size(), 2u) << list;
+    EXPECT_EQ(folding[0].compare(0, 12, "k 11 h 0.000"), 0) << list;
+    EXPECT_NE(folding[0].find("seed 3:"), std::string::npos) << list;
+    EXPECT_EQ(folding[1].compare(0, 12, "k 11 h 0.300"), 0) << list;
+    EXPECT_NE(folding[1].find("seed 3:"), std::string::npos) << list;
+}
+
+// An open triangle mesh (a disk: 6 + 12 triangles around a valence-6 centre; its boundary vertices
+// have 3 triangles or 2): the NURSS step makes boundary EPs of the first kind, which then refine.
+// Before, "boundary vertex 8 has valence 4" stopped it, as every such mesh. The level-3 net is not
+// folded (all 1710 quads face up on this paraboloid).
+TEST(BoundaryEp, OpenTriangleMeshesRefine) {
+    far::TopologyDescriptor d;
+    std::vector<double> p = {0, 0, 0};
+    for (int ring = 1; ring <= 2; ++ring)
+        for (int i = 0; i < 6 * ring; ++i) {
+            const double r = 0.5 * ring, t = 2 * kPi * i / (6 * ring);
+            p.insert(p.end(), {r * std::cos(t), r * std::sin(t), 0.2 * r * r});
+        }
+    d.numVertices = 19;
+    const auto tri = [&](int a, int b, int c) {
+        d.faceVertexCounts.push_back(3);
+        d.faceVertexIndices.insert(d.faceVertexIndices.end(), {a, b, c});
+    };
+    for (int i = 0; i < 6; ++i) tri(0, 1 + i, 1 + (i + 1) % 6);
+    for (int i = 0; i < 6; ++i) {
+        const int a = 1 + i, b = 1 + (i + 1) % 6, o = 7 + 2 * i;
+        tri(a, o, o + 1);
+        tri(a, o + 1, b);
+        tri(b, o + 1, 7 + (2 * i + 2) % 12);
+    }
+    Refiner refiner(Mesh::fromDescriptor(d));
+    ASSERT_NO_THROW(refiner.refineTo(3));
+    const std::vector<double> q = far::refinePoints(refiner, 3, p, 3);
+    const Mesh& m = refiner.mesh(3);
+    int quads = 0, down = 0;
+    for (int f = 0; f < m.numFaces(); ++f) {
+        if (m.faceSize(f) != 4) continue;
+        ++quads;
+        const int a = m.faceVertex(f, 0), b = m.faceVertex(f, 1), c = m.faceVertex(f, 2), e = m.faceVertex(f, 3);
+        const double u0 = q[3 * c] - q[3 * a], u1 = q[3 * c + 1] - q[3 * a + 1];
+        const double v0 = q[3 * e] - q[3 * b], v1 = q[3 * e + 1] - q[3 * b + 1];
+        if (u0 * v1 - u1 * v0 < -1e-12) ++down;
+    }
+    EXPECT_EQ(quads, 1710);
+    EXPECT_EQ(down, 0);
+}
+
+TEST(BoundaryEp, LimitStencilsAreRefusedNamingTheVertex) {
+    const Fan fan = halfFan(4, 0.0, 1.0, 1);
+    try {
+        far::LimitStencilFactory factory(Mesh::fromDescriptor(fan.desc));
+        FAIL() << "limit stencils at a boundary EP were accepted";
+    } catch (const far::Error& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("boundary vertex 0 has valence 5"), std::string::npos) << what;
+        EXPECT_NE(what.find("not supported yet"), std::string::npos) << what;
+    }
+}
+
+}  // namespace
