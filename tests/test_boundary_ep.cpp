@@ -202,6 +202,118 @@ TEST(BoundaryEp, TheZeroPolygonRuleHasItsDesignedEigenvalues) {
     }
 }
 
+// The boundary k-gon's zero face (a boundary edge, every interval 0, k corners) at a level.
+int boundaryNgon(const Mesh& m, int k, int* boundaryEdge) {
+    for (int f = 0; f < m.numFaces(); ++f) {
+        if (m.faceSize(f) != k) continue;
+        bool zero = true;
+        int b = -1;
+        for (int e = 0; e < k; ++e) {
+            zero = zero && m.edgeInterval(m.faceEdge(f, e)) == 0.0;
+            if (m.heTwin(m.faceOffset(f) + e) < 0) b = e;
+        }
+        if (zero && b >= 0) {
+            *boundaryEdge = b;
+            return f;
+        }
+    }
+    return -1;
+}
+
+// The vertices within `radius` edges of the k-gon, in an order fixed by the topology alone: the
+// corners from Z_0 (after the boundary edge), then breadth first, each vertex's neighbours in
+// rotation order from the edge it was reached by. Two levels with the same local structure list
+// corresponding vertices at the same positions.
+std::vector<int> canonicalRing(const Mesh& m, int k, int radius) {
+    int b = -1;
+    const int f = boundaryNgon(m, k, &b);
+    if (f < 0) return {};
+    std::vector<int> order, from, dist(m.numVertices(), -1);
+    for (int i = 0; i < k; ++i) {
+        const int v = m.faceVertex(f, (b + 1 + i) % k), next = m.faceVertex(f, (b + 2 + i) % k);
+        order.push_back(v);
+        dist[v] = 0;
+        int slot = -1;
+        for (int q = 0; q < m.valence(v); ++q)
+            if (m.vertexNeighbor(v, q) == next) slot = q;
+        from.push_back(slot);
+    }
+    for (size_t at = 0; at < order.size(); ++at) {
+        const int u = order[at], n = m.valence(u);
+        if (dist[u] == radius) continue;
+        for (int step = 1; step <= n; ++step) {
+            const int w = m.vertexNeighbor(u, (from[at] + step) % n);
+            if (dist[w] >= 0) continue;
+            dist[w] = dist[u] + 1;
+            order.push_back(w);
+            int back = -1;
+            for (int q = 0; q < m.valence(w); ++q)
+                if (m.vertexNeighbor(w, q) == u) back = q;
+            from.push_back(back);
+        }
+    }
+    return order;
+}
+
+// The local subdivision matrix around the boundary k-gon from level L to L+1 (rows: the ring at
+// L+1, columns: the ring at L, both in canonical order); empty if a stencil reads outside the ring.
+Eigen::MatrixXd localMatrix(Refiner& r, int k, int level, int radius) {
+    const std::vector<int> coarse = canonicalRing(r.mesh(level), k, radius);
+    const std::vector<int> fine = canonicalRing(r.mesh(level + 1), k, radius);
+    if (coarse.empty() || coarse.size() != fine.size()) return {};
+    std::vector<int> position(r.mesh(level).numVertices(), -1);
+    for (size_t j = 0; j < coarse.size(); ++j) position[coarse[j]] = static_cast<int>(j);
+    const far::StencilTable<double>& t = r.levelTable(level + 1);
+    const int n = static_cast<int>(coarse.size());
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n);
+    for (int i = 0; i < n; ++i) {
+        const int row = fine[i];
+        for (int q = 0; q < t.sizes[row]; ++q) {
+            const int j = position[t.indices[t.offsets[row] + q]];
+            if (j < 0) return {};
+            A(i, j) += t.weights[t.offsets[row] + q];
+        }
+    }
+    return A;
+}
+
+// The whole local scheme around the boundary k-gon (the k-gon's corners and two rings of points
+// that follow the tensor rules), read from the tables at levels 3 -> 4 and checked stationary
+// against 4 -> 5: eigenvalues 1, 1/2, 1/2 and the rest strictly below 1/2 in modulus, as Lemma 1
+// asks at interior EPs, so that the limit has a tangent plane containing the boundary tangent.
+// Measured: the fourth is (2 + sqrt 2) / 8 = 0.4268 with uniform intervals at every k = 3..11, at
+// most 0.479 with random intervals up to 10:1.
+TEST(BoundaryEp, TheLocalSchemeHasSubdominantEigenvalueOneHalf) {
+    double worst = 0;
+    for (int k = 3; k <= 11; ++k)
+        for (double ratio : {1.0, 10.0})
+            for (unsigned seed : {1u, 2u, 3u}) {
+                if (ratio == 1.0 && seed > 1) continue;
+                SCOPED_TRACE("k = " + std::to_string(k) + ", ratio " + std::to_string(ratio) + ", seed " +
+                             std::to_string(seed));
+                const Fan fan = halfFan(k, 0.0, ratio, seed);
+                Refiner r(Mesh::fromDescriptor(fan.desc));
+                r.refineTo(5);
+                const Eigen::MatrixXd A = localMatrix(r, k, 3, 3), B = localMatrix(r, k, 4, 3);
+                ASSERT_GT(A.rows(), 0) << "the ring is not closed under refinement";
+                ASSERT_EQ(A.rows(), B.rows());
+                EXPECT_LT((A - B).cwiseAbs().maxCoeff(), 1e-12) << "not stationary";
+                const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(A, false).eigenvalues();
+                std::vector<double> mod;
+                for (int i = 0; i < ev.size(); ++i) mod.push_back(std::abs(ev[i]));
+                std::sort(mod.rbegin(), mod.rend());
+                EXPECT_NEAR(mod[0], 1.0, 1e-9);
+                EXPECT_NEAR(mod[1], 0.5, 1e-9);
+                EXPECT_NEAR(mod[2], 0.5, 1e-9);
+                EXPECT_LT(mod[3], 0.5 - 1e-6) << "a fourth eigenvalue reaches 1/2";
+                if (ratio == 1.0) {  // measured: (2 + sqrt 2) / 8 = 0.4268 at every k
+                    EXPECT_NEAR(mod[3], (2 + std::sqrt(2.0)) / 8, 1e-9) << "uniform intervals";
+                }
+                worst = std::max(worst, mod[3]);
+            }
+    std::printf("largest fourth eigenvalue: %.4f\n", worst);
+}
+
 // The level-4 net of open fans of boundary valence 4-12 (k = 3-11 faces), flat and curved,
 // uniform and 12 sets of random intervals up to 10:1 each: every quad's normal (the cross product
 // of its diagonals) points up, except on one fan, k = 11 with seed 3 (sectors of 16 degrees,
