@@ -2,8 +2,8 @@
 // (docs/math.md §8): the boundary stays the B-spline of the boundary polygon (Cox–de Boor on the
 // refined boundary against the control boundary, tests/bspline_reference.h, which uses nothing
 // from far/), the zero k-gon's corner rule has the eigenvalues it is designed for (read from the
-// refinement tables), the refined nets of open fans with random intervals do not fold, and limit
-// stencils there are refused until they exist.
+// refinement tables), the whole local scheme has 1/2 dominant, the refined nets of open fans with
+// random intervals do not fold, and limit stencils there are refused until they exist.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -40,7 +40,8 @@ struct Fan {
     std::vector<double> points;  // xyz
 };
 
-Fan halfFan(int k, double h, double ratio, unsigned seed, int g = 2) {
+// (turn = 2π with 2k - 1 sectors gives a full fan, an interior EP: the check of the limit tests.)
+Fan halfFan(int k, double h, double ratio, unsigned seed, int g = 2, double turn = kPi) {
     Fan fan;
     std::vector<std::array<double, 2>> xy;
     const auto id = [&](double x, double y) {
@@ -50,8 +51,8 @@ Fan halfFan(int k, double h, double ratio, unsigned seed, int g = 2) {
         return static_cast<int>(xy.size() - 1);
     };
     for (int j = 0; j < k; ++j) {
-        const double ax = std::cos(kPi * j / k), ay = std::sin(kPi * j / k);
-        const double bx = std::cos(kPi * (j + 1) / k), by = std::sin(kPi * (j + 1) / k);
+        const double ax = std::cos(turn * j / k), ay = std::sin(turn * j / k);
+        const double bx = std::cos(turn * (j + 1) / k), by = std::sin(turn * (j + 1) / k);
         const auto at = [&](int s, int t) {
             const double u = double(s) / g, v = double(t) / g;
             return id(u * ax + v * bx, u * ay + v * by);
@@ -395,6 +396,116 @@ TEST(BoundaryEp, OpenTriangleMeshesRefine) {
     }
     EXPECT_EQ(quads, 1710);
     EXPECT_EQ(down, 0);
+}
+
+// --- the limit ---------------------------------------------------------------------------------
+// Disabled until LimitStencilFactory evaluates boundary EPs (it refuses them now, see the last
+// test). They are what that must pass. Measured with the interior-EP machinery switched on for
+// boundary k-gons (picks with mirrored phantoms): the boundary curve test passes to 1e-12, the
+// watertightness test does not (gaps up to 0.26 along the first and last interior spokes). Within
+// two rings of a boundary EP the knot structure is not a tensor product (beyond V, lines from
+// the boundary sectors see the boundary's mirror, lines from the inner sectors the k-gon's zero
+// intervals), so the B-spline patches next to V that the interior scheme evaluates are not exact
+// there (docs/math.md §8). The same test on a full fan (an interior EP) gives gaps of 7e-16.
+
+const double kCornerUV[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+
+far::LimitPoints limitAt(const Fan& fan, const std::vector<far::LimitLocation>& at) {
+    far::LimitStencilFactory factory(Mesh::fromDescriptor(fan.desc));
+    return far::applyLimitTable(factory.create(at), fan.points, 3);
+}
+
+// The limit along the x axis (spokes 0 and k and the boundary edges beyond) is the B-spline of
+// the control boundary, position and tangent, at the knot parameter each location stands for.
+TEST(BoundaryEp, DISABLED_TheLimitBoundaryIsTheBSplineCurve) {
+    for (int k = 3; k <= 7; ++k)
+        for (unsigned seed : {1u, 2u}) {
+            SCOPED_TRACE("k = " + std::to_string(k) + ", seed " + std::to_string(seed));
+            const Fan fan = halfFan(k, 0.3, 10.0, seed);
+            const Mesh m = Mesh::fromDescriptor(fan.desc);
+            const std::vector<int> chain = axisChain(m, fan.points, 1.0);
+            const bspline_ref::Curve curve = chainCurve(m, fan.points, chain);
+            std::vector<int> position(m.numVertices(), -1);
+            for (size_t i = 0; i < chain.size(); ++i) position[chain[i]] = static_cast<int>(i);
+            // Every face edge between two chain vertices, sampled at 9 points.
+            std::vector<far::LimitLocation> at;
+            std::vector<double> knot;
+            for (int f = 0; f < m.numFaces(); ++f)
+                for (int c = 0; c < 4; ++c) {
+                    const int a = m.faceVertex(f, c), b = m.faceVertex(f, (c + 1) % 4);
+                    if (position[a] < 0 || position[b] < 0 || !m.isBoundaryEdge(m.faceEdge(f, c))) continue;
+                    const double ta = curve.knots[position[a] + 2], tb = curve.knots[position[b] + 2];
+                    for (int q = 0; q <= 8; ++q) {
+                        const double s = q / 8.0;
+                        at.push_back({f, (1 - s) * kCornerUV[c][0] + s * kCornerUV[(c + 1) % 4][0],
+                                      (1 - s) * kCornerUV[c][1] + s * kCornerUV[(c + 1) % 4][1]});
+                        knot.push_back((1 - s) * ta + s * tb);
+                    }
+                }
+            ASSERT_EQ(at.size(), 4u * 9);
+            const far::LimitPoints lp = limitAt(fan, at);
+            for (size_t i = 0; i < at.size(); ++i) {
+                const std::vector<double> expected = bspline_ref::evaluate(curve, knot[i]);
+                for (int d = 0; d < 3; ++d) EXPECT_NEAR(lp.position[3 * i + d], expected[d], 1e-12) << "location " << i;
+            }
+        }
+}
+
+// Neighbouring faces agree on their shared edges (positions to 1e-12), and their normals agree
+// there too (G1 across the spokes next to the EP, to 1e-7 rad); at the EP itself the k faces'
+// normals at their corner agree to 1e-7 rad (one tangent plane).
+TEST(BoundaryEp, DISABLED_TheLimitIsWatertightAndG1AtTheBoundaryEp) {
+    double worstGap = 0, worstAngle = 0, worstAtEp = 0;
+    for (int k = 3; k <= 7; ++k)
+        for (double ratio : {1.0, 10.0}) {
+            SCOPED_TRACE("k = " + std::to_string(k) + ", ratio " + std::to_string(ratio));
+            const Fan fan = halfFan(k, 0.3, ratio, 5);
+            const Mesh m = Mesh::fromDescriptor(fan.desc);
+            std::vector<far::LimitLocation> at;
+            for (int e = 0; e < m.numEdges(); ++e) {
+                if (m.isBoundaryEdge(e)) continue;
+                const int h = m.edgeHalfEdge(e), t = m.heTwin(h);
+                const int f1 = m.heFace(h), c1 = h - m.faceOffset(f1), f2 = m.heFace(t), c2 = t - m.faceOffset(f2);
+                for (double s : {0.0, 1e-6, 0.01, 0.25, 0.5, 0.75, 1.0}) {
+                    // Half-edge h runs corner c1 -> c1 + 1 in f1; its twin c2 -> c2 + 1 the other way.
+                    at.push_back({f1, (1 - s) * kCornerUV[c1][0] + s * kCornerUV[(c1 + 1) % 4][0],
+                                  (1 - s) * kCornerUV[c1][1] + s * kCornerUV[(c1 + 1) % 4][1]});
+                    at.push_back({f2, s * kCornerUV[c2][0] + (1 - s) * kCornerUV[(c2 + 1) % 4][0],
+                                  s * kCornerUV[c2][1] + (1 - s) * kCornerUV[(c2 + 1) % 4][1]});
+                }
+            }
+            for (int f = 0; f < m.numFaces(); ++f)  // every face's corner at the EP (vertex 0)
+                for (int c = 0; c < 4; ++c)
+                    if (m.faceVertex(f, c) == 0) at.push_back({f, kCornerUV[c][0], kCornerUV[c][1]});
+            const far::LimitPoints lp = limitAt(fan, at);
+            const auto normal = [&](size_t i) {
+                const double* u = &lp.du[3 * i];
+                const double* v = &lp.dv[3 * i];
+                std::array<double, 3> n = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+                const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+                for (double& x : n) x /= len;
+                return n;
+            };
+            const auto angle = [&](size_t i, size_t j) {
+                const auto a = normal(i), b = normal(j);
+                const double c = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+                const double sx = a[1] * b[2] - a[2] * b[1], sy = a[2] * b[0] - a[0] * b[2], sz = a[0] * b[1] - a[1] * b[0];
+                return std::atan2(std::sqrt(sx * sx + sy * sy + sz * sz), c);
+            };
+            const size_t pairs = (at.size() - k) / 2;
+            for (size_t p = 0; p < pairs; ++p) {
+                double gap = 0;
+                for (int d = 0; d < 3; ++d) gap = std::max(gap, std::abs(lp.position[6 * p + d] - lp.position[6 * p + 3 + d]));
+                worstGap = std::max(worstGap, gap);
+                worstAngle = std::max(worstAngle, angle(2 * p, 2 * p + 1));
+            }
+            for (size_t i = 2 * pairs + 1; i < at.size(); ++i) worstAtEp = std::max(worstAtEp, angle(2 * pairs, i));
+        }
+    EXPECT_LT(worstGap, 1e-12);
+    EXPECT_LT(worstAngle, 1e-7);
+    EXPECT_LT(worstAtEp, 1e-7);
+    std::printf("largest gap %.2e, normal angle across edges %.2e rad, at the EP %.2e rad\n", worstGap, worstAngle,
+                worstAtEp);
 }
 
 TEST(BoundaryEp, LimitStencilsAreRefusedNamingTheVertex) {
