@@ -90,3 +90,35 @@ TEST(RuleTables, SplitClassesOfTheCubesHybridMesh) {
     EXPECT_EQ(e[far::EdgeClass::Interior], 24);
     EXPECT_EQ(e[far::EdgeClass::Boundary], 0);
 }
+
+TEST(RuleTables, ClassesOfABoundaryEp) {
+    // tests/bad_inputs/boundary_ep.obj: three quads around vertex 0 on the boundary (k = 3,
+    // valence 4). Its interior spokes run to vertices 3 and 5 (boundary, two faces each); the
+    // other five are corners of one face. First level: the boundary EP, two line ends, five
+    // unchanged. Its hybrid mesh: the EP's 3 wedges around a zero triangle on the boundary, each
+    // line end's 2 wedges on the boundary curve, 5 corners; faces: the triangle, 2 strips, 3 quads;
+    // zero edges: the triangle's 3 and the 2 strip ends at 3 and 5.
+    const Mesh m = Mesh::fromDescriptor(
+        far::readObj(std::string(HNUSS_SOURCE_DIR) + "/tests/bad_inputs/boundary_ep.obj").topology);
+    const far::RefineOptions options;
+    const auto n = tally(far::classifyForHybrid(m, options).vertices);
+    using C = far::HybridVertexClass;
+    EXPECT_EQ(n[C::BoundaryExtraordinary], 1);
+    EXPECT_EQ(n[C::BoundaryLineEnd], 2);
+    EXPECT_EQ(n[C::Unchanged], 5);
+    EXPECT_EQ(n.classesUsed(), 3u);
+    far::Refiner r(m);
+    r.refineHybrid();
+    const far::SplitLevel level = far::classifyForSplit(r.hybridMesh(), options);
+    const auto v = tally(level.vertices);
+    EXPECT_EQ(v[far::VertexClass::ZeroFaceCorner], 3);
+    EXPECT_EQ(v[far::VertexClass::BoundaryCurve], 4);
+    EXPECT_EQ(v[far::VertexClass::BoundaryCorner], 5);
+    EXPECT_EQ(v.classesUsed(), 3u);
+    const auto f = tally(level.faces);
+    using F = far::FaceClass;
+    EXPECT_EQ(f[F::Zero], 1);
+    EXPECT_EQ(f[F::SplitIn2Even] + f[F::SplitIn2Odd], 2);
+    EXPECT_EQ(f[F::SplitIn4], 3);
+    EXPECT_EQ(tally(level.edges)[far::EdgeClass::Unsplit], 5);
+}
