@@ -19,6 +19,13 @@ std::vector<LimitElement> limitElements(const Mesh& control, int level) {
         if (control.faceSize(f) != 4)
             throw Error("limit elements: face " + std::to_string(f) + " has " +
                         std::to_string(control.faceSize(f)) + " corners (only all-quad control meshes)");
+    // Next to a boundary EP the basis is not one bicubic per square of the ring around it
+    // (docs/math.md §8): which squares are polynomial there is not worked out yet.
+    for (int v = 0; v < control.numVertices(); ++v)
+        if (control.isBoundaryVertex(v) && control.valence(v) > 3)
+            throw Error("limit elements: boundary vertex " + std::to_string(v) + " has valence " +
+                        std::to_string(control.valence(v)) +
+                        ": elements next to extraordinary boundary vertices are not supported yet");
     const int perSide = 1 << level;
     const double size = 1.0 / perSide;
     std::vector<LimitElement> out;

@@ -36,11 +36,11 @@ struct LimitElement {
 // Elements of `level` (>= 0): per control face in order, the squares row by row (v outer, u
 // inner). Control faces with a zero knot interval span no area of the limit surface (a multiple
 // knot) and are skipped. Throws Error for a mesh with non-quad faces (its NURSS pre-step changes
-// the location faces) or a level out of range.
+// the location faces), with an extraordinary boundary vertex, or a level out of range.
 std::vector<LimitElement> limitElements(const Mesh& control, int level);
 
 // Whether vertex v of a control mesh is an extraordinary point: interior with valence != 4 (EPs
-// on the boundary are refused by refinement).
+// on the boundary are refused by limitElements so far).
 bool isExtraordinaryPoint(const Mesh& control, int v);
 
 }  // namespace hnuss::far

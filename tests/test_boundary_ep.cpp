@@ -3,7 +3,8 @@
 // refined boundary against the control boundary, tests/bspline_reference.h, which uses nothing
 // from far/), the zero k-gon's corner rule has the eigenvalues it is designed for (read from the
 // refinement tables), the whole local scheme has 1/2 dominant, the refined nets of open fans with
-// random intervals do not fold, and limit stencils there are refused until they exist.
+// random intervals do not fold, and the limit there (limit stencils, as at interior EPs) is the
+// boundary's B-spline on the boundary, the limit of refinement, watertight and G1 at the EP.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -399,14 +400,8 @@ TEST(BoundaryEp, OpenTriangleMeshesRefine) {
 }
 
 // --- the limit ---------------------------------------------------------------------------------
-// Disabled until LimitStencilFactory evaluates boundary EPs (it refuses them now, see the last
-// test). They are what that must pass. Measured with the interior-EP machinery switched on for
-// boundary k-gons (picks with mirrored phantoms): the boundary curve test passes to 1e-12, the
-// watertightness test does not (gaps up to 0.26 along the first and last interior spokes). Within
-// two rings of a boundary EP the knot structure is not a tensor product (beyond V, lines from
-// the boundary sectors see the boundary's mirror, lines from the inner sectors the k-gon's zero
-// intervals), so the B-spline patches next to V that the interior scheme evaluates are not exact
-// there (docs/math.md §8). The same test on a full fan (an interior EP) gives gaps of 7e-16.
+// Through the local scheme's eigenstructure, as at interior EPs; within a ring of the k-gon the
+// scheme's patches are taken one level further out (docs/math.md §8).
 
 const double kCornerUV[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
 
@@ -417,7 +412,7 @@ far::LimitPoints limitAt(const Fan& fan, const std::vector<far::LimitLocation>& 
 
 // The limit along the x axis (spokes 0 and k and the boundary edges beyond) is the B-spline of
 // the control boundary, position and tangent, at the knot parameter each location stands for.
-TEST(BoundaryEp, DISABLED_TheLimitBoundaryIsTheBSplineCurve) {
+TEST(BoundaryEp, TheLimitBoundaryIsTheBSplineCurve) {
     for (int k = 3; k <= 7; ++k)
         for (unsigned seed : {1u, 2u}) {
             SCOPED_TRACE("k = " + std::to_string(k) + ", seed " + std::to_string(seed));
@@ -454,7 +449,7 @@ TEST(BoundaryEp, DISABLED_TheLimitBoundaryIsTheBSplineCurve) {
 // Neighbouring faces agree on their shared edges (positions to 1e-12), and their normals agree
 // there too (G1 across the spokes next to the EP, to 1e-7 rad); at the EP itself the k faces'
 // normals at their corner agree to 1e-7 rad (one tangent plane).
-TEST(BoundaryEp, DISABLED_TheLimitIsWatertightAndG1AtTheBoundaryEp) {
+TEST(BoundaryEp, TheLimitIsWatertightAndG1AtTheBoundaryEp) {
     double worstGap = 0, worstAngle = 0, worstAtEp = 0;
     for (int k = 3; k <= 7; ++k)
         for (double ratio : {1.0, 10.0}) {
@@ -508,16 +503,102 @@ TEST(BoundaryEp, DISABLED_TheLimitIsWatertightAndG1AtTheBoundaryEp) {
                 worstAtEp);
 }
 
-TEST(BoundaryEp, LimitStencilsAreRefusedNamingTheVertex) {
-    const Fan fan = halfFan(4, 0.0, 1.0, 1);
-    try {
-        far::LimitStencilFactory factory(Mesh::fromDescriptor(fan.desc));
-        FAIL() << "limit stencils at a boundary EP were accepted";
-    } catch (const far::Error& e) {
-        const std::string what = e.what();
-        EXPECT_NE(what.find("boundary vertex 0 has valence 5"), std::string::npos) << what;
-        EXPECT_NE(what.find("not supported yet"), std::string::npos) << what;
+// The limit is the limit of refinement: the level-L point of every control vertex (its first
+// wedge keeps its index through the splits) approaches the limit stencils' value at that vertex
+// (like 2^-L: wedges and EPs close in linearly), the boundary EP included. And the derivative stencils are the derivatives of the
+// position stencils (central differences, h = 1e-5).
+TEST(BoundaryEp, TheLimitIsWhereRefinementGoesAndDerivativesMatchPositions) {
+    for (int k : {3, 5})
+        for (double ratio : {1.0, 10.0}) {
+            SCOPED_TRACE("k = " + std::to_string(k) + ", ratio " + std::to_string(ratio));
+            const Fan fan = halfFan(k, 0.3, ratio, 2);
+            const Mesh m = Mesh::fromDescriptor(fan.desc);
+            std::vector<far::LimitLocation> at;
+            std::vector<int> vertexOf;
+            for (int f = 0; f < m.numFaces(); ++f)
+                for (int c = 0; c < 4; ++c) {
+                    at.push_back({f, kCornerUV[c][0], kCornerUV[c][1]});
+                    vertexOf.push_back(m.faceVertex(f, c));
+                }
+            const far::LimitPoints lp = limitAt(fan, at);
+            Refiner r(m);
+            r.refineTo(7);
+            std::vector<int> wedge(m.numVertices(), -1);
+            for (int w = static_cast<int>(r.hybridParents().size()) - 1; w >= 0; --w) wedge[r.hybridParents()[w]] = w;
+            double previous = 0;
+            for (int level : {5, 7}) {
+                const std::vector<double> q = far::refinePoints(r, level, fan.points, 3);
+                double worst = 0;
+                for (size_t i = 0; i < at.size(); ++i)
+                    for (int d = 0; d < 3; ++d)
+                        worst = std::max(worst, std::abs(q[3 * wedge[vertexOf[i]] + d] - lp.position[3 * i + d]));
+                if (level == 7) {  // copies of a vertex (wedges, EPs) close in like 2^-level
+                    EXPECT_LT(worst, previous / 3.5) << "not converging to the limit stencils";
+                }
+                previous = worst;
+            }
+            EXPECT_LT(previous, 4e-3);
+            // Derivatives against positions, inside faces next to V and away from it.
+            std::vector<far::LimitLocation> fd;
+            const double h = 1e-5;
+            for (int f = 0; f < m.numFaces(); ++f)
+                for (const auto& uv : {std::array<double, 2>{0.3, 0.2}, {0.05, 0.6}, {0.01, 0.02}}) {
+                    fd.push_back({f, uv[0], uv[1]});
+                    fd.push_back({f, uv[0] + h, uv[1]});
+                    fd.push_back({f, uv[0] - h, uv[1]});
+                    fd.push_back({f, uv[0], uv[1] + h});
+                    fd.push_back({f, uv[0], uv[1] - h});
+                }
+            const far::LimitPoints fp = limitAt(fan, fd);
+            double worst = 0;
+            for (size_t i = 0; i < fd.size(); i += 5)
+                for (int d = 0; d < 3; ++d) {
+                    const double du = (fp.position[3 * (i + 1) + d] - fp.position[3 * (i + 2) + d]) / (2 * h);
+                    const double dv = (fp.position[3 * (i + 3) + d] - fp.position[3 * (i + 4) + d]) / (2 * h);
+                    worst = std::max({worst, std::abs(du - fp.du[3 * i + d]), std::abs(dv - fp.dv[3 * i + d])});
+                }
+            EXPECT_LT(worst, 1e-6);
+        }
+}
+
+// `hnuss limit`'s path: an open triangle mesh (boundary EPs after the NURSS step) is watertight.
+TEST(BoundaryEp, TheLimitOfAnOpenTriangleMeshIsWatertight) {
+    far::TopologyDescriptor d;
+    std::vector<double> p = {0, 0, 0};
+    for (int ring = 1; ring <= 2; ++ring)
+        for (int i = 0; i < 6 * ring; ++i) {
+            const double r = 0.5 * ring, t = 2 * kPi * i / (6 * ring);
+            p.insert(p.end(), {r * std::cos(t), r * std::sin(t), 0.2 * r * r});
+        }
+    d.numVertices = 19;
+    const auto tri = [&](int a, int b, int c) {
+        d.faceVertexCounts.push_back(3);
+        d.faceVertexIndices.insert(d.faceVertexIndices.end(), {a, b, c});
+    };
+    for (int i = 0; i < 6; ++i) tri(0, 1 + i, 1 + (i + 1) % 6);
+    for (int i = 0; i < 6; ++i) {
+        const int a = 1 + i, b = 1 + (i + 1) % 6, o = 7 + 2 * i;
+        tri(a, o, o + 1);
+        tri(a, o + 1, b);
+        tri(b, o + 1, 7 + (2 * i + 2) % 12);
     }
+    // After the NURSS step each triangle is 3 quads: location face 3 t + c is corner c's quad,
+    // (0, 0) at the triangle's corner, (1, 1) at its centre; neighbouring quads of one triangle
+    // share the edge from the edge midpoint to the centre.
+    far::LimitStencilFactory factory(Mesh::fromDescriptor(d));
+    std::vector<far::LimitLocation> at;
+    for (int t = 0; t < 18; ++t)
+        for (int c = 0; c < 3; ++c)
+            for (double s : {0.0, 0.3, 0.7, 1.0}) {
+                // Quad c's edge (1, 0)-(1, 1) is quad c+1's edge (0, 1)-(1, 1).
+                at.push_back({3 * t + c, 1.0, s});
+                at.push_back({3 * t + (c + 1) % 3, s, 1.0});
+            }
+    const far::LimitPoints lp = far::applyLimitTable(factory.create(at), p, 3);
+    double worst = 0;
+    for (size_t i = 0; i < at.size(); i += 2)
+        for (int dd = 0; dd < 3; ++dd) worst = std::max(worst, std::abs(lp.position[3 * i + dd] - lp.position[3 * i + 3 + dd]));
+    EXPECT_LT(worst, 1e-12);
 }
 
 }  // namespace

@@ -156,10 +156,10 @@ TEST(Validation, BoundaryExtraordinaryVertex) {
         v = map[v];
     }
     d.numVertices = next;
-    // Refined (docs/math.md §8, tests/test_boundary_ep.cpp); its limit stencils are refused so far.
+    // Refined, and its limit evaluated (docs/math.md §8, tests/test_boundary_ep.cpp).
     EXPECT_NO_THROW(refine(d));
-    expectError([&] { far::LimitStencilFactory f(Mesh::fromDescriptor(d)); },
-                {"boundary vertex 0", "valence 4", "limit stencils", "not supported yet"});
+    far::LimitStencilFactory f(Mesh::fromDescriptor(d));
+    EXPECT_EQ(f.create({{0, 0.0, 0.0}, {1, 0.5, 0.5}}).numStencils(), 2);
     // Its spokes must be positive, as at an interior EP.
     d.intervals.push_back({0, d.faceVertexIndices[1], 0.0, 0});
     expectError([&] { refine(d); }, {"boundary extraordinary vertex 0", "has interval 0"});

@@ -18,11 +18,66 @@
 
 #include "../error.h"
 #include "nurss_step.h"
+#include "split_classes.h"
 #include "patch_basis.h"
 
 namespace hnuss::far {
 
 using namespace limit;
+
+namespace {
+
+// The vertices within `radius` steps of the zero face f (a step: to any other corner of a face
+// at the vertex, so the distance is the grid's max-norm), in an order fixed by the topology: f's
+// corners from the one after its boundary edge, then breadth first, each vertex's faces in
+// rotation order from the one it was reached through. Two levels with the same local structure
+// list corresponding vertices at the same positions.
+std::vector<int> ringAround(const Mesh& m, int f, int radius) {
+    const int n = m.faceSize(f);
+    int b = 0;
+    for (int k = 0; k < n; ++k)
+        if (m.heTwin(m.faceOffset(f) + k) < 0) b = k;
+    std::vector<int> order, from, dist(m.numVertices(), -1);
+    const auto slotOfFace = [&](int v, int face) {
+        for (int q = 0; q < m.vertexFaceCount(v); ++q)
+            if (m.vertexFace(v, q) == face) return q;
+        return 0;
+    };
+    for (int i = 0; i < n; ++i) {
+        const int v = m.faceVertex(f, (b + 1 + i) % n);
+        order.push_back(v);
+        from.push_back(slotOfFace(v, f));
+        dist[v] = 0;
+    }
+    for (size_t at = 0; at < order.size(); ++at) {
+        const int u = order[at];
+        if (dist[u] == radius) continue;
+        const int faces = m.vertexFaceCount(u);
+        for (int step = 0; step < faces; ++step) {
+            const int q = (from[at] + step) % faces, face = m.vertexFace(u, q);
+            const int size = m.faceSize(face);
+            int start = 0;
+            while (m.faceVertex(face, start) != u) ++start;
+            for (int j = 1; j < size; ++j) {
+                const int w = m.faceVertex(face, (start + j) % size);
+                if (dist[w] >= 0) continue;
+                dist[w] = dist[u] + 1;
+                order.push_back(w);
+                from.push_back(slotOfFace(w, face));
+            }
+        }
+    }
+    return order;
+}
+
+// The boundary k-gon at `level` that zero face f of level K0 became (zero faces are kept).
+int ngonAtLevel(const Mesh& m, int corner) {
+    for (int q = 0; q < m.vertexFaceCount(corner); ++q)
+        if (isBoundaryNgon(m, m.vertexFace(corner, q))) return m.vertexFace(corner, q);
+    return -1;
+}
+
+}  // namespace
 
 // G's stencils over the source level as a dense G x S matrix (cached per source level).
 LimitStencilFactory::Impl::EpScheme::Sources& LimitStencilFactory::Impl::sourcesOf(EpScheme& s,
@@ -79,13 +134,19 @@ const LimitStencilFactory::Impl::EpScheme::Sources& LimitStencilFactory::Impl::s
 // stationary in structure and intervals). Returns false if the neighbourhoods are not yet clean.
 bool LimitStencilFactory::Impl::buildSchemes(int K0) {
     refiner.refineTo(K0 + 2);
+    bool anyBoundaryNgon = false;
+    for (int f = 0; f < refiner.mesh(K0).numFaces() && !anyBoundaryNgon; ++f)
+        anyBoundaryNgon = isBoundaryNgon(refiner.mesh(K0), f);
+    if (anyBoundaryNgon) refiner.refineTo(K0 + 3);
     schemes.clear();
     schemeOfCornerFace.clear();
     sectorOfCornerFace.clear();
     const Mesh& m = refiner.mesh(K0);
     for (int f = 0; f < m.numFaces(); ++f) {
-        if (m.faceSize(f) == 4) continue;
-        // An extraordinary zero n-gon: its corners' sector faces, each with the corner at index 0.
+        if (!isExtraordinaryZeroFace(m, f)) continue;
+        const int depthOfPicks = isBoundaryNgon(m, f) ? 2 : 1;
+        // An extraordinary zero n-gon (or a boundary EP's k-gon): its corners' sector faces, each
+        // with the corner at index 0.
         const int n = m.faceSize(f);
         std::vector<int> corner(n);
         for (int i = 0; i < n; ++i) {
@@ -105,35 +166,66 @@ bool LimitStencilFactory::Impl::buildSchemes(int K0) {
             if (corner[i] < 0) return false;
         }
         EpScheme s;
-        s.level = K0 + 1;
+        s.level = K0 + depthOfPicks;
         s.m = std::make_shared<LocalMatrix>();
+        s.m->pickDepth = depthOfPicks;
         // Gather picks at level K (children of corner faces) and at K+1 (children of their corner
         // children); both must have the same structure.
         auto gatherLevel = [&](int level, const std::vector<int>& cornerFaces, std::vector<int>& points,
-                               std::vector<std::array<int, 16>>& picks,
+                               std::vector<std::array<limit::Sparse, 16>>& picks,
                                std::vector<std::array<double, 5>>& pu,
                                std::vector<std::array<double, 5>>& pv, std::vector<int>& nextCorners) {
-            const Mesh& ml = refiner.mesh(level);
+            const int leafLevel = level + depthOfPicks - 1;
+            const Mesh& ml = refiner.mesh(leafLevel);
             std::unordered_map<int, int> index;
+            if (depthOfPicks == 2) {
+                // G is the ring of 5 steps around the k-gon (it holds every leaf patch's points,
+                // 5 steps out at most, and the points those read at the next level), in its
+                // canonical order, so that G at two levels corresponds.
+                const int ngon = ngonAtLevel(ml, m.faceVertex(f, 0));
+                if (ngon < 0) return false;
+                points = ringAround(ml, ngon, 5);
+                for (size_t j = 0; j < points.size(); ++j) index.emplace(points[j], static_cast<int>(j));
+            }
             for (int cf : cornerFaces) {
                 int first, count, kind;
                 children(level, cf, first, count, kind);
                 if (count != 4) return false;
                 nextCorners.push_back(first);
+                std::vector<int> leaves;
                 for (int k = 1; k <= 3; ++k) {
-                    PatchGrid p;
-                    if (!gatherGrid(ml, first + k, false, p)) return false;
-                    std::array<int, 16> pick;
-                    for (int i = 0; i < 16; ++i) {
-                        const int v = p.vertex[i];
-                        if (v < 0) return false;  // a phantom: the boundary is too close
-                        auto it = index.find(v);
-                        if (it == index.end()) {
-                            it = index.emplace(v, static_cast<int>(points.size())).first;
-                            points.push_back(v);
-                        }
-                        pick[i] = it->second;
+                    if (depthOfPicks == 1) {
+                        leaves.push_back(first + k);
+                        continue;
                     }
+                    int first2, count2, kind2;
+                    children(level + 1, first + k, first2, count2, kind2);
+                    if (count2 != 4) return false;
+                    for (int g = 0; g < 4; ++g) leaves.push_back(first2 + g);
+                }
+                for (int leaf : leaves) {
+                    Patch p;
+                    if (depthOfPicks == 1) {
+                        // At an interior EP every point must be a vertex: a phantom means the
+                        // boundary is too close, and the next level is tried.
+                        PatchGrid grid;
+                        if (!gatherGrid(ml, leaf, false, grid)) return false;
+                        for (int v : grid.vertex)
+                            if (v < 0) return false;
+                    }
+                    // At a boundary EP the phantoms beyond the boundary are part of the scheme.
+                    if (!gatherPatch(ml, leaf, false, p)) return false;
+                    std::array<limit::Sparse, 16> pick;
+                    for (int i = 0; i < 16; ++i)
+                        for (const auto& [v, w] : p.points[i]) {
+                            auto it = index.find(v);
+                            if (it == index.end()) {
+                                if (depthOfPicks == 2) return false;  // outside the ring
+                                it = index.emplace(v, static_cast<int>(points.size())).first;
+                                points.push_back(v);
+                            }
+                            pick[i].push_back({it->second, w});
+                        }
                     picks.push_back(pick);
                     std::array<double, 5> a, b;
                     std::copy(p.intervalsU, p.intervalsU + 5, a.begin());
@@ -145,7 +237,7 @@ bool LimitStencilFactory::Impl::buildSchemes(int K0) {
             return true;
         };
         std::vector<int> next1, next2, points2;
-        std::vector<std::array<int, 16>> picks2;
+        std::vector<std::array<limit::Sparse, 16>> picks2;
         std::vector<std::array<double, 5>> pu2, pv2;
         if (!gatherLevel(K0 + 1, corner, s.points, s.m->picks, s.m->pickU, s.m->pickV, next1)) return false;
         if (!gatherLevel(K0 + 2, next1, points2, picks2, pu2, pv2, next2)) return false;
@@ -155,7 +247,7 @@ bool LimitStencilFactory::Impl::buildSchemes(int K0) {
                 if (std::abs(2 * pu2[i][k] - s.m->pickU[i][k]) > 1e-14 * (1 + s.m->pickU[i][k]) ||
                     std::abs(2 * pv2[i][k] - s.m->pickV[i][k]) > 1e-14 * (1 + s.m->pickV[i][k]))
                     return false;
-        const StencilTable<double>& t = refiner.levelTable(K0 + 2);
+        const StencilTable<double>& t = refiner.levelTable(K0 + 1 + depthOfPicks);
         std::map<int, int> col;
         for (size_t j = 0; j < s.points.size(); ++j) col[s.points[j]] = static_cast<int>(j);
         const int G = static_cast<int>(s.points.size());
@@ -224,7 +316,7 @@ void LimitStencilFactory::Impl::ensureSchemes(int sourceLevel) {
     // whole mesh to build them would be wasted.
     const Mesh& h = refiner.hybridMesh();
     bool anyNgon = false;
-    for (int f = 0; f < h.numFaces() && !anyNgon; ++f) anyNgon = h.faceSize(f) != 4;
+    for (int f = 0; f < h.numFaces() && !anyNgon; ++f) anyNgon = isExtraordinaryZeroFace(h, f);
     if (!anyNgon) {
         k0 = -1;
         return;
@@ -248,20 +340,43 @@ void LimitStencilFactory::Impl::evaluateAtScheme(int face, double u, double v, F
         fr.descend(2, 0, 0, 2);
         ++depth;
     }
+    // The leaf patch holding (cu, cv) of corner-face child `child` (1..3): the child itself, or
+    // at pickDepth 2 its child, with (cu, cv) and the frame moved into it.
+    const int leavesPerSector = s.m->pickDepth == 1 ? 3 : 12;
+    auto leafOf = [&](int child, double& cu, double& cv, Frame& f) {
+        if (s.m->pickDepth == 1) return sector * 3 + (child - 1);
+        const int g = childContaining(4, 0, cu, cv);
+        intoChild(4, 0, g, cu, cv, f);
+        return sector * leavesPerSector + (child - 1) * 4 + g;
+    };
     auto addPatch = [&](int child, double cu, double cv, int only, double scale,
                         Eigen::RowVectorXd* target) {
-        const int pickIndex = sector * 3 + (child - 1);
+        Frame f;
+        const int pickIndex = leafOf(child, cu, cv, f);
         Patch p;
         std::copy(s.m->pickU[pickIndex].begin(), s.m->pickU[pickIndex].end(), p.intervalsU);
         std::copy(s.m->pickV[pickIndex].begin(), s.m->pickV[pickIndex].end(), p.intervalsV);
         const auto w = patchWeights(p, cu, cv);
-        for (int i = 0; i < 16; ++i) target[0](s.m->picks[pickIndex][i]) += scale * w[only][i];
+        // Into the child's frame (the identity at pickDepth 1, where x is w[only][i] unchanged).
+        const double* t = f.t;
+        for (int i = 0; i < 16; ++i) {
+            double x = w[only][i];
+            if (s.m->pickDepth != 1) {
+                if (only == kDu) x = t[0] * w[kDu][i] + t[1] * w[kDv][i];
+                if (only == kDv) x = t[2] * w[kDu][i] + t[3] * w[kDv][i];
+                if (only == kDuu) x = t[0] * t[0] * w[kDuu][i] + 2 * t[0] * t[1] * w[kDuv][i] + t[1] * t[1] * w[kDvv][i];
+                if (only == kDuv)
+                    x = t[0] * t[2] * w[kDuu][i] + (t[0] * t[3] + t[1] * t[2]) * w[kDuv][i] + t[1] * t[3] * w[kDvv][i];
+                if (only == kDvv) x = t[2] * t[2] * w[kDuu][i] + 2 * t[2] * t[3] * w[kDuv][i] + t[3] * t[3] * w[kDvv][i];
+            }
+            for (const auto& [g, c] : s.m->picks[pickIndex][i]) target[0](g) += scale * x * c;
+        }
     };
     if (std::max(u, v) >= 0.5) {
         const int child = childContaining(4, 0, u, v);
         double cu = u, cv = v;
         intoChild(4, 0, child, cu, cv, fr);
-        const int pickIndex = sector * 3 + (child - 1);
+        const int pickIndex = leafOf(child, cu, cv, fr);
         const EpScheme::Sources& src = sourcesAtDepth(s, sourceLevel, depth);
         Patch p;
         std::copy(s.m->pickU[pickIndex].begin(), s.m->pickU[pickIndex].end(), p.intervalsU);
@@ -283,15 +398,15 @@ void LimitStencilFactory::Impl::evaluateAtScheme(int face, double u, double v, F
         }
         const size_t S = src.vertices.size();
         sumScratch.assign(static_cast<size_t>(row.quantities) * S, 0.0);
-        for (int i = 0; i < 16; ++i) {
-            const Eigen::Index g = s.m->picks[pickIndex][i];
-            for (int k = 0; k < row.quantities; ++k) {
-                const double ck = c[k][i];
-                if (ck == 0.0) continue;
-                const auto& m = k == kPos ? src.pos[depth] : src.der[depth];
-                Eigen::Map<Eigen::RowVectorXd>(&sumScratch[k * S], static_cast<Eigen::Index>(S)) += ck * m.row(g);
-            }
-        }
+        for (int i = 0; i < 16; ++i)
+            for (const auto& [g, weight] : s.m->picks[pickIndex][i])
+                for (int k = 0; k < row.quantities; ++k) {
+                    // weight is 1 except for mirrored phantoms (2, -1): multiplying by it is exact.
+                    const double ck = c[k][i] * weight;
+                    if (ck == 0.0) continue;
+                    const auto& m = k == kPos ? src.pos[depth] : src.der[depth];
+                    Eigen::Map<Eigen::RowVectorXd>(&sumScratch[k * S], static_cast<Eigen::Index>(S)) += ck * m.row(g);
+                }
         if (row.touched.empty()) {
             // The only contribution to this location (the usual case): S distinct sources, no
             // scatter needed. (slot stays -1: clear() only resets the touched entries.)

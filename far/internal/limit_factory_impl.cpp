@@ -17,6 +17,7 @@
 #include <utility>
 
 #include "../error.h"
+#include "split_classes.h"
 #include "local_submesh.h"
 #include "nurss_step.h"
 #include "patch_basis.h"
@@ -27,14 +28,6 @@ using namespace limit;
 
 LimitStencilFactory::Impl::Impl(const Mesh& control, RefineOptions options, bool localRefinement) : refiner(control, options) {
     base = needsNurssStep(control) ? 1 : 0;
-    // Refinement takes boundary EPs (docs/math.md §8); the limit there (the eigenstructure of the
-    // boundary k-gon's local scheme, its characteristic map) is not built yet: refuse, naming it,
-    // rather than evaluate the interior EP scheme on a half fan.
-    for (int v = 0; v < control.numVertices(); ++v)
-        if (control.isBoundaryVertex(v) && control.valence(v) > 3)
-            throw Error("boundary vertex " + std::to_string(v) + " has valence " + std::to_string(control.valence(v)) +
-                        ": limit stencils at extraordinary boundary vertices are not supported yet "
-                        "(refinement is: hnuss refine)");
     // The hybrid step validates the input for the first level. Without local refinement the
     // first split is made (and validated) here too; with it, splits are made where a
     // location needs them, and the submesh factory validates the neighbourhoods of EPs
@@ -129,6 +122,16 @@ const LimitStencilFactory::Impl::DirectPatch& LimitStencilFactory::Impl::directP
     return d;
 }
 
+namespace {
+
+bool touchesBoundaryNgon(const Mesh& m, int v) {
+    for (int q = 0; q < m.vertexFaceCount(v); ++q)
+        if (isBoundaryNgon(m, m.vertexFace(v, q))) return true;
+    return false;
+}
+
+}  // namespace
+
 const LimitStencilFactory::Impl::CachedPatch& LimitStencilFactory::Impl::cachedPatch(int sourceLevel, int level, bool hybrid, int face) {
     const uint64_t key = (static_cast<uint64_t>(sourceLevel) << 56) |
                          (static_cast<uint64_t>(level) << 40) | (static_cast<uint64_t>(hybrid) << 36) |
@@ -139,6 +142,14 @@ const LimitStencilFactory::Impl::CachedPatch& LimitStencilFactory::Impl::cachedP
     const Mesh& m = hybrid ? refiner.hybridMesh() : refiner.mesh(level);
     const bool deepEnough = hybrid ? base >= sourceLevel : level >= sourceLevel;
     c.regular = deepEnough && gatherPatch(m, face, !hybrid && level <= base, c.patch);
+    if (c.regular) {
+        // Within a ring of a boundary EP's k-gon the knot structure is no tensor product (docs/math.md
+        // §8): a grid that holds a k-gon corner is not a B-spline patch; its children are.
+        PatchGrid grid;
+        gatherGrid(m, face, false, grid);
+        for (int x : grid.vertex)
+            if (x >= 0 && touchesBoundaryNgon(m, x)) c.regular = false;
+    }
     if (c.regular)
         for (Sparse& pt : c.patch.points) pt = expand(std::move(pt), level, hybrid, sourceLevel);
     return patchCache.emplace(key, std::move(c)).first->second;
@@ -243,7 +254,8 @@ void LimitStencilFactory::Impl::evaluate(int locFace, double u, double v, int so
             evaluateAtScheme(face, u, v, fr, sourceLevel, row);
             return;
         }
-        if (!hybrid && level >= k0 && k0 >= 0)
+        // Faces next to a boundary EP's scheme descend one level more (see cachedPatch).
+        if (!hybrid && level >= k0 + 2 && k0 >= 0)
             throw Error("internal: face " + std::to_string(face) + " of level " + std::to_string(level) +
                         " is neither regular nor next to an extraordinary zero face");
         refiner.refineTo(childLevel);

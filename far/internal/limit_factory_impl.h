@@ -34,12 +34,18 @@ struct LimitStencilFactory::Impl {
         // A as a sparse matrix (each row is one subdivision stencil, about 8 of G entries): the
         // products that step a patch one depth down use it.
         Eigen::SparseMatrix<double, Eigen::RowMajor> sparseA;
-        std::vector<std::array<int, 16>> picks;  // per (sector, child 1..3): indices into G
+        // Per (sector, leaf): each of the 16 patch points as a combination of G's points (one
+        // point, or a mirrored phantom 2 P_0 - P_1 next to the boundary). Leaves are the corner
+        // face's children 1..3 (pickDepth 1), or their 4 children each at a boundary EP
+        // (pickDepth 2): within two rings of a boundary k-gon the knot structure is no tensor
+        // product, so the patches there are taken one level further out (docs/math.md §8).
+        std::vector<std::array<limit::Sparse, 16>> picks;
+        int pickDepth = 1;
         std::vector<std::array<double, 5>> pickU, pickV;
         Eigen::MatrixXd projectorHalf;  // spectral projector of A on its 1/2-eigenspace
         Eigen::RowVectorXd leftOne;     // left eigenvector of 1, summing to 1 (the limit point)
         bool sameAs(const LocalMatrix& o) const {
-            return picks == o.picks && pickU == o.pickU && pickV == o.pickV && A.rows() == o.A.rows() &&
+            return pickDepth == o.pickDepth && picks == o.picks && pickU == o.pickU && pickV == o.pickV && A.rows() == o.A.rows() &&
                    A == o.A;
         }
     };

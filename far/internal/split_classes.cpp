@@ -138,6 +138,14 @@ VertexClass classifyVertex(const SplitLevel& s, int v) {
 
 }  // namespace
 
+bool isBoundaryNgon(const Mesh& m, int f) {
+    return classifyFace(m, f) == FaceClass::Zero && boundaryNgonEdge(m, f) >= 0;
+}
+
+bool isExtraordinaryZeroFace(const Mesh& m, int f) {
+    return (classifyFace(m, f) == FaceClass::Zero && m.faceSize(f) != 4) || isBoundaryNgon(m, f);
+}
+
 SplitLevel classifyForSplit(const Mesh& m, const RefineOptions& options) {
     SplitLevel s{m, options, {}, {}, {}, {}, {}, {}, {}};
     classifyFaces(s);

@@ -55,6 +55,13 @@ struct SplitLevel {
     }
 };
 
+// A zero face whose corners follow a zero-face rule: an extraordinary n-gon inside (n != 4), or
+// the k-gon of a boundary EP (docs/math.md §8; a zero quad for k = 4, told from the zero quads of
+// crossing lines and of zero intervals by its one boundary edge between corners of three faces).
+bool isExtraordinaryZeroFace(const Mesh& m, int f);
+// The k-gon of a boundary EP.
+bool isBoundaryNgon(const Mesh& m, int f);
+
 // Classifies every face, vertex and edge of `m`; throws Error naming the first face or vertex
 // the split cannot handle.
 SplitLevel classifyForSplit(const Mesh& m, const RefineOptions& options);
