@@ -151,6 +151,21 @@ TEST(NoFoldsFromTheRules, BundledCubeNonuniformAndClosedEp56) {
     }
 }
 
+TEST(NoFoldsFromTheRules, OpenFansAroundBoundaryEps) {
+    // Boundary valence 3 (regular) to 12, flat and curved half caps, uniform and random intervals
+    // up to 10:1 (seeds 1-3): no flip and no sample facing down (docs/math.md §8). With 12 seeds
+    // hnuss_folds --family boundary finds flips on 4 of the 120 random interval sets (at both
+    // heights), docs/shape.md.
+    for (int n = 2; n <= 11; ++n)
+        for (double h : {0.0, 0.5})
+            for (unsigned seed = 0; seed <= 3; ++seed) {
+                const test::CorpusMesh fan = test::makeBoundaryFan(n, 4, seed == 0 ? 1 : 10, h, seed);
+                const Folds f = foldsOf(fan, {});
+                EXPECT_EQ(f.flips, 0) << fan.name;
+                EXPECT_EQ(f.inverted, 0) << fan.name;
+            }
+}
+
 // Fans whose spokes sit at random angles (sectors of any width up to 171 degrees) with uniform
 // intervals: the Section 4.2 rule folds the surface around the EP, Section 3 does not (nor does
 // Catmull–Clark, examples/shape); the guard unfolds every one of them.

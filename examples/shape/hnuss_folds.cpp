@@ -86,6 +86,13 @@ std::vector<Entry> family(const std::string& name, int seeds) {
             add(test::makeCone(n, 1, 1.0), true);
             add(test::makeCappedCylinder(n, 2, 1.0), true);
         }
+    } else if (name == "boundary") {
+        // EPs on the boundary: boundary valence 3 (regular) to 12, flat and curved half caps.
+        for (int n = 2; n <= 11; ++n)
+            for (double h : {0.0, 0.5}) {
+                add(test::makeBoundaryFan(n, 4, 1, h, 0), true);
+                for (int s = 1; s <= seeds; ++s) add(test::makeBoundaryFan(n, 4, 10, h, s), false);
+            }
     } else if (name == "uneven") {
         for (int n : valences)
             for (int s = 1; s <= seeds; ++s) {
@@ -98,7 +105,7 @@ std::vector<Entry> family(const std::string& name, int seeds) {
     return out;
 }
 
-const std::vector<std::string> kFamilies = {"cubes", "caps", "closed", "adjacent", "triangles", "uneven"};
+const std::vector<std::string> kFamilies = {"cubes", "caps", "closed", "adjacent", "triangles", "uneven", "boundary"};
 const char* const kVariants[] = {"section42 unguarded", "section42 (default)", "section3", "Catmull-Clark"};
 constexpr int kNumVariants = 4;
 
@@ -154,7 +161,7 @@ void writeObj(const std::string& dir, const test::CorpusMesh& m) {
 
 int usage(const char* why) {
     if (why) std::cerr << "hnuss_folds: " << why << "\n";
-    std::cerr << "usage: hnuss_folds [--family cubes|caps|closed|adjacent|triangles|uneven|all] [--seeds S]\n"
+    std::cerr << "usage: hnuss_folds [--family cubes|caps|closed|adjacent|triangles|uneven|boundary|all] [--seeds S]\n"
                  "                   [--samples K] [--list] [--json] [--write DIR]\n";
     return why ? 2 : 0;
 }

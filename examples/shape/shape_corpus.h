@@ -160,6 +160,55 @@ inline CorpusMesh makeCapFan(int n, int k, double ratio, double height, unsigned
     return m;
 }
 
+// Open fan of n sectors (k x k quads each) over half a spherical cap: the EP lies on the boundary
+// with n faces (boundary valence n + 1), spokes 0 and n along the boundary at angles 0 and pi,
+// spoke i at pi i / n; random intervals per strip up to ratio:1 (docs/math.md §8).
+inline CorpusMesh makeBoundaryFan(int n, int k, double ratio, double height, unsigned seed) {
+    CorpusMesh m;
+    char heightText[16];
+    std::snprintf(heightText, sizeof heightText, "%g", height);
+    m.name = "boundary fan n=" + std::to_string(n) + " ratio " + std::to_string(static_cast<int>(ratio)) +
+             " height " + heightText + " seed " + std::to_string(seed);
+    far::TopologyDescriptor& t = m.topology;
+    auto spoke = [&](int i, int a) { return 1 + i * k + (a - 1); };  // spokes 0..n
+    const int interiorBase = 1 + (n + 1) * k;
+    auto vertexAt = [&](int i, int a, int b) {
+        if (a == 0 && b == 0) return 0;
+        if (b == 0) return spoke(i, a);
+        if (a == 0) return spoke(i + 1, b);
+        return interiorBase + i * k * k + (a - 1) * k + (b - 1);
+    };
+    t.numVertices = interiorBase + n * k * k;
+    m.positions.assign(static_cast<size_t>(t.numVertices) * 3, 0.0);
+    const double pi = std::acos(-1.0);
+    for (int i = 0; i < n; ++i) {
+        const double a0 = pi * i / n, a1 = pi * (i + 1) / n;
+        for (int a = 0; a <= k; ++a)
+            for (int b = 0; b <= k; ++b) {
+                const int ring = std::max(a, b);
+                const double s = ring == 0 ? 0 : (a == ring ? 0.5 * b / ring : 1 - 0.5 * a / ring);
+                const double ang = a0 + s * (a1 - a0), r = static_cast<double>(ring) / k;
+                const int v = vertexAt(i, a, b);
+                m.positions[3 * v + 0] = r * std::cos(ang);
+                m.positions[3 * v + 1] = r * std::sin(ang);
+                m.positions[3 * v + 2] =
+                    height > 0 ? capHeight(r * std::cos(ang), r * std::sin(ang), 1.0, height) : 0.0;
+            }
+        for (int a = 0; a < k; ++a)
+            for (int b = 0; b < k; ++b) {
+                t.faceVertexCounts.push_back(4);
+                t.faceVertexIndices.insert(t.faceVertexIndices.end(),
+                                           {vertexAt(i, a, b), vertexAt(i, a + 1, b),
+                                            vertexAt(i, a + 1, b + 1), vertexAt(i, a, b + 1)});
+            }
+    }
+    if (ratio > 1) {
+        std::mt19937 rng(seed);
+        randomStripIntervals(t, ratio, rng);
+    }
+    return m;
+}
+
 // Closed fan: two fans of n sectors (k x k quads each), the lower one turned by half a sector so
 // that the rims match (2n valence-3 EPs on the equator), on an ellipsoid with semi-axes (1, 1, c).
 // Valence-n EPs at both poles; random intervals per strip up to ratio:1.
