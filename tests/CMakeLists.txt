@@ -65,6 +65,10 @@ foreach(_src IN LISTS _test_sources)
         target_compile_definitions(${_name} PRIVATE HNUSS_CLI="$<TARGET_FILE:hnuss>")
         add_dependencies(${_name} hnuss)
     endif()
+    if(_name STREQUAL "test_boundary_ep")
+        # OpenSubdiv's Catmull–Clark limit on the same control faces (examples/shape).
+        target_sources(${_name} PRIVATE "${PROJECT_SOURCE_DIR}/examples/shape/catmark_samples.cpp")
+    endif()
     if(_name STREQUAL "test_fuzz_regressions")
         # The fuzz targets' bodies and oracles (fuzz/fuzz_targets.h), run on the kept inputs.
         target_sources(${_name} PRIVATE "${PROJECT_SOURCE_DIR}/fuzz/fuzz_targets.cpp")

@@ -19,6 +19,9 @@
 #include <vector>
 
 #include "bspline_reference.h"
+#include "examples/shape/catmark_samples.h"
+#include "examples/shape/fold_measure.h"
+#include "examples/shape/shape_corpus.h"
 #include "far/error.h"
 #include "far/limit_stencil_factory.h"
 #include "far/mesh.h"
@@ -599,6 +602,40 @@ TEST(BoundaryEp, TheLimitOfAnOpenTriangleMeshIsWatertight) {
     for (size_t i = 0; i < at.size(); i += 2)
         for (int dd = 0; dd < 3; ++dd) worst = std::max(worst, std::abs(lp.position[3 * i + dd] - lp.position[3 * i + 3 + dd]));
     EXPECT_LT(worst, 1e-12);
+}
+
+// With uniform intervals HNUSS and OpenSubdiv's Catmull–Clark (edge and corner) are one bicubic
+// B-spline wherever a face's 4 x 4 grid holds no EP: on the open fans around boundary EPs they
+// agree there to round-off, and differ near the EP (the schemes' rules there are not the same).
+TEST(BoundaryEp, UniformFansAreCatmullClarkAwayFromTheEp) {
+    if (!shape::haveCatmark()) GTEST_SKIP() << "this build has no OpenSubdiv";
+    for (int n = 2; n <= 7; ++n)
+        for (double h : {0.0, 0.5}) {
+            const test::CorpusMesh fan = test::makeBoundaryFan(n, 4, 1, h, 0);
+            SCOPED_TRACE(fan.name);
+            const Mesh mesh = Mesh::fromDescriptor(fan.topology);
+            const test::LimitSamples ours = test::sampleLimit(mesh, fan.positions, {}, 4);
+            const test::LimitSamples cc = shape::sampleCatmarkOnControlFaces(fan, 4);
+            ASSERT_EQ(ours.points.position.size(), cc.points.position.size());
+            double away = 0, near = 0;
+            for (int f = 0; f < mesh.numFaces(); ++f) {
+                bool nearEp = false;  // the 4 x 4 grid holds vertex 0, the EP (n >= 3)
+                for (int c = 0; c < 4; ++c) {
+                    const int v = mesh.faceVertex(f, c);
+                    for (int q = 0; q < mesh.vertexFaceCount(v); ++q)
+                        for (int j = 0; j < 4; ++j) nearEp = nearEp || mesh.faceVertex(mesh.vertexFace(v, q), j) == 0;
+                }
+                for (size_t k = 25 * 3 * static_cast<size_t>(f); k < 25 * 3 * static_cast<size_t>(f + 1); ++k) {
+                    const double d = std::abs(ours.points.position[k] - cc.points.position[k]);
+                    double& worst = nearEp && n >= 3 ? near : away;
+                    worst = std::max(worst, d);
+                }
+            }
+            EXPECT_LT(away, 1e-12);
+            if (n >= 3) {
+                EXPECT_GT(near, 1e-4) << "the comparison sees no difference even at the EP";
+            }
+        }
 }
 
 }  // namespace

@@ -22,6 +22,10 @@ test::LimitSamples sampleCatmark(const test::CorpusMesh&, int) {
     throw std::runtime_error("this build has no OpenSubdiv (install libosd-dev and reconfigure)");
 }
 
+test::LimitSamples sampleCatmarkOnControlFaces(const test::CorpusMesh&, int) {
+    throw std::runtime_error("this build has no OpenSubdiv (install libosd-dev and reconfigure)");
+}
+
 #else
 
 namespace {
@@ -56,6 +60,45 @@ std::unique_ptr<Osd::Far::TopologyRefiner> makeRefiner(int numVertices, const st
 
 bool haveCatmark() { return true; }
 
+namespace {
+
+test::LimitSamples sampleFaces(const Osd::Far::TopologyRefiner& refiner, const Point* points, int perSide) {
+    Osd::Bfr::RefinerSurfaceFactory<> factory(refiner);
+    const Osd::Bfr::Surface<double>::PointDescriptor desc(3);
+    test::LimitSamples s;
+    s.faces = refiner.GetLevel(0).GetNumFaces();
+    s.perSide = perSide;
+    for (int f = 0; f < s.faces; ++f) {
+        Osd::Bfr::Surface<double> surface;
+        if (!factory.InitVertexSurface(f, &surface)) throw std::runtime_error("Bfr: no surface for a face");
+        std::vector<double> patch(3 * static_cast<size_t>(surface.GetNumPatchPoints()));
+        surface.PreparePatchPoints(&points[0].p[0], desc, patch.data(), desc);
+        for (int j = 0; j <= perSide; ++j)
+            for (int i = 0; i <= perSide; ++i) {
+                const double uv[2] = {static_cast<double>(i) / perSide, static_cast<double>(j) / perSide};
+                double x[3], du[3], dv[3];
+                surface.Evaluate(uv, patch.data(), desc, x, du, dv);
+                s.points.position.insert(s.points.position.end(), x, x + 3);
+                s.points.du.insert(s.points.du.end(), du, du + 3);
+                s.points.dv.insert(s.points.dv.end(), dv, dv + 3);
+            }
+    }
+    return s;
+}
+
+}  // namespace
+
+test::LimitSamples sampleCatmarkOnControlFaces(const test::CorpusMesh& mesh, int perSide) {
+    const far::TopologyDescriptor& t = mesh.topology;
+    for (int n : t.faceVertexCounts)
+        if (n != 4) throw std::runtime_error("sampleCatmarkOnControlFaces: a face is not a quad");
+    auto refiner = makeRefiner(t.numVertices, t.faceVertexCounts, t.faceVertexIndices);
+    std::vector<Point> points(static_cast<size_t>(t.numVertices));
+    for (int v = 0; v < t.numVertices; ++v)
+        for (int c = 0; c < 3; ++c) points[v].p[c] = mesh.positions[3 * static_cast<size_t>(v) + c];
+    return sampleFaces(*refiner, points.data(), perSide);
+}
+
 test::LimitSamples sampleCatmark(const test::CorpusMesh& mesh, int perSide) {
     const far::TopologyDescriptor& t = mesh.topology;
     auto control = makeRefiner(t.numVertices, t.faceVertexCounts, t.faceVertexIndices);
@@ -75,32 +118,7 @@ test::LimitSamples sampleCatmark(const test::CorpusMesh& mesh, int perSide) {
         for (int k = 0; k < fv.size(); ++k) indices.push_back(fv[k]);
     }
     auto quads = makeRefiner(level1.GetNumVertices(), counts, indices);
-    Osd::Bfr::RefinerSurfaceFactory<> factory(*quads);
-    const Osd::Bfr::Surface<double>::PointDescriptor desc(3);
-
-    test::LimitSamples s;
-    s.faces = static_cast<int>(counts.size());
-    s.perSide = perSide;
-    const size_t n = static_cast<size_t>(s.faces) * (perSide + 1) * (perSide + 1) * 3;
-    s.points.position.reserve(n);
-    s.points.du.reserve(n);
-    s.points.dv.reserve(n);
-    for (int f = 0; f < s.faces; ++f) {
-        Osd::Bfr::Surface<double> surface;
-        if (!factory.InitVertexSurface(f, &surface)) throw std::runtime_error("Bfr: no surface for a face");
-        std::vector<double> patch(3 * static_cast<size_t>(surface.GetNumPatchPoints()));
-        surface.PreparePatchPoints(&dst[0].p[0], desc, patch.data(), desc);
-        for (int j = 0; j <= perSide; ++j)
-            for (int i = 0; i <= perSide; ++i) {
-                const double uv[2] = {static_cast<double>(i) / perSide, static_cast<double>(j) / perSide};
-                double x[3], du[3], dv[3];
-                surface.Evaluate(uv, patch.data(), desc, x, du, dv);
-                s.points.position.insert(s.points.position.end(), x, x + 3);
-                s.points.du.insert(s.points.du.end(), du, du + 3);
-                s.points.dv.insert(s.points.dv.end(), dv, dv + 3);
-            }
-    }
-    return s;
+    return sampleFaces(*quads, dst, perSide);
 }
 
 #endif

@@ -16,4 +16,9 @@ bool haveCatmark();
 // (perSide + 1)^2 times per level-1 quad with Bfr. Throws std::runtime_error without OpenSubdiv.
 test::LimitSamples sampleCatmark(const test::CorpusMesh& mesh, int perSide);
 
+// The same limit sampled on the control faces themselves ((perSide + 1)^2 per face, row-major, u
+// inner, (u, v) as hnuss's: docs/conventions.md §2), for comparing with test::sampleLimit point
+// by point. All faces must be quads.
+test::LimitSamples sampleCatmarkOnControlFaces(const test::CorpusMesh& mesh, int perSide);
+
 }  // namespace hnuss::shape

@@ -114,16 +114,40 @@ struct Result {
     long flips[kNumVariants] = {-1, -1, -1, -1};  // -1: not measured
     long inverted[kNumVariants] = {-1, -1, -1, -1};
     int blended = 0, foldsWithEither = 0;
+    // Uniform all-quad meshes: the largest distance between the default rule's limit and
+    // Catmull–Clark's at the same (face, u, v), over all samples and over the faces whose 1-ring
+    // has no EP (where both are the same bicubic B-spline); -1 where not measured.
+    double ccDistance = -1, ccDistanceAway = -1;
 };
+
+// Faces whose 4 x 4 control grid (every vertex of the faces around its corners) holds no EP,
+// inside or on the boundary (a boundary vertex of more than two faces).
+std::vector<char> awayFromEps(const far::Mesh& m) {
+    std::vector<char> irregular(m.numVertices(), 0), away(m.numFaces(), 1);
+    for (int v = 0; v < m.numVertices(); ++v)
+        irregular[v] = m.isBoundaryVertex(v) ? m.valence(v) > 3 : m.valence(v) != 4;
+    for (int f = 0; f < m.numFaces(); ++f)
+        for (int c = 0; c < m.faceSize(f); ++c) {
+            const int v = m.faceVertex(f, c);
+            for (int k = 0; k < m.vertexFaceCount(v); ++k) {
+                const int g = m.vertexFace(v, k);
+                for (int j = 0; j < m.faceSize(g); ++j)
+                    if (irregular[m.faceVertex(g, j)]) away[f] = 0;
+            }
+        }
+    return away;
+}
 
 Result measure(const Entry& e, int samples) {
     Result r;
     r.name = e.mesh.name;
     const far::Mesh mesh = far::Mesh::fromDescriptor(e.mesh.topology);
+    test::LimitSamples guardedSamples;
     auto run = [&](int variant, const far::RefineOptions& options) {
         const test::LimitSamples s = test::sampleLimit(mesh, e.mesh.positions, options, samples);
         r.flips[variant] = test::countFlips(s);
         r.inverted[variant] = test::countInverted(s, e.mesh.radialReference);
+        if (variant == 1) guardedSamples = s;
     };
     run(0, {});
     const far::FoldGuardResult guard = far::guardFirstLevel(mesh, e.mesh.positions, 3, {});
@@ -140,6 +164,21 @@ Result measure(const Entry& e, int samples) {
         const test::LimitSamples s = shape::sampleCatmark(e.mesh, samples / 2);
         r.flips[3] = test::countFlips(s);
         r.inverted[3] = test::countInverted(s, e.mesh.radialReference);
+        bool quads = true;
+        for (int n : e.mesh.topology.faceVertexCounts) quads = quads && n == 4;
+        if (quads) {
+            const test::LimitSamples cc = shape::sampleCatmarkOnControlFaces(e.mesh, samples);
+            const std::vector<char> away = awayFromEps(mesh);
+            const size_t perFace = static_cast<size_t>(samples + 1) * (samples + 1);
+            r.ccDistance = r.ccDistanceAway = 0;
+            for (size_t q = 0; q < cc.points.position.size() / 3; ++q) {
+                double d = 0;
+                for (int c = 0; c < 3; ++c)
+                    d = std::max(d, std::abs(cc.points.position[3 * q + c] - guardedSamples.points.position[3 * q + c]));
+                r.ccDistance = std::max(r.ccDistance, d);
+                if (away[q / perFace]) r.ccDistanceAway = std::max(r.ccDistanceAway, d);
+            }
+        }
     }
     return r;
 }
@@ -230,6 +269,9 @@ int main(int argc, char** argv) {
                     if (r.flips[v] >= 0)
                         std::cout << ", \"" << keys[v] << "\": {\"flips\": " << r.flips[v]
                                   << ", \"inverted\": " << r.inverted[v] << "}";
+                if (r.ccDistance >= 0)
+                    std::cout << ", \"distance_to_catmull_clark\": {\"all\": " << r.ccDistance
+                              << ", \"away_from_eps\": " << r.ccDistanceAway << "}";
                 std::cout << "}";
             }
             std::cout << "\n  ]";
@@ -268,8 +310,24 @@ int main(int argc, char** argv) {
                 for (int v = 0; v < kNumVariants; ++v)
                     if (r.flips[v] >= 0) std::printf(" %ld/%ld", r.flips[v], r.inverted[v]);
                     else std::printf("   -");
-                std::printf("  blended %d either %d\n", r.blended, r.foldsWithEither);
+                std::printf("  blended %d either %d", r.blended, r.foldsWithEither);
+                if (r.ccDistance >= 0) std::printf("  to CC %.2g (%.2g away from EPs)", r.ccDistance, r.ccDistanceAway);
+                std::printf("\n");
             }
+    }
+    // The distance to Catmull–Clark where it was measured (uniform all-quad meshes).
+    for (const std::string& name : names) {
+        double all = -1, away = -1;
+        int measured = 0;
+        for (const Result& r : results[name])
+            if (r.ccDistance >= 0) {
+                ++measured;
+                all = std::max(all, r.ccDistance);
+                away = std::max(away, r.ccDistanceAway);
+            }
+        if (measured > 0)
+            std::printf("%-10s largest distance to Catmull-Clark at the same (face, u, v), %d uniform meshes: %.3g, "
+                        "%.3g on faces away from EPs\n", name.c_str(), measured, all, away);
     }
     return 0;
 }
