@@ -131,7 +131,9 @@ const LimitStencilFactory::Impl::EpScheme::Sources& LimitStencilFactory::Impl::s
 
 // Local schemes at corner faces of level K0: G = points of the three regular children of every
 // sector's corner face at level K0+1; A from the table of level K0+2 (checked closed on G and
-// stationary in structure and intervals). Returns false if the neighbourhoods are not yet clean.
+// stationary in structure and intervals). At a boundary EP's k-gon the leaves are those
+// children's children at K0+2, G the ring of 5 steps around the k-gon there, and A comes from
+// the table of K0+3 (docs/math.md §8). Returns false if the neighbourhoods are not yet clean.
 bool LimitStencilFactory::Impl::buildSchemes(int K0) {
     refiner.refineTo(K0 + 2);
     bool anyBoundaryNgon = false;
