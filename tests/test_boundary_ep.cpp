@@ -95,6 +95,33 @@ Fan halfFan(int k, double h, double ratio, unsigned seed, int g = 2, double turn
     return fan;
 }
 
+// An open triangle mesh: a disk of 6 + 12 triangles around a valence-6 centre on a paraboloid;
+// its boundary vertices have 3 triangles or 2.
+Fan triangleDisk() {
+    Fan disk;
+    far::TopologyDescriptor& d = disk.desc;
+    std::vector<double>& p = disk.points;
+    p = {0, 0, 0};
+    for (int ring = 1; ring <= 2; ++ring)
+        for (int i = 0; i < 6 * ring; ++i) {
+            const double r = 0.5 * ring, t = 2 * kPi * i / (6 * ring);
+            p.insert(p.end(), {r * std::cos(t), r * std::sin(t), 0.2 * r * r});
+        }
+    d.numVertices = 19;
+    const auto tri = [&](int a, int b, int c) {
+        d.faceVertexCounts.push_back(3);
+        d.faceVertexIndices.insert(d.faceVertexIndices.end(), {a, b, c});
+    };
+    for (int i = 0; i < 6; ++i) tri(0, 1 + i, 1 + (i + 1) % 6);
+    for (int i = 0; i < 6; ++i) {
+        const int a = 1 + i, b = 1 + (i + 1) % 6, o = 7 + 2 * i;
+        tri(a, o, o + 1);
+        tri(a, o + 1, b);
+        tri(b, o + 1, 7 + (2 * i + 2) % 12);
+    }
+    return disk;
+}
+
 // The boundary chain from the vertex at (x0, 0) to the one at (-x0, 0) along the x axis.
 std::vector<int> axisChain(const Mesh& m, const std::vector<double>& p, double x0) {
     int start = -1;
@@ -366,25 +393,9 @@ TEST(BoundaryEp, RefinedNetsOfOpenFansFoldInOneKnownCase) {
 // Before, "boundary vertex 8 has valence 4" stopped it, as every such mesh. The level-3 net is not
 // folded (all 1710 quads face up on this paraboloid).
 TEST(BoundaryEp, OpenTriangleMeshesRefine) {
-    far::TopologyDescriptor d;
-    std::vector<double> p = {0, 0, 0};
-    for (int ring = 1; ring <= 2; ++ring)
-        for (int i = 0; i < 6 * ring; ++i) {
-            const double r = 0.5 * ring, t = 2 * kPi * i / (6 * ring);
-            p.insert(p.end(), {r * std::cos(t), r * std::sin(t), 0.2 * r * r});
-        }
-    d.numVertices = 19;
-    const auto tri = [&](int a, int b, int c) {
-        d.faceVertexCounts.push_back(3);
-        d.faceVertexIndices.insert(d.faceVertexIndices.end(), {a, b, c});
-    };
-    for (int i = 0; i < 6; ++i) tri(0, 1 + i, 1 + (i + 1) % 6);
-    for (int i = 0; i < 6; ++i) {
-        const int a = 1 + i, b = 1 + (i + 1) % 6, o = 7 + 2 * i;
-        tri(a, o, o + 1);
-        tri(a, o + 1, b);
-        tri(b, o + 1, 7 + (2 * i + 2) % 12);
-    }
+    const Fan disk = triangleDisk();
+    const far::TopologyDescriptor& d = disk.desc;
+    const std::vector<double>& p = disk.points;
     Refiner refiner(Mesh::fromDescriptor(d));
     ASSERT_NO_THROW(refiner.refineTo(3));
     const std::vector<double> q = far::refinePoints(refiner, 3, p, 3);
@@ -566,25 +577,9 @@ TEST(BoundaryEp, TheLimitIsWhereRefinementGoesAndDerivativesMatchPositions) {
 
 // `hnuss limit`'s path: an open triangle mesh (boundary EPs after the NURSS step) is watertight.
 TEST(BoundaryEp, TheLimitOfAnOpenTriangleMeshIsWatertight) {
-    far::TopologyDescriptor d;
-    std::vector<double> p = {0, 0, 0};
-    for (int ring = 1; ring <= 2; ++ring)
-        for (int i = 0; i < 6 * ring; ++i) {
-            const double r = 0.5 * ring, t = 2 * kPi * i / (6 * ring);
-            p.insert(p.end(), {r * std::cos(t), r * std::sin(t), 0.2 * r * r});
-        }
-    d.numVertices = 19;
-    const auto tri = [&](int a, int b, int c) {
-        d.faceVertexCounts.push_back(3);
-        d.faceVertexIndices.insert(d.faceVertexIndices.end(), {a, b, c});
-    };
-    for (int i = 0; i < 6; ++i) tri(0, 1 + i, 1 + (i + 1) % 6);
-    for (int i = 0; i < 6; ++i) {
-        const int a = 1 + i, b = 1 + (i + 1) % 6, o = 7 + 2 * i;
-        tri(a, o, o + 1);
-        tri(a, o + 1, b);
-        tri(b, o + 1, 7 + (2 * i + 2) % 12);
-    }
+    const Fan disk = triangleDisk();
+    const far::TopologyDescriptor& d = disk.desc;
+    const std::vector<double>& p = disk.points;
     // After the NURSS step each triangle is 3 quads: location face 3 t + c is corner c's quad,
     // (0, 0) at the triangle's corner, (1, 1) at its centre; neighbouring quads of one triangle
     // share the edge from the edge midpoint to the centre.

@@ -95,6 +95,29 @@ inline double capHeight(double x, double y, double extent, double height) {
     return std::sqrt(R * R - r2) - (R - height);
 }
 
+// One sector of a fan: its (k + 1)^2 grid points between the spokes at angles a0 and a1, in rings
+// at radius max(a, b) spread evenly in angle, on a spherical cap of `height` (0: flat), and its
+// k x k quads. vertexAt(a, b) numbers the grid (a along the first spoke, b along the second).
+template <class VertexAt>
+inline void addFanSector(CorpusMesh& m, int k, double a0, double a1, double height, VertexAt vertexAt) {
+    for (int a = 0; a <= k; ++a)
+        for (int b = 0; b <= k; ++b) {
+            const int ring = std::max(a, b);
+            const double s = ring == 0 ? 0 : (a == ring ? 0.5 * b / ring : 1 - 0.5 * a / ring);
+            const double ang = a0 + s * (a1 - a0), r = static_cast<double>(ring) / k;
+            const int v = vertexAt(a, b);
+            m.positions[3 * v + 0] = r * std::cos(ang);
+            m.positions[3 * v + 1] = r * std::sin(ang);
+            m.positions[3 * v + 2] = height > 0 ? capHeight(r * std::cos(ang), r * std::sin(ang), 1.0, height) : 0.0;
+        }
+    for (int a = 0; a < k; ++a)
+        for (int b = 0; b < k; ++b) {
+            m.topology.faceVertexCounts.push_back(4);
+            m.topology.faceVertexIndices.insert(m.topology.faceVertexIndices.end(),
+                                                {vertexAt(a, b), vertexAt(a + 1, b), vertexAt(a + 1, b + 1), vertexAt(a, b + 1)});
+        }
+}
+
 // Open fan of n sectors (k x k quads each) around one EP on a spherical cap; spoke i at angle
 // 2 pi i / n, or, with unevenAngles, at sorted random angles (sectors of any width up to 180
 // degrees); random intervals per strip up to ratio:1 (1 = uniform).
@@ -132,27 +155,7 @@ inline CorpusMesh makeCapFan(int n, int k, double ratio, double height, unsigned
         }());
         m.name += " uneven";
     }
-    for (int i = 0; i < n; ++i) {
-        const double a0 = angle[i], a1 = angle[i + 1];
-        for (int a = 0; a <= k; ++a)
-            for (int b = 0; b <= k; ++b) {
-                // Rings at radius max(a, b), spread evenly in angle across the sector.
-                const int ring = std::max(a, b);
-                const double s = ring == 0 ? 0 : (a == ring ? 0.5 * b / ring : 1 - 0.5 * a / ring);
-                const double ang = a0 + s * (a1 - a0), r = static_cast<double>(ring) / k;
-                const int v = vertexAt(i, a, b);
-                m.positions[3 * v + 0] = r * std::cos(ang);
-                m.positions[3 * v + 1] = r * std::sin(ang);
-                m.positions[3 * v + 2] = capHeight(r * std::cos(ang), r * std::sin(ang), 1.0, height);
-            }
-        for (int a = 0; a < k; ++a)
-            for (int b = 0; b < k; ++b) {
-                t.faceVertexCounts.push_back(4);
-                t.faceVertexIndices.insert(t.faceVertexIndices.end(),
-                                           {vertexAt(i, a, b), vertexAt(i, a + 1, b),
-                                            vertexAt(i, a + 1, b + 1), vertexAt(i, a, b + 1)});
-            }
-    }
+    for (int i = 0; i < n; ++i) addFanSector(m, k, angle[i], angle[i + 1], height, [&](int a, int b) { return vertexAt(i, a, b); });
     if (ratio > 1) {
         std::mt19937 rng(seed);
         randomStripIntervals(t, ratio, rng);
@@ -181,27 +184,8 @@ inline CorpusMesh makeBoundaryFan(int n, int k, double ratio, double height, uns
     t.numVertices = interiorBase + n * k * k;
     m.positions.assign(static_cast<size_t>(t.numVertices) * 3, 0.0);
     const double pi = std::acos(-1.0);
-    for (int i = 0; i < n; ++i) {
-        const double a0 = pi * i / n, a1 = pi * (i + 1) / n;
-        for (int a = 0; a <= k; ++a)
-            for (int b = 0; b <= k; ++b) {
-                const int ring = std::max(a, b);
-                const double s = ring == 0 ? 0 : (a == ring ? 0.5 * b / ring : 1 - 0.5 * a / ring);
-                const double ang = a0 + s * (a1 - a0), r = static_cast<double>(ring) / k;
-                const int v = vertexAt(i, a, b);
-                m.positions[3 * v + 0] = r * std::cos(ang);
-                m.positions[3 * v + 1] = r * std::sin(ang);
-                m.positions[3 * v + 2] =
-                    height > 0 ? capHeight(r * std::cos(ang), r * std::sin(ang), 1.0, height) : 0.0;
-            }
-        for (int a = 0; a < k; ++a)
-            for (int b = 0; b < k; ++b) {
-                t.faceVertexCounts.push_back(4);
-                t.faceVertexIndices.insert(t.faceVertexIndices.end(),
-                                           {vertexAt(i, a, b), vertexAt(i, a + 1, b),
-                                            vertexAt(i, a + 1, b + 1), vertexAt(i, a, b + 1)});
-            }
-    }
+    for (int i = 0; i < n; ++i)
+        addFanSector(m, k, pi * i / n, pi * (i + 1) / n, height, [&](int a, int b) { return vertexAt(i, a, b); });
     if (ratio > 1) {
         std::mt19937 rng(seed);
         randomStripIntervals(t, ratio, rng);
