@@ -7,8 +7,53 @@
 
 namespace hnuss::far {
 
+namespace {
+
+// Corner j of a face's parameter square.
+constexpr int kCornerU[4] = {0, 1, 1, 0}, kCornerV[4] = {0, 0, 1, 1};
+
+bool isBoundaryEp(const Mesh& m, int v) { return m.isBoundaryVertex(v) && m.vertexFaceCount(v) >= 3; }
+
+// Whether edge e at boundary EP v is its first or last interior spoke (slots 1 and valence - 2:
+// slots 0 and valence - 1 are the boundary edges, far/mesh.h).
+bool isSpokeNextToBoundary(const Mesh& m, int v, int e) {
+    const int slot = m.vertexEdgeSlot(v, e);
+    return slot == 1 || slot == m.valence(v) - 2;
+}
+
+// The children of face f's corner square at corner c that continue it along a boundary EP's first
+// or last interior spoke (bits by child = face corner).
+int fineChildrenAt(const Mesh& m, int f, int c) {
+    const int v = m.faceVertex(f, c);
+    if (!isBoundaryEp(m, v)) return 0;
+    int bits = 0;
+    if (isSpokeNextToBoundary(m, v, m.faceEdge(f, c))) bits |= 1 << ((c + 1) % 4);
+    if (isSpokeNextToBoundary(m, v, m.faceEdge(f, (c + 3) % 4))) bits |= 1 << ((c + 3) % 4);
+    return bits;
+}
+
+// Level 0: the faces that continue a boundary EP's corner face along those spokes (across the
+// corner face's side at the spoke's far end).
+std::vector<char> facesToSplitAtLevelZero(const Mesh& m) {
+    std::vector<char> split(m.numFaces(), 0);
+    for (int f = 0; f < m.numFaces(); ++f)
+        for (int c = 0; c < 4; ++c) {
+            const int bits = fineChildrenAt(m, f, c);
+            for (int j = 0; j < 4; ++j) {
+                if (!(bits & (1 << j))) continue;
+                // Child j = c + 1: the far side is f's side j -> j + 1; child j = c - 1: side j - 1 -> j.
+                const int side = j == (c + 1) % 4 ? j : (j + 3) % 4;
+                const int twin = m.heTwin(m.faceOffset(f) + side);
+                if (twin >= 0) split[m.heFace(twin)] = 1;
+            }
+        }
+    return split;
+}
+
+}  // namespace
+
 bool isExtraordinaryPoint(const Mesh& control, int v) {
-    return !control.isBoundaryVertex(v) && control.valence(v) != 4;
+    return control.isBoundaryVertex(v) ? isBoundaryEp(control, v) : control.valence(v) != 4;
 }
 
 std::vector<LimitElement> limitElements(const Mesh& control, int level) {
@@ -19,23 +64,30 @@ std::vector<LimitElement> limitElements(const Mesh& control, int level) {
         if (control.faceSize(f) != 4)
             throw Error("limit elements: face " + std::to_string(f) + " has " +
                         std::to_string(control.faceSize(f)) + " corners (only all-quad control meshes)");
-    // Next to a boundary EP the basis is not one bicubic per square of the ring around it
-    // (docs/math.md §8): which squares are polynomial there is not worked out yet.
-    for (int v = 0; v < control.numVertices(); ++v)
-        if (control.isBoundaryVertex(v) && control.valence(v) > 3)
-            throw Error("limit elements: boundary vertex " + std::to_string(v) + " has valence " +
-                        std::to_string(control.valence(v)) +
-                        ": elements next to extraordinary boundary vertices are not supported yet");
     const int perSide = 1 << level;
     const double size = 1.0 / perSide;
+    const std::vector<char> splitFace = level == 0 ? facesToSplitAtLevelZero(control) : std::vector<char>();
     std::vector<LimitElement> out;
     for (int f = 0; f < control.numFaces(); ++f) {
         if (control.edgeInterval(control.faceEdge(f, 0)) == 0.0 ||
             control.edgeInterval(control.faceEdge(f, 1)) == 0.0)
             continue;
-        int faceEps = 0;
+        int faceEps = 0, fine[4] = {0, 0, 0, 0};
         for (int j = 0; j < 4; ++j)
-            if (isExtraordinaryPoint(control, control.faceVertex(f, j))) faceEps |= 1 << j;
+            if (isExtraordinaryPoint(control, control.faceVertex(f, j))) {
+                faceEps |= 1 << j;
+                fine[j] = fineChildrenAt(control, f, j);
+            }
+        // Level >= 1: the squares next to a corner square that must be split, within the face.
+        std::vector<char> split(static_cast<size_t>(perSide) * perSide, level == 0 ? splitFace[f] : 0);
+        if (level >= 1)
+            for (int c = 0; c < 4; ++c)
+                for (int j = 0; j < 4; ++j)
+                    if (fine[c] & (1 << j)) {
+                        const int a = kCornerU[c] * (perSide - 1) + (kCornerU[j] - kCornerU[c]);
+                        const int b = kCornerV[c] * (perSide - 1) + (kCornerV[j] - kCornerV[c]);
+                        split[static_cast<size_t>(b) * perSide + a] = 1;
+                    }
         for (int b = 0; b < perSide; ++b)
             for (int a = 0; a < perSide; ++a) {
                 LimitElement e;
@@ -44,12 +96,26 @@ std::vector<LimitElement> limitElements(const Mesh& control, int level) {
                 e.v0 = b * size;
                 e.size = size;
                 // The face's corner j lies in the square at its own corner j.
-                const bool low[2] = {a == 0, b == 0}, high[2] = {a == perSide - 1, b == perSide - 1};
-                if ((faceEps & 1) && low[0] && low[1]) e.epCorners |= 1;
-                if ((faceEps & 2) && high[0] && low[1]) e.epCorners |= 2;
-                if ((faceEps & 4) && high[0] && high[1]) e.epCorners |= 4;
-                if ((faceEps & 8) && low[0] && high[1]) e.epCorners |= 8;
-                out.push_back(e);
+                for (int j = 0; j < 4; ++j)
+                    if ((faceEps & (1 << j)) && a == kCornerU[j] * (perSide - 1) && b == kCornerV[j] * (perSide - 1)) {
+                        e.epCorners |= 1 << j;
+                        e.fineChildren |= fine[j];
+                    }
+                if (!split[static_cast<size_t>(b) * perSide + a]) {
+                    out.push_back(e);
+                    continue;
+                }
+                // Only in small meshes does a split square also hold an EP corner: its child there
+                // keeps the flag and the bits.
+                for (int j = 0; j < 4; ++j) {
+                    LimitElement child = e;
+                    child.size = size / 2;
+                    child.u0 = e.u0 + kCornerU[j] * child.size;
+                    child.v0 = e.v0 + kCornerV[j] * child.size;
+                    child.epCorners = e.epCorners & (1 << j);
+                    child.fineChildren = child.epCorners ? e.fineChildren : 0;
+                    out.push_back(child);
+                }
             }
     }
     return out;

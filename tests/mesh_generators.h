@@ -4,8 +4,11 @@
 #include <cmath>
 #include <map>
 #include <random>
+#include <string>
 #include <vector>
 
+#include "far/error.h"
+#include "far/mesh.h"
 #include "far/topology_descriptor.h"
 
 namespace hnuss::test {
@@ -56,6 +59,60 @@ inline Fan makeFan(int n, int k, const std::vector<std::vector<double>>& spokeIn
             const int from = a == 0 ? 0 : spoke(i, a);
             t.intervals.push_back({from, spoke(i, a + 1), spokeIntervals[i][a], 0});
         }
+    return fan;
+}
+
+// An open fan of k sectors over the half plane y >= 0: boundary EP V at the origin with spokes 0
+// and k along the x axis, each sector a g x g grid of quads over the parallelogram of its two
+// spokes; height z = h (x^2 - y^2). Random intervals per strip (log-uniform up to `ratio`:1). Positions: 3 per vertex.
+// (turn = 2π with 2k - 1 sectors gives a full fan, an interior EP: the check of the limit tests.)
+inline Fan makeHalfFan(int k, double h, double ratio, unsigned seed, int g = 2, double turn = std::acos(-1.0)) {
+    Fan fan;
+    std::vector<std::array<double, 2>> xy;
+    const auto id = [&](double x, double y) {
+        for (size_t i = 0; i < xy.size(); ++i)
+            if (std::abs(xy[i][0] - x) < 1e-9 && std::abs(xy[i][1] - y) < 1e-9) return static_cast<int>(i);
+        xy.push_back({x, y});
+        return static_cast<int>(xy.size() - 1);
+    };
+    for (int j = 0; j < k; ++j) {
+        const double ax = std::cos(turn * j / k), ay = std::sin(turn * j / k);
+        const double bx = std::cos(turn * (j + 1) / k), by = std::sin(turn * (j + 1) / k);
+        const auto at = [&](int s, int t) {
+            const double u = double(s) / g, v = double(t) / g;
+            return id(u * ax + v * bx, u * ay + v * by);
+        };
+        for (int s = 0; s < g; ++s)
+            for (int t = 0; t < g; ++t) {
+                fan.topology.faceVertexCounts.push_back(4);
+                for (int c : {at(s, t), at(s + 1, t), at(s + 1, t + 1), at(s, t + 1)})
+                    fan.topology.faceVertexIndices.push_back(c);
+            }
+    }
+    fan.topology.numVertices = static_cast<int>(xy.size());
+    for (const auto& p : xy) fan.positions.insert(fan.positions.end(), {p[0], p[1], h * (p[0] * p[0] - p[1] * p[1])});
+    if (ratio > 1) {
+        // One tag per edge: Mesh refuses two different values on a strip, so tag each edge of the
+        // untagged strips only, found by trying (a strip's first edge decides).
+        std::mt19937 rng(seed);
+        std::uniform_real_distribution<double> ex(0.0, std::log(ratio));
+        const far::Mesh plain = far::Mesh::fromDescriptor(fan.topology);
+        std::vector<far::IntervalTag> tags;
+        for (int e = 0; e < plain.numEdges(); ++e) {
+            const auto ev = plain.edgeVertices(e);
+            std::vector<far::IntervalTag> trial = tags;
+            trial.push_back({ev[0], ev[1], std::exp(ex(rng)), 0});
+            far::TopologyDescriptor d = fan.topology;
+            d.intervals = trial;
+            try {
+                (void)far::Mesh::fromDescriptor(d);
+                tags = trial;
+            } catch (const far::Error&) {
+                // this strip already has its interval
+            }
+        }
+        fan.topology.intervals = tags;
+    }
     return fan;
 }
 

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "bspline_reference.h"
+#include "mesh_generators.h"
 #include "examples/shape/catmark_samples.h"
 #include "examples/shape/fold_measure.h"
 #include "examples/shape/shape_corpus.h"
@@ -36,71 +37,18 @@ namespace {
 
 const double kPi = std::acos(-1.0);
 
-// An open fan of k sectors over the half plane y >= 0: boundary EP V at the origin with spokes 0
-// and k along the x axis, each sector a g x g grid of quads over the parallelogram of its two
-// spokes; height z = h (x^2 - y^2). Random intervals per strip (log-uniform up to `ratio`:1).
-struct Fan {
-    far::TopologyDescriptor desc;
-    std::vector<double> points;  // xyz
-};
+using test::Fan;
 
-// (turn = 2π with 2k - 1 sectors gives a full fan, an interior EP: the check of the limit tests.)
 Fan halfFan(int k, double h, double ratio, unsigned seed, int g = 2, double turn = kPi) {
-    Fan fan;
-    std::vector<std::array<double, 2>> xy;
-    const auto id = [&](double x, double y) {
-        for (size_t i = 0; i < xy.size(); ++i)
-            if (std::abs(xy[i][0] - x) < 1e-9 && std::abs(xy[i][1] - y) < 1e-9) return static_cast<int>(i);
-        xy.push_back({x, y});
-        return static_cast<int>(xy.size() - 1);
-    };
-    for (int j = 0; j < k; ++j) {
-        const double ax = std::cos(turn * j / k), ay = std::sin(turn * j / k);
-        const double bx = std::cos(turn * (j + 1) / k), by = std::sin(turn * (j + 1) / k);
-        const auto at = [&](int s, int t) {
-            const double u = double(s) / g, v = double(t) / g;
-            return id(u * ax + v * bx, u * ay + v * by);
-        };
-        for (int s = 0; s < g; ++s)
-            for (int t = 0; t < g; ++t) {
-                fan.desc.faceVertexCounts.push_back(4);
-                for (int c : {at(s, t), at(s + 1, t), at(s + 1, t + 1), at(s, t + 1)})
-                    fan.desc.faceVertexIndices.push_back(c);
-            }
-    }
-    fan.desc.numVertices = static_cast<int>(xy.size());
-    for (const auto& p : xy) fan.points.insert(fan.points.end(), {p[0], p[1], h * (p[0] * p[0] - p[1] * p[1])});
-    if (ratio > 1) {
-        // One tag per edge: Mesh refuses two different values on a strip, so tag each edge of the
-        // untagged strips only, found by trying (a strip's first edge decides).
-        std::mt19937 rng(seed);
-        std::uniform_real_distribution<double> ex(0.0, std::log(ratio));
-        const Mesh plain = Mesh::fromDescriptor(fan.desc);
-        std::vector<far::IntervalTag> tags;
-        for (int e = 0; e < plain.numEdges(); ++e) {
-            const auto ev = plain.edgeVertices(e);
-            std::vector<far::IntervalTag> trial = tags;
-            trial.push_back({ev[0], ev[1], std::exp(ex(rng)), 0});
-            far::TopologyDescriptor d = fan.desc;
-            d.intervals = trial;
-            try {
-                (void)Mesh::fromDescriptor(d);
-                tags = trial;
-            } catch (const far::Error&) {
-                // this strip already has its interval
-            }
-        }
-        fan.desc.intervals = tags;
-    }
-    return fan;
+    return test::makeHalfFan(k, h, ratio, seed, g, turn);
 }
 
 // An open triangle mesh: a disk of 6 + 12 triangles around a valence-6 centre on a paraboloid;
 // its boundary vertices have 3 triangles or 2.
 Fan triangleDisk() {
     Fan disk;
-    far::TopologyDescriptor& d = disk.desc;
-    std::vector<double>& p = disk.points;
+    far::TopologyDescriptor& d = disk.topology;
+    std::vector<double>& p = disk.positions;
     p = {0, 0, 0};
     for (int ring = 1; ring <= 2; ++ring)
         for (int i = 0; i < 6 * ring; ++i) {
@@ -163,16 +111,16 @@ TEST(BoundaryEp, TheBoundaryIsTheBSplineOfTheBoundaryPolygon) {
         for (unsigned seed : {1u, 2u}) {
             SCOPED_TRACE("k = " + std::to_string(k) + ", seed " + std::to_string(seed));
             const Fan fan = halfFan(k, 0.3, 10.0, seed);
-            const Mesh control = Mesh::fromDescriptor(fan.desc);
+            const Mesh control = Mesh::fromDescriptor(fan.topology);
             Refiner refiner(control);
             constexpr int kLevel = 3;
             refiner.refineTo(kLevel);
-            const std::vector<double> refined = far::refinePoints(refiner, kLevel, fan.points, 3);
-            const std::vector<int> c0 = axisChain(control, fan.points, 1.0);
+            const std::vector<double> refined = far::refinePoints(refiner, kLevel, fan.positions, 3);
+            const std::vector<int> c0 = axisChain(control, fan.positions, 1.0);
             const std::vector<int> cL = axisChain(refiner.mesh(kLevel), refined, 1.0);
             ASSERT_EQ(c0.size(), 5u);
             ASSERT_GT(cL.size(), 8u * 4);
-            const bspline_ref::Curve a = chainCurve(control, fan.points, c0);
+            const bspline_ref::Curve a = chainCurve(control, fan.positions, c0);
             const bspline_ref::Curve b = chainCurve(refiner.mesh(kLevel), refined, cL);
             const int na = a.numPoints(), nb = b.numPoints();
             // Each split halves every interval into two: the knot domain stays the same.
@@ -194,7 +142,7 @@ TEST(BoundaryEp, TheZeroPolygonRuleHasItsDesignedEigenvalues) {
     for (int k = 3; k <= 8; ++k) {
         SCOPED_TRACE("k = " + std::to_string(k));
         const Fan fan = halfFan(k, 0.0, 10.0, 7);
-        Refiner refiner(Mesh::fromDescriptor(fan.desc));
+        Refiner refiner(Mesh::fromDescriptor(fan.topology));
         refiner.refineTo(4);
         const Mesh& m = refiner.mesh(3);
         int ngon = -1;
@@ -324,7 +272,7 @@ TEST(BoundaryEp, TheLocalSchemeHasSubdominantEigenvalueOneHalf) {
                 SCOPED_TRACE("k = " + std::to_string(k) + ", ratio " + std::to_string(ratio) + ", seed " +
                              std::to_string(seed));
                 const Fan fan = halfFan(k, 0.0, ratio, seed);
-                Refiner r(Mesh::fromDescriptor(fan.desc));
+                Refiner r(Mesh::fromDescriptor(fan.topology));
                 r.refineTo(5);
                 const Eigen::MatrixXd A = localMatrix(r, k, 3, 3), B = localMatrix(r, k, 4, 3);
                 ASSERT_GT(A.rows(), 0) << "the ring is not closed under refinement";
@@ -359,9 +307,9 @@ TEST(BoundaryEp, RefinedNetsOfOpenFansFoldInOneKnownCase) {
                 for (unsigned seed = 1; seed <= 12; ++seed) {
                     if (ratio == 1.0 && seed > 1) continue;
                     const Fan fan = halfFan(k, h, ratio, seed);
-                    Refiner refiner(Mesh::fromDescriptor(fan.desc));
+                    Refiner refiner(Mesh::fromDescriptor(fan.topology));
                     refiner.refineTo(4);
-                    const std::vector<double> p = far::refinePoints(refiner, 4, fan.points, 3);
+                    const std::vector<double> p = far::refinePoints(refiner, 4, fan.positions, 3);
                     const Mesh& m = refiner.mesh(4);
                     int down = 0;
                     for (int f = 0; f < m.numFaces(); ++f) {
@@ -394,8 +342,8 @@ TEST(BoundaryEp, RefinedNetsOfOpenFansFoldInOneKnownCase) {
 // folded (all 1710 quads face up on this paraboloid).
 TEST(BoundaryEp, OpenTriangleMeshesRefine) {
     const Fan disk = triangleDisk();
-    const far::TopologyDescriptor& d = disk.desc;
-    const std::vector<double>& p = disk.points;
+    const far::TopologyDescriptor& d = disk.topology;
+    const std::vector<double>& p = disk.positions;
     Refiner refiner(Mesh::fromDescriptor(d));
     ASSERT_NO_THROW(refiner.refineTo(3));
     const std::vector<double> q = far::refinePoints(refiner, 3, p, 3);
@@ -420,8 +368,8 @@ TEST(BoundaryEp, OpenTriangleMeshesRefine) {
 const double kCornerUV[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
 
 far::LimitPoints limitAt(const Fan& fan, const std::vector<far::LimitLocation>& at) {
-    far::LimitStencilFactory factory(Mesh::fromDescriptor(fan.desc));
-    return far::applyLimitTable(factory.create(at), fan.points, 3);
+    far::LimitStencilFactory factory(Mesh::fromDescriptor(fan.topology));
+    return far::applyLimitTable(factory.create(at), fan.positions, 3);
 }
 
 // The limit along the x axis (spokes 0 and k and the boundary edges beyond) is the B-spline of
@@ -431,9 +379,9 @@ TEST(BoundaryEp, TheLimitBoundaryIsTheBSplineCurve) {
         for (unsigned seed : {1u, 2u}) {
             SCOPED_TRACE("k = " + std::to_string(k) + ", seed " + std::to_string(seed));
             const Fan fan = halfFan(k, 0.3, 10.0, seed);
-            const Mesh m = Mesh::fromDescriptor(fan.desc);
-            const std::vector<int> chain = axisChain(m, fan.points, 1.0);
-            const bspline_ref::Curve curve = chainCurve(m, fan.points, chain);
+            const Mesh m = Mesh::fromDescriptor(fan.topology);
+            const std::vector<int> chain = axisChain(m, fan.positions, 1.0);
+            const bspline_ref::Curve curve = chainCurve(m, fan.positions, chain);
             std::vector<int> position(m.numVertices(), -1);
             for (size_t i = 0; i < chain.size(); ++i) position[chain[i]] = static_cast<int>(i);
             // Every face edge between two chain vertices, sampled at 9 points.
@@ -469,7 +417,7 @@ TEST(BoundaryEp, TheLimitIsWatertightAndG1AtTheBoundaryEp) {
         for (double ratio : {1.0, 10.0}) {
             SCOPED_TRACE("k = " + std::to_string(k) + ", ratio " + std::to_string(ratio));
             const Fan fan = halfFan(k, 0.3, ratio, 5);
-            const Mesh m = Mesh::fromDescriptor(fan.desc);
+            const Mesh m = Mesh::fromDescriptor(fan.topology);
             std::vector<far::LimitLocation> at;
             for (int e = 0; e < m.numEdges(); ++e) {
                 if (m.isBoundaryEdge(e)) continue;
@@ -526,7 +474,7 @@ TEST(BoundaryEp, TheLimitIsWhereRefinementGoesAndDerivativesMatchPositions) {
         for (double ratio : {1.0, 10.0}) {
             SCOPED_TRACE("k = " + std::to_string(k) + ", ratio " + std::to_string(ratio));
             const Fan fan = halfFan(k, 0.3, ratio, 2);
-            const Mesh m = Mesh::fromDescriptor(fan.desc);
+            const Mesh m = Mesh::fromDescriptor(fan.topology);
             std::vector<far::LimitLocation> at;
             std::vector<int> vertexOf;
             for (int f = 0; f < m.numFaces(); ++f)
@@ -541,7 +489,7 @@ TEST(BoundaryEp, TheLimitIsWhereRefinementGoesAndDerivativesMatchPositions) {
             for (int w = static_cast<int>(r.hybridParents().size()) - 1; w >= 0; --w) wedge[r.hybridParents()[w]] = w;
             double previous = 0;
             for (int level : {5, 7}) {
-                const std::vector<double> q = far::refinePoints(r, level, fan.points, 3);
+                const std::vector<double> q = far::refinePoints(r, level, fan.positions, 3);
                 double worst = 0;
                 for (size_t i = 0; i < at.size(); ++i)
                     for (int d = 0; d < 3; ++d)
@@ -578,8 +526,8 @@ TEST(BoundaryEp, TheLimitIsWhereRefinementGoesAndDerivativesMatchPositions) {
 // `hnuss limit`'s path: an open triangle mesh (boundary EPs after the NURSS step) is watertight.
 TEST(BoundaryEp, TheLimitOfAnOpenTriangleMeshIsWatertight) {
     const Fan disk = triangleDisk();
-    const far::TopologyDescriptor& d = disk.desc;
-    const std::vector<double>& p = disk.points;
+    const far::TopologyDescriptor& d = disk.topology;
+    const std::vector<double>& p = disk.positions;
     // After the NURSS step each triangle is 3 quads: location face 3 t + c is corner c's quad,
     // (0, 0) at the triangle's corner, (1, 1) at its centre; neighbouring quads of one triangle
     // share the edge from the edge midpoint to the centre.

@@ -2,7 +2,9 @@
 // level-k basis functions (limit stencils over level k) and their u, v derivatives are bicubic
 // polynomials, with non-uniform intervals too (the knot lines of a face are at u, v = j 2^-k:
 // its parameterization is affine in the knots), at level 0 next to EPs too; on squares at an EP
-// corner they are not.
+// corner they are not. Next to an extraordinary boundary vertex the squares that continue a corner
+// square along the first and last interior spokes are bicubic only on their children: listed as
+// such and named by `fineChildren` at every depth (open fans with random intervals).
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -16,6 +18,7 @@
 #include "far/limit_stencil_factory.h"
 #include "far/mesh.h"
 #include "far/obj_io.h"
+#include "mesh_generators.h"
 
 namespace far = hnuss::far;
 
@@ -115,4 +118,82 @@ TEST(LimitElements, BasisIsNotPolynomialOnSquaresAtEps) {
             EXPECT_GT(least, 1e-6) << name << " level " << level;
         }
     }
+}
+
+namespace {
+
+// A square of a face (not necessarily a listed element).
+far::LimitElement square(int face, double u0, double v0, double size) {
+    far::LimitElement e;
+    e.face = face;
+    e.u0 = u0;
+    e.v0 = v0;
+    e.size = size;
+    return e;
+}
+
+const double kCu[4] = {0, 1, 1, 0}, kCv[4] = {0, 0, 1, 1};
+
+}  // namespace
+
+TEST(LimitElements, NextToBoundaryEpsTheListedSplitsMakeEverySquareBicubic) {
+    for (int k : {3, 4, 6})
+        for (double ratio : {1.0, 10.0})
+            for (int level : {0, 1, 2}) {
+                SCOPED_TRACE("k = " + std::to_string(k) + ", ratio " + std::to_string(ratio) + ", level " +
+                             std::to_string(level));
+                const hnuss::test::Fan fan = hnuss::test::makeHalfFan(k, 0.3, ratio, 4, level == 2 ? 2 : 3);
+                const far::Mesh m = far::Mesh::fromDescriptor(fan.topology);
+                far::LimitStencilFactory factory(m);
+                const auto elements = far::limitElements(m, level);
+                std::vector<double> area(m.numFaces(), 0.0);
+                int flagged = 0, split = 0, fine = 0;
+                double worstBicubic = 0, leastAtEp = 1, leastUnsplit = 1;
+                for (const auto& e : elements) {
+                    area[e.face] += e.size * e.size;
+                    if (e.epCorners == 0) {
+                        worstBicubic = std::max(worstBicubic, bicubicResidual(factory, e, level));
+                        if (e.size < 1.0 / (1 << level) && e.u0 == std::floor(e.u0 * (1 << level)) / (1 << level) &&
+                            e.v0 == std::floor(e.v0 * (1 << level)) / (1 << level)) {
+                            // The first child of a listed split: its parent square is not bicubic.
+                            ++split;
+                            leastUnsplit = std::min(leastUnsplit, bicubicResidual(factory, square(e.face, e.u0, e.v0, 2 * e.size), level));
+                        }
+                        continue;
+                    }
+                    ++flagged;
+                    // Down three rings towards the EP corner, as the flags say to integrate.
+                    int c = 0;
+                    while (!(e.epCorners & (1 << c))) ++c;
+                    double u0 = e.u0, v0 = e.v0, size = e.size;
+                    for (int depth = 0; depth < 3; ++depth) {
+                        leastAtEp = std::min(leastAtEp, bicubicResidual(factory, square(e.face, u0, v0, size), level));
+                        const double h = size / 2;
+                        for (int j = 0; j < 4; ++j) {
+                            if (j == c) continue;
+                            const double u = u0 + kCu[j] * h, v = v0 + kCv[j] * h;
+                            if (e.fineChildren & (1 << j)) {
+                                ++fine;
+                                leastUnsplit = std::min(leastUnsplit, bicubicResidual(factory, square(e.face, u, v, h), level));
+                                for (int q = 0; q < 4; ++q)
+                                    worstBicubic = std::max(worstBicubic, bicubicResidual(factory, square(e.face, u + kCu[q] * h / 2, v + kCv[q] * h / 2, h / 2), level));
+                            } else {
+                                worstBicubic = std::max(worstBicubic, bicubicResidual(factory, square(e.face, u, v, h), level));
+                            }
+                        }
+                        u0 += kCu[c] * h;
+                        v0 += kCv[c] * h;
+                        size = h;
+                    }
+                }
+                for (int f = 0; f < m.numFaces(); ++f) EXPECT_NEAR(area[f], 1.0, 1e-15) << "face " << f;
+                EXPECT_EQ(flagged, k);  // one corner square per face at the EP
+                // Spokes 1 and k - 1: one continuing square on each side of each, listed split,
+                // and named by the corner squares at each of the three depths.
+                EXPECT_EQ(split, 4);
+                EXPECT_EQ(fine, 4 * 3);
+                EXPECT_LT(worstBicubic, 1e-10);
+                EXPECT_GT(leastAtEp, 1e-6);
+                EXPECT_GT(leastUnsplit, 1e-6);  // the splits are needed
+            }
 }

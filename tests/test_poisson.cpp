@@ -1,6 +1,7 @@
 // The Poisson example (examples/poisson): Galerkin solutions on HNUSS and Catmull–Clark bases.
 //  1. quadrature: Gauss rules, the EP sub-elements, and errors that do not change with more of them;
-//  2. patch test u = x + y on every bundled square mesh, both schemes: exact (isoparametric);
+//  2. patch test u = x + y on every bundled square mesh, both schemes: exact (isoparametric), and
+//     on flat open fans around a boundary EP (whose elements split next to the EP);
 //     the functions of interior vertices vanish on the boundary;
 //  3. regular mesh: both schemes are the same bicubic B-splines; sin converges at the optimal 4 / 3;
 //     exp only at 2.5 / 1.5, limited by the boundary's end condition (see the comment there), and
@@ -17,6 +18,7 @@
 
 #include "discretization.h"
 #include "far/obj_io.h"
+#include "mesh_generators.h"
 #include "poisson.h"
 
 namespace far = hnuss::far;
@@ -102,6 +104,25 @@ TEST(PoissonQuadrature, ElementAtAnEpHasThreeSPlusOneSubElements) {
     }
 }
 
+TEST(PoissonQuadrature, ChildrenNamedFineAreSplitOnceMore) {
+    // Next to a boundary EP (far/limit_elements.h): children 1 and 3 of each ring are bicubic only
+    // on their own four children, so each ring has 1 + 4 + 4 sub-elements.
+    for (int s : {0, 1, 3}) {
+        std::vector<far::LimitLocation> loc;
+        std::vector<double> w;
+        far::LimitElement e{2, 0.0, 0.0, 0.5, 1};
+        e.fineChildren = 2 | 8;
+        poisson::elementQuadrature(e, 3, s, loc, w);
+        ASSERT_EQ(loc.size(), 9u * (9 * s + 1));
+        double sum = 0;
+        for (size_t i = 0; i < loc.size(); ++i) {
+            sum += w[i];
+            EXPECT_TRUE(loc[i].u > 0 && loc[i].u < 0.5 && loc[i].v > 0 && loc[i].v < 0.5);
+        }
+        EXPECT_NEAR(sum, 0.25, 1e-15);
+    }
+}
+
 // The error at an EP does not change with more sub-elements than the default (16), and does
 // without them (so the subdivision is needed and enough).
 TEST(PoissonQuadrature, EpSubdivisionsDoNotLimitTheError) {
@@ -139,6 +160,26 @@ TEST(PoissonPatchTest, LinearSolutionIsExactOnEveryMeshAndScheme) {
                 // coefficients imposes the Dirichlet data and nothing else).
                 EXPECT_LT(r.maxInteriorTrace, 1e-12) << where;
             }
+}
+
+// Next to an extraordinary boundary vertex (5 faces, uniform and random intervals up to 10:1) the
+// elements' splits (far/limit_elements.h) make the quadrature exact for the linear solution:
+// ignoring `fineChildren` gave L2 errors up to 9e-7 and H1 up to 9e-6.
+TEST(PoissonPatchTest, LinearSolutionIsExactNextToABoundaryEp) {
+    for (double ratio : {1.0, 10.0}) {
+        const hnuss::test::Fan fan = hnuss::test::makeHalfFan(5, 0.0, ratio, 3, 3);
+        far::ObjData obj;
+        obj.topology = fan.topology;
+        obj.positions = fan.positions;
+        poisson::HnussBasisFamily family(obj);
+        for (int level : {0, 1, 2}) {
+            const poisson::LevelResult r = poisson::solvePoisson(*family.atLevel(level), solutions({"linear"}), {});
+            const std::string where = "ratio " + std::to_string(ratio) + " level " + std::to_string(level);
+            EXPECT_LT(r.errors[0].l2, 1e-10) << where;
+            EXPECT_LT(r.errors[0].h1, 1e-8) << where;
+            EXPECT_LT(r.maxInteriorTrace, 1e-12) << where;
+        }
+    }
 }
 
 // The clamped meshes (interval 0 across the outer ring; HNUSS only: Catmull–Clark has no knot

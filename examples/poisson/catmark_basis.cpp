@@ -119,13 +119,16 @@ public:
         boundaryDofs_.resize(nv);
         for (int v = 0; v < nv; ++v) boundaryDofs_[v] = top.IsVertexBoundary(v) ? 1 : 0;
         // Elements: the faces of level k (each one bicubic patch unless it has an EP corner: an
-        // interior vertex of valence != 4); boundary segments: their boundary edges.
+        // interior vertex of valence != 4 or a boundary vertex of 3 faces or more); boundary
+        // segments: their boundary edges.
         for (int f = 0; f < top.GetNumFaces(); ++f) {
             const auto fv = top.GetFaceVertices(f);
             far::LimitElement e;
             e.face = f;
             for (int j = 0; j < 4; ++j)
-                if (!top.IsVertexBoundary(fv[j]) && top.GetVertexFaces(fv[j]).size() != 4) e.epCorners |= 1 << j;
+                if (top.GetVertexFaces(fv[j]).size() != (top.IsVertexBoundary(fv[j]) ? 2 : 4) &&
+                    !(top.IsVertexBoundary(fv[j]) && top.GetVertexFaces(fv[j]).size() == 1))
+                    e.epCorners |= 1 << j;
             elements_.push_back(e);
             // Face edge k joins corners k and k + 1.
             const auto fe = top.GetFaceEdges(f);

@@ -44,7 +44,7 @@ const char* kHelp =
     "                          three); default all\n"
     "  --scheme hnuss|catmark|both   default both (catmark needs OpenSubdiv)\n"
     "  --ep-subdivisions S     halvings of each element at an EP for quadrature (3S+1 sub-elements,\n"
-    "                          Gauss per sub-element); default 16\n"
+    "                          9S+1 next to a boundary EP; Gauss per sub-element); default 16\n"
     "  --gauss N               Gauss points per direction (1..8); default 4\n"
     "  --solver ldlt|cg        sparse LDLT (default) or conjugate gradients with incomplete Cholesky\n"
     "  --alpha corrected|printed, --first-level section42|section3   HNUSS scheme (as `hnuss`)\n"
@@ -182,10 +182,11 @@ std::string num(double x, const char* fmt = "%.17g") {
 
 void printTables(const Options& o, const std::vector<const poisson::Solution*>& sols, const std::vector<Run>& runs) {
     std::printf("Poisson -Laplace(u) = f, Dirichlet u on the boundary (least-squares fit), Gauss %dx%d, "
-                "%d EP subdivisions (%d sub-elements per EP element).\n"
+                "%d EP subdivisions (%d sub-elements per EP element, %d next to a boundary EP).\n"
                 "h = element size in the control faces' parameters; H1 = full H1 norm of the error; "
                 "rate = log2(e(2h) / e(h)).\n",
-                o.solve.gaussPoints, o.solve.gaussPoints, o.solve.epSubdivisions, 3 * o.solve.epSubdivisions + 1);
+                o.solve.gaussPoints, o.solve.gaussPoints, o.solve.epSubdivisions, 3 * o.solve.epSubdivisions + 1,
+                9 * o.solve.epSubdivisions + 1);
     for (size_t m = 0; m < runs.size();) {
         size_t m1 = m;
         while (m1 < runs.size() && runs[m1].mesh == runs[m].mesh) ++m1;

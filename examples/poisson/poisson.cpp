@@ -200,18 +200,26 @@ void elementQuadrature(const far::LimitElement& e, int gaussPoints, int epSubdiv
     }
     struct Cell {
         double u0, v0, size;
-        int eps, depth;
+        int eps, fine, depth;
     };
-    std::vector<Cell> stack{{e.u0, e.v0, e.size, e.epCorners, 0}};
+    const double cu[4] = {0, 1, 1, 0}, cv[4] = {0, 0, 1, 1};
+    std::vector<Cell> stack{{e.u0, e.v0, e.size, e.epCorners, e.fineChildren, 0}};
     while (!stack.empty()) {
         const Cell c = stack.back();
         stack.pop_back();
         if (c.eps != 0 && c.depth < epSubdivisions) {
-            // Child j holds the cell's corner j (and with it that corner's EP flag).
+            // Child j holds the cell's corner j (and with it that corner's EP flag and the fine
+            // children bits, far/limit_elements.h); a child named in `fine` is bicubic only on its
+            // own four children.
             const double h = c.size / 2;
-            const double du[4] = {0, h, h, 0}, dv[4] = {0, 0, h, h};
-            for (int j = 0; j < 4; ++j)
-                stack.push_back({c.u0 + du[j], c.v0 + dv[j], h, c.eps & (1 << j), c.depth + 1});
+            for (int j = 0; j < 4; ++j) {
+                const double u = c.u0 + cu[j] * h, v = c.v0 + cv[j] * h;
+                const int eps = c.eps & (1 << j);
+                if (eps == 0 && (c.fine & (1 << j)))
+                    for (int q = 0; q < 4; ++q) stack.push_back({u + cu[q] * h / 2, v + cv[q] * h / 2, h / 2, 0, 0, c.depth + 1});
+                else
+                    stack.push_back({u, v, h, eps, eps ? c.fine : 0, c.depth + 1});
+            }
             continue;
         }
         for (int b = 0; b < gaussPoints; ++b)
