@@ -3,6 +3,7 @@
 #include <string>
 
 #include "error.h"
+#include "limit_holes.h"
 #include "refiner.h"
 
 namespace hnuss::far {
@@ -56,7 +57,7 @@ bool isExtraordinaryPoint(const Mesh& control, int v) {
     return control.isBoundaryVertex(v) ? isBoundaryEp(control, v) : control.valence(v) != 4;
 }
 
-std::vector<LimitElement> limitElements(const Mesh& control, int level) {
+std::vector<LimitElement> limitElements(const Mesh& control, int level, BoundaryInterpolation mode) {
     if (level < 0 || level > Refiner::kMaxLevel)
         throw Error("limit elements: level " + std::to_string(level) + " out of range 0.." +
                     std::to_string(Refiner::kMaxLevel));
@@ -67,8 +68,10 @@ std::vector<LimitElement> limitElements(const Mesh& control, int level) {
     const int perSide = 1 << level;
     const double size = 1.0 / perSide;
     const std::vector<char> splitFace = level == 0 ? facesToSplitAtLevelZero(control) : std::vector<char>();
+    const std::vector<char> holes = limitHoles(control, mode);
     std::vector<LimitElement> out;
     for (int f = 0; f < control.numFaces(); ++f) {
+        if (holes[f]) continue;
         if (control.edgeInterval(control.faceEdge(f, 0)) == 0.0 ||
             control.edgeInterval(control.faceEdge(f, 1)) == 0.0)
             continue;

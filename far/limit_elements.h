@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "mesh.h"
+#include "refine_options.h"
 
 namespace hnuss::far {
 
@@ -48,9 +49,11 @@ struct LimitElement {
 // Elements of `level` (>= 0): per control face in order, the squares row by row (v outer, u
 // inner), a square split next to a boundary EP as its four children in place (children in the
 // order of their corners). Together they tile each face. Control faces with a zero knot interval
-// span no area of the limit surface (a multiple knot) and are skipped. Throws Error for a mesh
+// span no area of the limit surface (a multiple knot) and are skipped, and so are the faces that
+// are not part of it with boundary interpolation `mode` (limit_holes.h). Throws Error for a mesh
 // with non-quad faces (its NURSS pre-step changes the location faces) or a level out of range.
-std::vector<LimitElement> limitElements(const Mesh& control, int level);
+std::vector<LimitElement> limitElements(const Mesh& control, int level,
+                                        BoundaryInterpolation mode = BoundaryInterpolation::EdgeAndCorner);
 
 // Whether vertex v of a control mesh is an extraordinary point: interior with valence != 4, or on
 // the boundary with 3 faces or more.

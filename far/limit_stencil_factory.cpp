@@ -14,6 +14,7 @@
 #include "internal/limit_factory_impl.h"
 #include "internal/memory_estimate.h"
 #include "internal/patch_basis.h"
+#include "limit_holes.h"
 
 namespace hnuss::far {
 
@@ -48,6 +49,11 @@ LimitStencilTable<Real> LimitStencilFactory::createAs(const std::vector<LimitLoc
         if (!(l.u >= 0.0 && l.u <= 1.0) || !(l.v >= 0.0 && l.v <= 1.0))
             throw Error("location " + std::to_string(i) + ": (u, v) = (" + std::to_string(l.u) + ", " +
                         std::to_string(l.v) + ") is not in [0, 1]^2");
+        const int control = impl_->locationControlFace[l.face];
+        if (impl_->maskHoles && impl_->controlHoles[control])
+            throw Error("location " + std::to_string(i) + " is not on the limit surface: " +
+                        holeReason(impl_->refiner.mesh(0), impl_->refiner.options().boundaryInterpolation, control) +
+                        (l.face != control ? " (location face " + std::to_string(l.face) + ")" : ""));
     }
     // Before allocating: 16 sources per location (a regular patch; near EPs more), each with its
     // index and one weight per quantity. Row indices are int.
@@ -256,7 +262,22 @@ LimitStencilTable<double> LimitStencilFactory::createForVertices(int level, cons
         if (!found) throw Error("vertex " + std::to_string(vtx) + " of level " + std::to_string(level) +
                                 " lies on no face of the evaluation domain");
     }
-    return create(locations, options);
+    // Vertices on holes too: the rules define the surface there, the mask is for locations asked.
+    impl_->maskHoles = false;
+    try {
+        LimitStencilTable<double> t = create(locations, options);
+        impl_->maskHoles = true;
+        return t;
+    } catch (...) {
+        impl_->maskHoles = true;
+        throw;
+    }
+}
+
+bool LimitStencilFactory::isHole(int face) const {
+    if (face < 0 || face >= numFaces())
+        throw Error("face " + std::to_string(face) + " out of range (" + std::to_string(numFaces()) + " faces)");
+    return impl_->controlHoles[impl_->locationControlFace[face]] != 0;
 }
 
 }  // namespace hnuss::far

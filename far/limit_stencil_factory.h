@@ -43,9 +43,12 @@ public:
 
     // Number of faces a LimitLocation may name.
     int numFaces() const;
+    // Whether a location face is not part of the limit surface (limit_holes.h): create() refuses
+    // locations on it; createForVertices() does not mask.
+    bool isHole(int face) const;
 
-    // Throws Error for a bad location (face out of range, u or v outside [0, 1], NaN), naming its
-    // index in the list.
+    // Throws Error for a bad location (face out of range, u or v outside [0, 1], NaN, on a hole),
+    // naming its index in the list.
     LimitStencilTable<double> create(const std::vector<LimitLocation>& locations,
                                      const LimitOptions& options = {});
     // The same stencils stored as Real (float or double): computed in double, rounded once.

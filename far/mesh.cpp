@@ -86,7 +86,8 @@ int64_t Mesh::memoryBytes() const {
     auto bytes = [](const auto& v) { return static_cast<int64_t>(v.capacity() * sizeof(v[0])); };
     return bytes(faceOffsets_) + bytes(heVertex_) + bytes(heFace_) + bytes(heEdge_) + bytes(heTwin_) +
            bytes(heNext_) + bytes(edgeHalfEdge_) + bytes(edgeInterval_) + bytes(vertexOffsets_) +
-           bytes(vertexCorner_) + bytes(vertexNeighbor_) + bytes(vertexEdge_) + bytes(vertexIsBoundary_);
+           bytes(vertexCorner_) + bytes(vertexNeighbor_) + bytes(vertexEdge_) + bytes(vertexIsBoundary_) +
+           bytes(faceIsHole_);
 }
 
 int Mesh::vertexEdgeSlot(int v, int e) const {
@@ -333,6 +334,17 @@ Mesh Mesh::fromDescriptor(const TopologyDescriptor& desc, double defaultInterval
     for (int e = 0; e < numEdges; ++e) {
         const int root = strips.find(e);
         if (stripTag[root] >= 0) mesh.edgeInterval_[e] = stripValue[root];
+    }
+    for (size_t i = 0; i < desc.holeFaces.size(); ++i) {
+        const int f = desc.holeFaces[i];
+        if (f < 0 || f >= mesh.numFaces()) {
+            const int line = i < desc.holeSourceLines.size() ? desc.holeSourceLines[i] : 0;
+            throw Error((line > 0 ? src + ":" + std::to_string(line) : src) + ": hole tag names face " +
+                        std::to_string(f) + ", but the mesh has " + std::to_string(mesh.numFaces()) +
+                        " faces (tag indices are 0-based)");
+        }
+        if (mesh.faceIsHole_.empty()) mesh.faceIsHole_.assign(mesh.numFaces(), 0);
+        mesh.faceIsHole_[f] = 1;
     }
     checkKnotMultiplicity(mesh, desc.sourceName);
     return mesh;

@@ -63,6 +63,9 @@ public:
     double edgeInterval(int e) const { return edgeInterval_[e]; }
     int edgeHalfEdge(int e) const { return edgeHalfEdge_[e]; }  // one of its half-edges
     bool isBoundaryEdge(int e) const { return heTwin_[edgeHalfEdge_[e]] < 0; }
+    // Faces tagged as holes (TopologyDescriptor::holeFaces; only fromDescriptor sets them).
+    bool isHole(int f) const { return !faceIsHole_.empty() && faceIsHole_[f] != 0; }
+    bool hasHoles() const { return !faceIsHole_.empty(); }
     const std::vector<double>& edgeIntervals() const { return edgeInterval_; }
 
     // Vertices. The edges around v in rotation order (slot k+1 follows slot k through the face
@@ -104,6 +107,7 @@ private:
     std::vector<int> vertexNeighbor_;
     std::vector<int> vertexEdge_;
     std::vector<char> vertexIsBoundary_;
+    std::vector<char> faceIsHole_;  // empty without holes
 
     void build(int numVertices, const std::vector<int>& counts, const std::vector<int>& indices,
                const std::vector<int>* faceLines, const std::vector<int>* vertexLines,

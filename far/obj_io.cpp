@@ -434,6 +434,8 @@ private:
             intervalTag();
         else if (name == "interpolateboundary")
             boundaryTag();
+        else if (name == "hole")
+            holeTag();
         else
             fail("unsupported tag " + quote(name));
     }
@@ -460,6 +462,27 @@ private:
                  std::to_string(boundaryLine_));
         data_.boundaryInterpolation = mode;
         boundaryLine_ = line_;
+    }
+
+    // "t hole N/0/0 f0 ... fN-1": faces (0-based) that are not part of the limit (limit_holes.h).
+    void holeTag() {
+        if (tokens_.size() < 3) fail("hole tag without counts (expected N/0/0 f0 ... fN-1)");
+        const std::array<int64_t, 3> counts = tagCounts(tokens_[2]);
+        if (counts[0] < 1 || counts[1] != 0 || counts[2] != 0)
+            fail("hole tag counts " + quote(tokens_[2]) + " must be N/0/0 (N >= 1 face indices)");
+        if (static_cast<int64_t>(tokens_.size()) - 3 != counts[0])
+            fail("hole tag has " + std::to_string(tokens_.size() - 3) + " values after " +
+                 std::string(tokens_[2]) + " (expected " + std::to_string(counts[0]) + " face indices)");
+        auto& topo = data_.topology;
+        if (static_cast<int64_t>(topo.holeFaces.size()) + counts[0] > kMaxCount)
+            fail("more than " + std::to_string(kMaxCount) + " hole faces in the file");
+        for (size_t k = 3; k < tokens_.size(); ++k) {
+            const int64_t f = parseInt(tokens_[k], "hole tag");
+            if (f < 0 || f >= kMaxCount)
+                fail("hole tag names face " + std::to_string(f) + " (tag indices are 0-based)");
+            topo.holeFaces.push_back(static_cast<int>(f));
+            topo.holeSourceLines.push_back(line_);
+        }
     }
 
     // "numInts/numFloats/numStrings": exactly three non-negative integers.
@@ -563,7 +586,11 @@ ObjData readObj(const std::string& path) {
 }
 
 void writeObj(std::ostream& out, const Mesh& mesh, const std::vector<double>& positions,
-              const std::vector<double>* weights, std::optional<BoundaryInterpolation> boundary) {
+              const std::vector<double>* weights, std::optional<BoundaryInterpolation> boundary,
+              const std::vector<char>* holes) {
+    if (holes && holes->size() != static_cast<size_t>(mesh.numFaces()))
+        throw Error("writeObj: " + std::to_string(holes->size()) + " hole flags for " +
+                    std::to_string(mesh.numFaces()) + " faces");
     const int nv = mesh.numVertices();
     if (positions.size() != static_cast<size_t>(nv) * 3)
         throw Error("writeObj: " + std::to_string(positions.size()) + " position values for " +
@@ -624,6 +651,12 @@ void writeObj(std::ostream& out, const Mesh& mesh, const std::vector<double>& po
         buf.append(tmp, static_cast<size_t>(len));
         flush(false);
     }
+    for (int f = 0; f < mesh.numFaces(); ++f)
+        if (holes ? (*holes)[f] != 0 : mesh.isHole(f)) {
+            const int len = std::snprintf(tmp, sizeof tmp, "t hole 1/0/0 %d\n", f);
+            buf.append(tmp, static_cast<size_t>(len));
+            flush(false);
+        }
     if (boundary) {
         const int len = std::snprintf(tmp, sizeof tmp, "t interpolateboundary 1/0/0 %d\n",
                                       boundaryInterpolationTagValue(*boundary));

@@ -31,10 +31,12 @@ ObjData parseObj(std::istream& in, const std::string& sourceName);
 // "t interval" tag per edge of the mesh, so that the file reloads with the same intervals; the
 // first line gives the counts and the last ends the file, so that parseObj refuses a copy that was
 // cut short (docs/conventions.md §1).
-// With `boundary`, the file ends with its "t interpolateboundary" tag, so that it reloads with
-// that mode.
+// One "t hole" tag per face flagged in `holes` (one flag per face; null: the mesh's own hole tags,
+// Mesh::isHole). With `boundary`, the file ends with its "t interpolateboundary" tag, so that it
+// reloads with that mode.
 void writeObj(std::ostream& out, const Mesh& mesh, const std::vector<double>& positions,
               const std::vector<double>* weights = nullptr,
-              std::optional<BoundaryInterpolation> boundary = std::nullopt);
+              std::optional<BoundaryInterpolation> boundary = std::nullopt,
+              const std::vector<char>* holes = nullptr);
 
 }  // namespace hnuss::far

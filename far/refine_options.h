@@ -18,12 +18,13 @@ enum class AlphaVariant { Corrected, Printed };
 
 // What the limit does at an open boundary, with OpenSubdiv's names and meaning
 // (Sdc::Options::VtxBoundaryInterpolation; OBJ tag `t interpolateboundary 1/0/0 N` with
-// N = 0, 1, 2 as in OpenSubdiv's shapes: docs/conventions.md §1). EdgeAndCorner (hnuss's default
-// and, so far, its only boundary rule): the boundary is the B-spline curve of the boundary polygon
-// and corners (one face) are interpolated (docs/scheme.md "Open boundaries"). EdgeOnly: the same,
-// except that corners are smoothed, which needs the boundary-EP rules hnuss does not have yet: a
-// mesh with a corner is refused naming it. None: faces at the boundary are not part of the limit;
-// not supported yet, refused on any open mesh. On a closed mesh the three agree.
+// N = 0, 1, 2 as in OpenSubdiv's shapes: docs/conventions.md §1). EdgeAndCorner (hnuss's default):
+// the boundary is the B-spline curve of the boundary polygon and corners (one face) are
+// interpolated (docs/scheme.md "Open boundaries"). EdgeOnly: the same, except that corners are
+// smoothed, which needs rules hnuss does not have yet: a mesh with a corner is refused naming it.
+// None: every face with a boundary vertex is not part of the limit (a hole, limit_holes.h); the
+// other faces' surface does not depend on the boundary rules, and refinement uses
+// EdgeAndCorner's for the points it still makes there. On a closed mesh the three agree.
 enum class BoundaryInterpolation { None, EdgeOnly, EdgeAndCorner };
 // OpenSubdiv's tag value of each mode (0 none, 1 edge and corner, 2 edge only), and its name on
 // hnuss's command lines ("none", "edge-only", "edge-and-corner").

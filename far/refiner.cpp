@@ -12,15 +12,12 @@
 namespace hnuss::far {
 
 void checkBoundaryInterpolation(const Mesh& m, BoundaryInterpolation mode) {
-    if (mode == BoundaryInterpolation::EdgeAndCorner) return;
+    // None masks the faces at the boundary (limit_holes.h) and refines with EdgeAndCorner's rules.
+    if (mode != BoundaryInterpolation::EdgeOnly) return;
     const std::string tag = std::string("interpolateboundary ") + boundaryInterpolationName(mode) + " (" +
                             std::to_string(boundaryInterpolationTagValue(mode)) + ")";
     for (int v = 0; v < m.numVertices(); ++v) {
         if (!m.isBoundaryVertex(v)) continue;
-        if (mode == BoundaryInterpolation::None)
-            throw Error(tag + ": faces at the boundary would not be part of the limit, which is not "
-                              "supported yet; vertex " + std::to_string(v) +
-                        " is on the boundary (edge-and-corner, 1, is supported)");
         if (m.vertexFaceCount(v) == 1)
             throw Error(tag + ": vertex " + std::to_string(v) +
                         " is a corner (one face), which edge-only smooths; that needs boundary rules "

@@ -104,8 +104,8 @@ private:
 };
 
 // Throws Error naming the first vertex for which `mode` needs rules hnuss does not have yet (a
-// boundary vertex for None, a corner for EdgeOnly; refine_options.h); on a closed mesh every mode
-// is accepted. Refiner's constructor calls it.
+// corner for EdgeOnly; refine_options.h); on a closed mesh every mode is accepted. Refiner's
+// constructor calls it.
 void checkBoundaryInterpolation(const Mesh& mesh, BoundaryInterpolation mode);
 
 // Convenience: refined positions (stride doubles per vertex) at `level`. Rational control points

@@ -21,6 +21,10 @@ struct TopologyDescriptor {
     std::vector<int> faceVertexCounts;   // one entry per face
     std::vector<int> faceVertexIndices;  // concatenated, 0-based, counter-clockwise
     std::vector<IntervalTag> intervals;  // edges reached by no tag (directly or along a strip) get 1
+    // Faces that are not part of the limit surface (OpenSubdiv's hole tag): they still support
+    // their neighbours, which keep the surface they have without the tag (far/limit_holes.h).
+    std::vector<int> holeFaces;
+    std::vector<int> holeSourceLines;    // optional, one per holeFaces entry: OBJ line, for messages
     std::vector<int> faceSourceLines;    // optional, one per face: OBJ line, for messages
     std::vector<int> vertexSourceLines;  // optional, one per vertex: OBJ line, for messages
     std::string sourceName;              // optional: file name used in messages

@@ -24,6 +24,7 @@
 #include "examples/shape/fold_measure.h"
 #include "examples/shape/shape_corpus.h"
 #include "far/error.h"
+#include "far/limit_holes.h"
 #include "far/limit_stencil_factory.h"
 #include "far/mesh.h"
 #include "far/refiner.h"
@@ -579,6 +580,61 @@ TEST(BoundaryEp, UniformFansAreCatmullClarkAwayFromTheEp) {
                 EXPECT_GT(near, 1e-4) << "the comparison sees no difference even at the EP";
             }
         }
+}
+
+// OpenSubdiv's VTX_BOUNDARY_NONE on the same meshes (uniform intervals): it masks exactly the faces
+// hnuss masks (its holes sample as NaN), and on the others the two limits agree to round-off
+// wherever a face's 4 x 4 grid holds no EP (open fans around a boundary EP; a disk around an
+// interior EP of valence 5).
+TEST(BoundaryEp, ModeNoneMasksTheFacesOpenSubdivMasksAndIsCatmullClarkAwayFromEps) {
+    if (!shape::haveCatmark()) GTEST_SKIP() << "this build has no OpenSubdiv";
+    std::vector<test::CorpusMesh> meshes;
+    for (int n : {3, 5}) meshes.push_back(test::makeBoundaryFan(n, 4, 1, 0.5, 0));
+    {
+        const test::Fan disk = test::makeFan(5, 4, std::vector<std::vector<double>>(5, std::vector<double>(4, 1.0)));
+        test::CorpusMesh m;
+        m.name = "disk around an interior EP of valence 5";
+        m.topology = disk.topology;
+        m.positions = disk.positions;
+        meshes.push_back(m);
+    }
+    far::RefineOptions none;
+    none.boundaryInterpolation = far::BoundaryInterpolation::None;
+    for (const test::CorpusMesh& cm : meshes) {
+        SCOPED_TRACE(cm.name);
+        const Mesh mesh = Mesh::fromDescriptor(cm.topology);
+        const std::vector<char> holes = far::limitHoles(mesh, none.boundaryInterpolation);
+        const test::LimitSamples cc = shape::sampleCatmarkOnControlFaces(cm, 4, none.boundaryInterpolation);
+        far::LimitStencilFactory factory(mesh, none);
+        double away = 0;
+        int visible = 0, compared = 0;
+        for (int f = 0; f < mesh.numFaces(); ++f) {
+            const size_t first = 25 * 3 * static_cast<size_t>(f);
+            EXPECT_EQ(std::isnan(cc.points.position[first]), holes[f] != 0) << "face " << f;
+            if (holes[f]) continue;
+            ++visible;
+            bool nearEp = false;  // the 4 x 4 grid holds an EP (interior valence != 4, boundary >= 3 faces)
+            for (int c = 0; c < 4; ++c) {
+                const int v = mesh.faceVertex(f, c);
+                for (int q = 0; q < mesh.vertexFaceCount(v); ++q)
+                    for (int j = 0; j < 4; ++j) {
+                        const int w = mesh.faceVertex(mesh.vertexFace(v, q), j);
+                        nearEp = nearEp || (mesh.isBoundaryVertex(w) ? mesh.vertexFaceCount(w) >= 3 : mesh.valence(w) != 4);
+                    }
+            }
+            if (nearEp) continue;
+            std::vector<far::LimitLocation> at;
+            for (int j = 0; j <= 4; ++j)
+                for (int i = 0; i <= 4; ++i) at.push_back({f, i / 4.0, j / 4.0});
+            const far::LimitPoints p = far::applyLimitTable(factory.create(at), cm.positions, 3);
+            for (size_t k = 0; k < p.position.size(); ++k)
+                away = std::max(away, std::abs(p.position[k] - cc.points.position[first + k]));
+            ++compared;
+        }
+        EXPECT_GT(visible, 0);
+        EXPECT_GT(compared, 0);
+        EXPECT_LT(away, 1e-12);
+    }
 }
 
 }  // namespace

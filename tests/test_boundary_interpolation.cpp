@@ -1,16 +1,21 @@
 // OpenSubdiv's boundary modes (RefineOptions::boundaryInterpolation, OBJ tag
 // `t interpolateboundary 1/0/0 N` with OpenSubdiv's numbers: 0 none, 1 edge and corner, 2 edge
-// only). What is implemented so far: edge-and-corner everywhere; the other two where they mean the
-// same (edge-only without corners, both on closed meshes); elsewhere a refusal naming the vertex.
+// only). Edge-and-corner everywhere; none as OpenSubdiv's mask of the faces at the boundary (and
+// hole tags, the same mask); edge-only where it means edge-and-corner (no corners), elsewhere a
+// refusal naming the corner.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "far/error.h"
+#include "far/limit_elements.h"
+#include "far/limit_holes.h"
 #include "far/limit_stencil_factory.h"
 #include "far/obj_io.h"
 #include "far/refiner.h"
@@ -130,17 +135,147 @@ TEST(BoundaryInterpolation, EdgeOnlyWithoutCornersIsEdgeAndCorner) {
     expectSameTables(far::Mesh::fromDescriptor(parse(openTube()).topology), BoundaryInterpolation::EdgeOnly);
 }
 
-TEST(BoundaryInterpolation, ModesWithoutRulesYetAreRefusedNamingTheVertex) {
+TEST(BoundaryInterpolation, EdgeOnlyWithACornerIsRefusedNamingTheVertex) {
     const far::Mesh grid = far::Mesh::fromDescriptor(parse(openGrid()).topology);
     const std::string edgeOnly = errorOf([&] { far::Refiner r(grid, withMode(BoundaryInterpolation::EdgeOnly)); });
     EXPECT_NE(edgeOnly.find("interpolateboundary edge-only (2): vertex 0 is a corner"), std::string::npos) << edgeOnly;
     // Limit stencils of regular faces need no refinement: the factory refuses as well.
     EXPECT_NE(errorOf([&] { far::LimitStencilFactory f(grid, withMode(BoundaryInterpolation::EdgeOnly)); }),
               "<no error>");
-    const far::Mesh tube = far::Mesh::fromDescriptor(parse(openTube()).topology);
-    const std::string none = errorOf([&] { far::Refiner r(tube, withMode(BoundaryInterpolation::None)); });
-    EXPECT_NE(none.find("interpolateboundary none (0)"), std::string::npos) << none;
-    EXPECT_NE(none.find("vertex 0 is on the boundary"), std::string::npos) << none;
+}
+
+far::ObjData dataObj(const std::string& name) {
+    return far::readObj(std::string(HNUSS_SOURCE_DIR) + "/examples/data/" + name);
+}
+
+// Random locations on the faces flagged `on` (or all of them), 5 per face.
+std::vector<far::LimitLocation> locationsOn(const std::vector<char>& on, bool wanted, unsigned seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u01(0.0, 1.0);
+    std::vector<far::LimitLocation> at;
+    for (int f = 0; f < static_cast<int>(on.size()); ++f)
+        if ((on[f] != 0) == wanted)
+            for (int k = 0; k < 5; ++k) at.push_back({f, u01(rng), u01(rng)});
+    return at;
+}
+
+// OpenSubdiv's VTX_BOUNDARY_NONE: every face with a boundary vertex is a hole (counted here from
+// the grid's coordinates, not from the mesh's boundary flags); refinement is unchanged and every
+// other face keeps exactly the limit of edge-and-corner; locations on the holes are refused,
+// naming the face and its boundary vertex; the elements leave them out.
+TEST(BoundaryInterpolation, NoneMasksTheFacesAtTheBoundaryAndKeepsTheOthers) {
+    const far::ObjData obj = dataObj("grid_open_6x5.obj");  // 6 x 5 quads, non-uniform intervals
+    const far::Mesh mesh = far::Mesh::fromDescriptor(obj.topology);
+    double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
+    for (int v = 0; v < mesh.numVertices(); ++v)
+        for (int c = 0; c < 2; ++c) {
+            lo[c] = std::min(lo[c], obj.positions[3 * v + c]);
+            hi[c] = std::max(hi[c], obj.positions[3 * v + c]);
+        }
+    std::vector<char> expected(mesh.numFaces(), 0);
+    for (int f = 0; f < mesh.numFaces(); ++f)
+        for (int k = 0; k < 4; ++k) {
+            const double* p = &obj.positions[3 * mesh.faceVertex(f, k)];
+            for (int c = 0; c < 2; ++c) expected[f] |= p[c] == lo[c] || p[c] == hi[c];
+        }
+    const std::vector<char> holes = far::limitHoles(mesh, BoundaryInterpolation::None);
+    EXPECT_EQ(holes, expected);
+    EXPECT_EQ(std::count(holes.begin(), holes.end(), 0), 4 * 3);
+    EXPECT_EQ(far::limitHoles(mesh, BoundaryInterpolation::EdgeAndCorner), std::vector<char>(mesh.numFaces(), 0));
+
+    far::Refiner reference(mesh), none(mesh, withMode(BoundaryInterpolation::None));
+    reference.refineTo(2);
+    none.refineTo(2);
+    EXPECT_EQ(reference.factorizedTable(2).weights, none.factorizedTable(2).weights);
+
+    far::LimitStencilFactory fa(mesh), fn(mesh, withMode(BoundaryInterpolation::None));
+    const std::vector<far::LimitLocation> inside = locationsOn(holes, false, 3);
+    const far::LimitStencilTable<double> a = fa.create(inside), b = fn.create(inside);
+    EXPECT_EQ(a.indices, b.indices);
+    EXPECT_EQ(a.weights, b.weights);
+    EXPECT_EQ(a.duWeights, b.duWeights);
+    for (int f = 0; f < mesh.numFaces(); ++f) EXPECT_EQ(fn.isHole(f), holes[f] != 0) << "face " << f;
+    const std::vector<far::LimitLocation> outside = locationsOn(holes, true, 4);
+    ASSERT_FALSE(outside.empty());
+    const std::string e = errorOf([&] { fn.create({inside[0], outside[0]}); });
+    EXPECT_NE(e.find("location 1 is not on the limit surface: face " + std::to_string(outside[0].face) +
+                     " touches the boundary at vertex"),
+              std::string::npos) << e;
+    EXPECT_NE(e.find("boundary interpolation is none"), std::string::npos) << e;
+    EXPECT_EQ(far::limitElements(mesh, 1, BoundaryInterpolation::None).size(), 4u * 3 * 4);
+}
+
+// A hole tag masks its faces alone: the rest of the surface is the untagged mesh's, bit for bit.
+TEST(BoundaryInterpolation, HoleTagsMaskTheirFacesOnly) {
+    const std::string text = openTube() + "t hole 2/0/0 3 12\n";
+    const far::ObjData obj = parse(text);
+    EXPECT_EQ(obj.topology.holeFaces, (std::vector<int>{3, 12}));
+    const far::Mesh tagged = far::Mesh::fromDescriptor(obj.topology);
+    const far::Mesh plain = far::Mesh::fromDescriptor(parse(openTube()).topology);
+    const std::vector<char> holes = far::limitHoles(tagged, BoundaryInterpolation::EdgeAndCorner);
+    EXPECT_EQ(std::count(holes.begin(), holes.end(), 1), 2);
+    EXPECT_TRUE(holes[3] && holes[12]);
+    far::LimitStencilFactory ft(tagged), fp(plain);
+    const std::vector<far::LimitLocation> inside = locationsOn(holes, false, 5);
+    EXPECT_EQ(ft.create(inside).weights, fp.create(inside).weights);
+    const std::string e = errorOf([&] { ft.create({{12, 0.5, 0.5}}); });
+    EXPECT_NE(e.find("location 0 is not on the limit surface: face 12 is tagged as a hole"), std::string::npos) << e;
+    // The parser takes any face index; the mesh refuses one out of range, naming the tag's line.
+    const std::string range = errorOf([&] { far::Mesh::fromDescriptor(parse(openTube() + "t hole 1/0/0 24\n").topology); });
+    EXPECT_NE(range.find("test.obj:58: hole tag names face 24, but the mesh has 24 faces"), std::string::npos) << range;
+}
+
+// `hnuss refine`'s output keeps the mask: the descendants of holes are written as hole tags with
+// the mode, and the reloaded level has the same surface: at every corner of every face that is
+// not a hole, the reloaded mesh's limit is the original's limit at that level-1 vertex.
+TEST(BoundaryInterpolation, RefinedMeshesWithHolesReloadWithTheSameSurface) {
+    for (BoundaryInterpolation mode : {BoundaryInterpolation::None, BoundaryInterpolation::EdgeAndCorner}) {
+        SCOPED_TRACE(far::boundaryInterpolationName(mode));
+        // (A level with EPs holds zero polygons, which do not reload yet: docs/scheme.md.)
+        far::ObjData obj = dataObj("grid_open_6x5.obj");  // non-uniform intervals
+        obj.topology.holeFaces = {7};
+        const far::Mesh mesh = far::Mesh::fromDescriptor(obj.topology);
+        far::LimitStencilFactory original(mesh, withMode(mode));
+        const far::Refiner& r = original.refiner();
+        const_cast<far::Refiner&>(r).refineTo(1);
+        const std::vector<double> points = far::refinePoints(r, 1, obj.positions, 3);
+        const std::vector<char> holes = far::levelHoles(r, 1);
+        ASSERT_EQ(holes.size(), static_cast<size_t>(r.mesh(1).numFaces()));
+        std::ostringstream out;
+        far::writeObj(out, r.mesh(1), points, nullptr, mode, &holes);
+        const far::ObjData back = parse(out.str());
+        ASSERT_EQ(back.boundaryInterpolation, mode);
+        const far::Mesh reloaded = far::Mesh::fromDescriptor(back.topology);
+        far::LimitStencilFactory again(reloaded, withMode(mode));
+        const far::LimitPoints atVertices = far::applyLimitTable(original.createForVertices(1), obj.positions, 3);
+        const std::vector<char> reloadedHoles = far::limitHoles(reloaded, mode);
+        int compared = 0, masked = 0;
+        double worst = 0;
+        const double corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+        // The tags alone are the mask again (with none, the faces at the new boundary are
+        // descendants of faces at the old one).
+        EXPECT_EQ(reloadedHoles, holes);
+        for (int g = 0; g < reloaded.numFaces(); ++g) {
+            if (reloadedHoles[g]) {
+                ++masked;
+                continue;
+            }
+            if (reloaded.edgeInterval(reloaded.faceEdge(g, 0)) == 0 || reloaded.edgeInterval(reloaded.faceEdge(g, 1)) == 0)
+                continue;  // no area (zero strips and polygons of the hybrid step)
+            std::vector<far::LimitLocation> at;
+            for (const auto& c : corner) at.push_back({g, c[0], c[1]});
+            const far::LimitPoints p = far::applyLimitTable(again.create(at), points, 3);
+            for (int c = 0; c < 4; ++c) {
+                const int w = reloaded.faceVertex(g, c);
+                for (int d = 0; d < 3; ++d)
+                    worst = std::max(worst, std::abs(p.position[3 * c + d] - atVertices.position[3 * w + d]));
+            }
+            ++compared;
+        }
+        EXPECT_EQ(compared, mode == BoundaryInterpolation::None ? 4 * (4 * 3 - 1) : 4 * (6 * 5 - 1));
+        EXPECT_GE(masked, 4);  // face 7's four children at least
+        EXPECT_LT(worst, 1e-12);
+    }
 }
 
 }  // namespace

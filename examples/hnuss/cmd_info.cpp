@@ -11,6 +11,7 @@
 #include "commands.h"
 
 #include "far/error.h"
+#include "far/limit_holes.h"
 #include "far/fold_guard.h"
 #include "examples/common/json.h"
 #include "osd_kernels/backends/backends.h"
@@ -34,6 +35,9 @@ struct MeshInfo {
     int zeroIntervalEdges = 0;
     bool rational = false;
     double minWeight = 0, maxWeight = 0;
+    far::BoundaryInterpolation boundary = far::BoundaryInterpolation::EdgeAndCorner;  // the file's tag
+    int holeTags = 0;  // faces tagged as holes
+    int holes = 0;     // faces not part of the limit (tagged, or at the boundary with mode none)
 };
 
 int total(const std::map<int, int>& h) {
@@ -65,6 +69,12 @@ MeshInfo gather(const std::string& path, const LoadedMesh& m) {
         }
     }
     for (int f = 0; f < mesh.numFaces(); ++f) ++info.faceSizes[mesh.faceSize(f)];
+    info.boundary = m.obj.boundaryInterpolation.value_or(far::BoundaryInterpolation::EdgeAndCorner);
+    const std::vector<char> holes = far::limitHoles(mesh, info.boundary);
+    for (int f = 0; f < mesh.numFaces(); ++f) {
+        info.holeTags += mesh.isHole(f);
+        info.holes += holes[f] != 0;
+    }
     const auto& w = m.obj.weights;
     info.rational = !w.empty();
     if (info.rational) {
@@ -130,6 +140,10 @@ void printText(const MeshInfo& i) {
     row("rational:", i.rational ? "yes (weights " + shortNumber(i.minWeight) + " .. " +
                                       shortNumber(i.maxWeight) + ")"
                                 : std::string("no"));
+    row("boundary mode:", std::string(far::boundaryInterpolationName(i.boundary)) + " (interpolateboundary " +
+                              std::to_string(far::boundaryInterpolationTagValue(i.boundary)) + ")");
+    row("holes:", std::to_string(i.holes) + " faces not part of the limit (" + std::to_string(i.holeTags) +
+                      " tagged)");
 }
 
 void printJson(const MeshInfo& i) {
@@ -157,6 +171,8 @@ void printJson(const MeshInfo& i) {
     }
     s += "], \"valuesComplete\": " + jsonBool(i.intervals.size() <= kMaxListedIntervals);
     s += ", \"zeroEdges\": " + std::to_string(i.zeroIntervalEdges) + "},\n";
+    s += "  \"boundaryInterpolation\": " + jsonString(far::boundaryInterpolationName(i.boundary)) + ",\n";
+    s += "  \"holes\": {\"faces\": " + std::to_string(i.holes) + ", \"tagged\": " + std::to_string(i.holeTags) + "},\n";
     s += "  \"rational\": " + jsonBool(i.rational);
     if (i.rational)
         s += ",\n  \"weights\": {\"min\": " + jsonNumber(i.minWeight) +

@@ -1,8 +1,10 @@
 // hnuss limit MESH.obj --tess K -o OUT.obj: the limit surface tessellated, K x K quads per face of
 // the evaluation domain (far/limit_stencil_table.h), with normals.
 //
-// Per face f, (K+1)^2 vertices row-major (v outer, u inner) at u = i/K, v = j/K, so vertex
-// (i, j) of face f is OBJ vertex f (K+1)^2 + j (K+1) + i + 1; the same index for its "vn". Quads
+// Faces that are not part of the limit (holes, boundary interpolation none: far/limit_holes.h)
+// are left out; the n-th face drawn gets (K+1)^2 vertices row-major (v outer, u inner) at u = i/K,
+// v = j/K, so vertex (i, j) of it is OBJ vertex n (K+1)^2 + j (K+1) + i + 1 (n = the face itself
+// without holes); the same index for its "vn". Quads
 // (i,j) (i+1,j) (i+1,j+1) (i,j+1): the orientation of the control face ((0,0) at its first
 // corner, (1,0) at its second). Faces are not welded: a boundary shared by two faces appears
 // once in each, at coinciding positions (the limit surface is continuous).
@@ -61,7 +63,9 @@ Vec3 scaled(const Vec3& a, double s) { return {a.x * s, a.y * s, a.z * s}; }
 
 struct Tessellation {
     int tess = 0;
-    int faces = 0;
+    int faces = 0;                // drawn
+    std::vector<int> faceIds;     // location face of each drawn face
+    int holes = 0;                // left out
     int64_t perFace = 0;
     std::vector<double> position, normal;  // 3 per vertex
     std::vector<char> valid;               // du x dv was not degenerate
@@ -187,7 +191,10 @@ Tessellation tessellate(far::LimitStencilFactory& factory, const ControlPoints& 
                         double scale, int tess, const std::string& meshPath, tools::Progress& progress) {
     Tessellation t;
     t.tess = tess;
-    t.faces = factory.numFaces();
+    for (int f = 0; f < factory.numFaces(); ++f)
+        if (!factory.isHole(f)) t.faceIds.push_back(f);
+    t.faces = static_cast<int>(t.faceIds.size());
+    t.holes = factory.numFaces() - t.faces;
     const int k1 = tess + 1;
     t.perFace = int64_t(k1) * k1;
     const int64_t total = int64_t(t.faces) * t.perFace;  // faces < 2^31, perFace <= 257^2
@@ -213,12 +220,12 @@ Tessellation tessellate(far::LimitStencilFactory& factory, const ControlPoints& 
         for (int f = f0; f < f1; ++f)
             for (int j = 0; j < k1; ++j)
                 for (int i = 0; i < k1; ++i)
-                    batch.push_back({f, static_cast<double>(i) / tess, static_cast<double>(j) / tess});
+                    batch.push_back({t.faceIds[f], static_cast<double>(i) / tess, static_cast<double>(j) / tess});
         const LimitSamples s = evaluateLimit(factory, points, batch, meshPath, [&](size_t n) {
             const int64_t g = int64_t(f0) * t.perFace + static_cast<int64_t>(n);
             const int64_t r = g % t.perFace;
             return std::filesystem::path(meshPath).filename().string() + ": face " +
-                   std::to_string(g / t.perFace) + " at (u, v) = (" + std::to_string(r % k1) + "/" +
+                   std::to_string(t.faceIds[g / t.perFace]) + " at (u, v) = (" + std::to_string(r % k1) + "/" +
                    std::to_string(tess) + ", " + std::to_string(r / k1) + "/" + std::to_string(tess) +
                    ")";
         });
@@ -256,6 +263,8 @@ void writeTessellation(OutputFile& out, const Tessellation& t, const std::string
          toString(options.firstLevelRule) + ")\n";
     b += "# tess " + std::to_string(k) + ": " + std::to_string(t.faces) + " faces, " +
          std::to_string(t.size()) + " vertices, " + std::to_string(quads) + " quads\n";
+    if (t.holes)
+        b += "# " + std::to_string(t.holes) + " faces left out: not part of the limit surface (holes)\n";
     b += "# per face (K+1)^2 vertices, row-major (v outer, u inner) at u = i/K, v = j/K, then K*K\n"
          "# quads oriented like the face; vn = normalized du x dv, " +
          std::to_string(t.fallbacks) + " from the fallback (degenerate du x dv)\n";
@@ -328,6 +337,7 @@ int runLimit(const ParsedArgs& args) {
     if (!out.isStdout()) {
         std::cout << outPath << ": tess " << tess << ", " << t.faces << " faces, " << t.size()
                   << " vertices, " << int64_t(t.faces) * tess * tess << " quads";
+        if (t.holes) std::cout << ", " << t.holes << " hole faces left out";
         if (t.fallbacks)
             std::cout << ", " << t.fallbacks << " degenerate normals replaced"
                       << (t.defaultNormals ? " (" + std::to_string(t.defaultNormals) + " by (0,0,1))"

@@ -13,6 +13,7 @@
 #include "commands.h"
 #include "examples/common/progress.h"
 #include "far/error.h"
+#include "far/limit_holes.h"
 #include "far/refiner.h"
 #include "examples/common/json.h"
 #include "limit_eval.h"
@@ -58,11 +59,12 @@ RefinedPoints refinedPoints(const far::Refiner& refiner, int level, const far::O
 }
 
 void writeFile(const std::string& path, const far::Mesh& mesh, const RefinedPoints& p,
-               far::BoundaryInterpolation boundary) {
+               far::BoundaryInterpolation boundary, const std::vector<char>& holes) {
     const std::vector<double>* w = p.weights.empty() ? nullptr : &p.weights;
     OutputFile out(path);  // a temporary file beside the target, renamed over it when complete
     try {
-        far::writeObj(out.stream(), mesh, p.positions, w, boundary);  // the mode goes with the mesh
+        // The mode and the holes go with the mesh, so that it reloads with the same surface.
+        far::writeObj(out.stream(), mesh, p.positions, w, boundary, &holes);
     } catch (const far::Error& e) {
         // writeObj's own messages do not name the file.
         const std::string what = e.what();
@@ -107,7 +109,7 @@ int runRefine(const ParsedArgs& args) {
     warnFirstLevelFallbacks(path, refiner);
     progress.update("writing " + outPath, -1);
     const far::Mesh& mesh = refiner.mesh(level);
-    writeFile(outPath, mesh, p, options.boundaryInterpolation);
+    writeFile(outPath, mesh, p, options.boundaryInterpolation, far::levelHoles(refiner, level));
     progress.clear();
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -1,5 +1,6 @@
 #include "catmark_samples.h"
 
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <vector>
@@ -22,7 +23,7 @@ test::LimitSamples sampleCatmark(const test::CorpusMesh&, int) {
     throw std::runtime_error("this build has no OpenSubdiv (install libosd-dev and reconfigure)");
 }
 
-test::LimitSamples sampleCatmarkOnControlFaces(const test::CorpusMesh&, int) {
+test::LimitSamples sampleCatmarkOnControlFaces(const test::CorpusMesh&, int, far::BoundaryInterpolation) {
     throw std::runtime_error("this build has no OpenSubdiv (install libosd-dev and reconfigure)");
 }
 
@@ -41,10 +42,11 @@ struct Point {
     }
 };
 
-std::unique_ptr<Osd::Far::TopologyRefiner> makeRefiner(int numVertices, const std::vector<int>& counts,
-                                                       const std::vector<int>& indices) {
+std::unique_ptr<Osd::Far::TopologyRefiner> makeRefiner(
+    int numVertices, const std::vector<int>& counts, const std::vector<int>& indices,
+    Osd::Sdc::Options::VtxBoundaryInterpolation boundary = Osd::Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER) {
     Osd::Sdc::Options sdc;
-    sdc.SetVtxBoundaryInterpolation(Osd::Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER);
+    sdc.SetVtxBoundaryInterpolation(boundary);
     Osd::Far::TopologyDescriptor d;
     d.numVertices = numVertices;
     d.numFaces = static_cast<int>(counts.size());
@@ -70,6 +72,14 @@ test::LimitSamples sampleFaces(const Osd::Far::TopologyRefiner& refiner, const P
     s.perSide = perSide;
     for (int f = 0; f < s.faces; ++f) {
         Osd::Bfr::Surface<double> surface;
+        if (refiner.HasHoles() && refiner.GetLevel(0).IsFaceHole(f)) {
+            const size_t n = 3 * static_cast<size_t>(perSide + 1) * (perSide + 1);
+            const double nan = std::numeric_limits<double>::quiet_NaN();
+            s.points.position.insert(s.points.position.end(), n, nan);
+            s.points.du.insert(s.points.du.end(), n, nan);
+            s.points.dv.insert(s.points.dv.end(), n, nan);
+            continue;
+        }
         if (!factory.InitVertexSurface(f, &surface)) throw std::runtime_error("Bfr: no surface for a face");
         std::vector<double> patch(3 * static_cast<size_t>(surface.GetNumPatchPoints()));
         surface.PreparePatchPoints(&points[0].p[0], desc, patch.data(), desc);
@@ -88,11 +98,16 @@ test::LimitSamples sampleFaces(const Osd::Far::TopologyRefiner& refiner, const P
 
 }  // namespace
 
-test::LimitSamples sampleCatmarkOnControlFaces(const test::CorpusMesh& mesh, int perSide) {
+test::LimitSamples sampleCatmarkOnControlFaces(const test::CorpusMesh& mesh, int perSide,
+                                               far::BoundaryInterpolation boundary) {
     const far::TopologyDescriptor& t = mesh.topology;
     for (int n : t.faceVertexCounts)
         if (n != 4) throw std::runtime_error("sampleCatmarkOnControlFaces: a face is not a quad");
-    auto refiner = makeRefiner(t.numVertices, t.faceVertexCounts, t.faceVertexIndices);
+    using O = Osd::Sdc::Options;
+    const O::VtxBoundaryInterpolation mode = boundary == far::BoundaryInterpolation::None       ? O::VTX_BOUNDARY_NONE
+                                             : boundary == far::BoundaryInterpolation::EdgeOnly ? O::VTX_BOUNDARY_EDGE_ONLY
+                                                                                                : O::VTX_BOUNDARY_EDGE_AND_CORNER;
+    auto refiner = makeRefiner(t.numVertices, t.faceVertexCounts, t.faceVertexIndices, mode);
     std::vector<Point> points(static_cast<size_t>(t.numVertices));
     for (int v = 0; v < t.numVertices; ++v)
         for (int c = 0; c < 3; ++c) points[v].p[c] = mesh.positions[3 * static_cast<size_t>(v) + c];

@@ -5,6 +5,7 @@
 
 #include "examples/shape/fold_measure.h"
 #include "examples/shape/shape_corpus.h"
+#include "far/refine_options.h"
 
 namespace hnuss::shape {
 
@@ -18,7 +19,10 @@ test::LimitSamples sampleCatmark(const test::CorpusMesh& mesh, int perSide);
 
 // The same limit sampled on the control faces themselves ((perSide + 1)^2 per face, row-major, u
 // inner, (u, v) as hnuss's: docs/conventions.md §2), for comparing with test::sampleLimit point
-// by point. All faces must be quads.
-test::LimitSamples sampleCatmarkOnControlFaces(const test::CorpusMesh& mesh, int perSide);
+// by point, with OpenSubdiv's boundary interpolation of the same meaning as `boundary`; faces
+// that have no limit there (OpenSubdiv's holes: VTX_BOUNDARY_NONE's faces at the boundary) get
+// NaN samples. All faces must be quads.
+test::LimitSamples sampleCatmarkOnControlFaces(const test::CorpusMesh& mesh, int perSide,
+                                               far::BoundaryInterpolation boundary = far::BoundaryInterpolation::EdgeAndCorner);
 
 }  // namespace hnuss::shape

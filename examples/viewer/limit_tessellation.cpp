@@ -6,7 +6,7 @@
 
 namespace hnuss::viewer {
 
-TessellationLayout makeTessellationLayout(int numDomainFaces, int tess) {
+TessellationLayout makeTessellationLayout(int numDomainFaces, int tess, const std::vector<char>& holes) {
     if (tess < kMinTess || tess > kMaxTess)
         throw far::Error("tessellation " + std::to_string(tess) + " is outside [" +
                          std::to_string(kMinTess) + ", " + std::to_string(kMaxTess) + "]");
@@ -21,8 +21,12 @@ TessellationLayout makeTessellationLayout(int numDomainFaces, int tess) {
     t.towardCentre.reserve(n);
     t.triangles.reserve(size_t(numDomainFaces) * tess * tess * 6);
     auto step = [tess](int i) { return 2 * i < tess ? i + 1 : (2 * i > tess ? i - 1 : i); };
+    t.firstSample.assign(numDomainFaces, -1);
+    uint32_t drawn = 0;
     for (int f = 0; f < numDomainFaces; ++f) {
-        const uint32_t base = uint32_t(f) * uint32_t(t.samplesPerFace);
+        if (!holes.empty() && holes[f]) continue;
+        const uint32_t base = drawn++ * uint32_t(t.samplesPerFace);
+        t.firstSample[f] = static_cast<int>(base);
         for (int j = 0; j < k1; ++j)
             for (int i = 0; i < k1; ++i) {
                 const double u = double(i) / tess, v = double(j) / tess;
@@ -43,23 +47,24 @@ TessellationLayout makeTessellationLayout(int numDomainFaces, int tess) {
 
 std::vector<uint32_t> extraordinarySamples(const far::Mesh& control, const TessellationLayout& layout) {
     const int k = layout.tess, k1 = k + 1;
-    // Sample index of corner (ci, cj) in {0, 1}^2 of domain face f.
-    auto corner = [&](int f, int ci, int cj) {
-        return uint32_t(f) * uint32_t(layout.samplesPerFace) + uint32_t(cj * k * k1 + ci * k);
+    // Sample index of corner (ci, cj) in {0, 1}^2 of domain face f; holes have none.
+    std::vector<uint32_t> out;
+    auto mark = [&](int f, int ci, int cj) {
+        if (f >= static_cast<int>(layout.firstSample.size()) || layout.firstSample[f] < 0) return false;
+        out.push_back(uint32_t(layout.firstSample[f]) + uint32_t(cj * k * k1 + ci * k));
+        return true;
     };
     // Corner k of a quad sits at (0,0), (1,0), (1,1), (0,1).
     static const int kCornerUv[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
 
     std::vector<char> marked(control.numVertices(), 0);
-    std::vector<uint32_t> out;
     int quad = 0;
     for (int f = 0; f < control.numFaces(); ++f) {
         if (control.faceSize(f) != 4) continue;
         for (int c = 0; c < 4; ++c) {
             const int v = control.faceVertex(f, c);
             if (marked[v] || control.isBoundaryVertex(v) || control.valence(v) == 4) continue;
-            marked[v] = 1;
-            out.push_back(corner(quad, kCornerUv[c][0], kCornerUv[c][1]));
+            marked[v] = mark(quad, kCornerUv[c][0], kCornerUv[c][1]);
         }
         ++quad;
     }
@@ -71,12 +76,10 @@ std::vector<uint32_t> extraordinarySamples(const far::Mesh& control, const Tesse
         if (n == 4) continue;
         for (int c = 0; c < n; ++c) {
             const int v = control.faceVertex(f, c);
-            if (!marked[v] && !control.isBoundaryVertex(v) && control.valence(v) != 4) {
-                marked[v] = 1;
-                out.push_back(corner(nurss + c, 0, 0));
-            }
+            if (!marked[v] && !control.isBoundaryVertex(v) && control.valence(v) != 4)
+                marked[v] = mark(nurss + c, 0, 0);
         }
-        out.push_back(corner(nurss, 1, 1));
+        mark(nurss, 1, 1);
         nurss += n;
     }
     // A layout made for another mesh would index past its samples: mark nothing rather than that.

@@ -76,13 +76,17 @@ void SurfacePipeline::rebuild(int tess, far::FirstLevelRule rule, const std::vec
                         : *mesh_);
             far::RefineOptions options;
             options.firstLevelRule = rule;
+            options.boundaryInterpolation =
+                cage_->obj.boundaryInterpolation.value_or(far::BoundaryInterpolation::EdgeAndCorner);
             // The guard looks at the rest pose (the file's points); the animation then moves them.
             if (foldGuard_) options.firstLevelBlends = far::guardFirstLevel(*mesh, restPoints(*cage_), stride_, options).blends;
             factory = std::make_unique<far::LimitStencilFactory>(*mesh, options);
             info.factoryRebuilt = true;
         }
         far::LimitStencilFactory& f = factory ? *factory : *factory_;
-        layout = makeTessellationLayout(f.numFaces(), tess);
+        std::vector<char> holes(f.numFaces());
+        for (int i = 0; i < f.numFaces(); ++i) holes[i] = f.isHole(i);
+        layout = makeTessellationLayout(f.numFaces(), tess, holes);
         // Refinement (and so far's checks of the intervals near EPs) happens here.
         table = std::make_shared<const LimitTable>(f.createAs<float>(layout.locations));
     } catch (const far::Error& e) {

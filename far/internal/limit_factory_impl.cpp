@@ -3,6 +3,8 @@
 // corner face), and the local refinement that confines splitting to the faces around EPs.
 #include "limit_factory_impl.h"
 
+#include "../limit_holes.h"
+
 #include <Eigen/Dense>
 #include <Eigen/SparseCore>
 #include <algorithm>
@@ -39,6 +41,7 @@ LimitStencilFactory::Impl::Impl(const Mesh& control, RefineOptions options, bool
     if (base == 0) {
         for (int f = 0; f < m0.numFaces(); ++f) {
             quadOfControl[f] = f;
+            locationControlFace.push_back(f);
             locationBaseFace.push_back(f);
             locationCornerOffset.push_back(-1);
         }
@@ -47,16 +50,19 @@ LimitStencilFactory::Impl::Impl(const Mesh& control, RefineOptions options, bool
         for (int f = 0; f < m0.numFaces(); ++f)
             if (m0.faceSize(f) == 4) {
                 quadOfControl[f] = static_cast<int>(locationBaseFace.size());
+                locationControlFace.push_back(f);
                 locationBaseFace.push_back(-1);
                 locationCornerOffset.push_back(off[f]);
             }
         for (int f = 0; f < m0.numFaces(); ++f)
             if (m0.faceSize(f) != 4)
                 for (int k = off[f]; k < off[f + 1]; ++k) {
+                    locationControlFace.push_back(f);
                     locationBaseFace.push_back(k);
                     locationCornerOffset.push_back(-1);
                 }
     }
+    controlHoles = limitHoles(m0, options.boundaryInterpolation);
     if (localRefinement && base == 0) setUpLocalRefinement(options);
 }
 
@@ -189,6 +195,9 @@ void LimitStencilFactory::Impl::setUpLocalRefinement(const RefineOptions& option
     // Per-EP blends name control vertices: give the submesh factory its own numbering (every EP
     // is inside the submesh).
     RefineOptions localOptions = options;
+    // The rules are EdgeAndCorner's in every mode (refine_options.h); the submesh's cut is no
+    // boundary of the surface, and the holes are this factory's to mask.
+    localOptions.boundaryInterpolation = BoundaryInterpolation::EdgeAndCorner;
     if (!options.firstLevelBlends.empty()) {
         std::vector<int> localVertex(m.numVertices(), -1);
         for (size_t v = 0; v < sub->controlVertex.size(); ++v) localVertex[sub->controlVertex[v]] = static_cast<int>(v);

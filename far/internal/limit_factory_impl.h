@@ -26,6 +26,9 @@ struct LimitStencilFactory::Impl {
     std::vector<int> quadOfControl;        // control face -> location face, -1 for non-quads
     std::vector<int> locationBaseFace;     // location face -> face of level `base`
     std::vector<int> locationCornerOffset; // for NURSS: control quad's 4 children, else -1
+    std::vector<int> locationControlFace;  // location face -> control face
+    std::vector<char> controlHoles;        // per control face: not part of the limit (limit_holes.h)
+    bool maskHoles = true;                 // create() refuses locations on holes
     // Local stationary schemes around extraordinary n-gons, keyed by corner face at level K0.
     // The stationary local matrix of one EP neighbourhood and what follows from it alone; EPs
     // with identical matrices and patch structure (e.g. the 8 corners of a cube) share one.

@@ -94,6 +94,12 @@ text("boundary_mode_edge_and_corner.obj", join(grid(2, 2) + ["t interpolatebound
 text("boundary_mode_none_open.obj", join(grid(2, 2) + ["t interpolateboundary 1/0/0 0"]))
 text("boundary_mode_edge_only_corner.obj", join(grid(2, 2) + ["t interpolateboundary 1/0/0 2"]))
 
+# --- holes (t hole N/0/0 f...) -------------------------------------------------------------------
+text("hole_out_of_range.obj", join(grid(2, 2) + ["t hole 1/0/0 4"]))
+text("hole_negative.obj", join(grid(2, 2) + ["t hole 1/0/0 -1"]))
+text("hole_bad_counts.obj", join(grid(2, 2) + ["t hole 2/0/0 1"]))
+text("hole_tagged.obj", join(grid(2, 2) + ["t hole 1/0/0 0"]))
+
 # --- intervals ----------------------------------------------------------------------------
 text("negative_interval.obj", join(grid(2, 2) + ["t interval 2/1/0 0 1 -0.5"]))
 text("nan_interval.obj", join(grid(2, 2) + ["t interval 2/1/0 0 1 nan"]))
