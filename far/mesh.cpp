@@ -87,7 +87,7 @@ int64_t Mesh::memoryBytes() const {
     return bytes(faceOffsets_) + bytes(heVertex_) + bytes(heFace_) + bytes(heEdge_) + bytes(heTwin_) +
            bytes(heNext_) + bytes(edgeHalfEdge_) + bytes(edgeInterval_) + bytes(vertexOffsets_) +
            bytes(vertexCorner_) + bytes(vertexNeighbor_) + bytes(vertexEdge_) + bytes(vertexIsBoundary_) +
-           bytes(faceIsHole_);
+           bytes(faceIsHole_) + bytes(vertexSharpness_);
 }
 
 int Mesh::vertexEdgeSlot(int v, int e) const {
@@ -346,6 +346,20 @@ Mesh Mesh::fromDescriptor(const TopologyDescriptor& desc, double defaultInterval
         if (mesh.faceIsHole_.empty()) mesh.faceIsHole_.assign(mesh.numFaces(), 0);
         mesh.faceIsHole_[f] = 1;
     }
+    for (const CornerTag& c : desc.corners) {
+        const std::string at = (c.sourceLine > 0 ? src + ":" + std::to_string(c.sourceLine) : src) + ": corner tag";
+        if (c.vertex < 0 || c.vertex >= mesh.numVertices())
+            throw Error(at + " names vertex " + std::to_string(c.vertex) + ", but the mesh has " +
+                        std::to_string(mesh.numVertices()) + " vertices (tag indices are 0-based)");
+        if (!(c.sharpness >= 0.0) || !std::isfinite(c.sharpness))
+            throw Error(at + " on vertex " + std::to_string(c.vertex) + ": sharpness " + std::to_string(c.sharpness) +
+                        " (must be finite and >= 0)");
+        if (mesh.vertexSharpness_.empty()) mesh.vertexSharpness_.assign(mesh.numVertices(), 0.0);
+        mesh.vertexSharpness_[c.vertex] = std::min(c.sharpness, kInfiniteSharpness);
+    }
+    bool anySharp = false;
+    for (double s : mesh.vertexSharpness_) anySharp |= s > 0.0;
+    if (!anySharp) mesh.vertexSharpness_.clear();
     checkKnotMultiplicity(mesh, desc.sourceName);
     return mesh;
 }

@@ -66,6 +66,9 @@ public:
     // Faces tagged as holes (TopologyDescriptor::holeFaces; only fromDescriptor sets them).
     bool isHole(int f) const { return !faceIsHole_.empty() && faceIsHole_[f] != 0; }
     bool hasHoles() const { return !faceIsHole_.empty(); }
+    // Vertex sharpness of corner tags (TopologyDescriptor::corners; only fromDescriptor sets it).
+    double vertexSharpness(int v) const { return vertexSharpness_.empty() ? 0.0 : vertexSharpness_[v]; }
+    bool hasSharpVertices() const { return !vertexSharpness_.empty(); }
     const std::vector<double>& edgeIntervals() const { return edgeInterval_; }
 
     // Vertices. The edges around v in rotation order (slot k+1 follows slot k through the face
@@ -108,6 +111,7 @@ private:
     std::vector<int> vertexEdge_;
     std::vector<char> vertexIsBoundary_;
     std::vector<char> faceIsHole_;  // empty without holes
+    std::vector<double> vertexSharpness_;  // empty without corner tags
 
     void build(int numVertices, const std::vector<int>& counts, const std::vector<int>& indices,
                const std::vector<int>* faceLines, const std::vector<int>* vertexLines,

@@ -436,6 +436,8 @@ private:
             boundaryTag();
         else if (name == "hole")
             holeTag();
+        else if (name == "corner")
+            cornerTag();
         else
             fail("unsupported tag " + quote(name));
     }
@@ -482,6 +484,31 @@ private:
                 fail("hole tag names face " + std::to_string(f) + " (tag indices are 0-based)");
             topo.holeFaces.push_back(static_cast<int>(f));
             topo.holeSourceLines.push_back(line_);
+        }
+    }
+
+    // "t corner N/M/0 v0 ... vN-1 s0 ... sM-1": vertex sharpness (OpenSubdiv's), one value per
+    // vertex (M = N) or one for all (M = 1); vertices 0-based.
+    void cornerTag() {
+        if (tokens_.size() < 3) fail("corner tag without counts (expected N/1/0 v0 ... vN-1 s)");
+        const std::array<int64_t, 3> counts = tagCounts(tokens_[2]);
+        if (counts[0] < 1 || counts[2] != 0 || (counts[1] != 1 && counts[1] != counts[0]))
+            fail("corner tag counts " + quote(tokens_[2]) +
+                 " must be N/1/0 or N/N/0 (N vertices, one sharpness or one per vertex)");
+        if (static_cast<int64_t>(tokens_.size()) - 3 != counts[0] + counts[1])
+            fail("corner tag has " + std::to_string(tokens_.size() - 3) + " values after " + std::string(tokens_[2]) +
+                 " (expected " + std::to_string(counts[0] + counts[1]) + ")");
+        auto& topo = data_.topology;
+        if (static_cast<int64_t>(topo.corners.size()) + counts[0] > kMaxCount)
+            fail("more than " + std::to_string(kMaxCount) + " corner tags in the file");
+        for (int64_t k = 0; k < counts[0]; ++k) {
+            const int64_t v = parseInt(tokens_[static_cast<size_t>(3 + k)], "corner tag");
+            if (v < 0 || v >= kMaxCount)
+                fail("corner tag names vertex " + std::to_string(v) + " (tag indices are 0-based)");
+            const int64_t sk = counts[1] == 1 ? 0 : k;
+            const double s = parseReal(tokens_[static_cast<size_t>(3 + counts[0] + sk)], "corner tag");
+            if (s < 0) fail("corner tag on vertex " + std::to_string(v) + ": negative sharpness " + quote(tokens_[static_cast<size_t>(3 + counts[0] + sk)]));
+            topo.corners.push_back({static_cast<int>(v), s, line_});
         }
     }
 
@@ -587,7 +614,10 @@ ObjData readObj(const std::string& path) {
 
 void writeObj(std::ostream& out, const Mesh& mesh, const std::vector<double>& positions,
               const std::vector<double>* weights, std::optional<BoundaryInterpolation> boundary,
-              const std::vector<char>* holes) {
+              const std::vector<char>* holes, const std::vector<double>* sharpness) {
+    if (sharpness && !sharpness->empty() && sharpness->size() != static_cast<size_t>(mesh.numVertices()))
+        throw Error("writeObj: " + std::to_string(sharpness->size()) + " sharpness values for " +
+                    std::to_string(mesh.numVertices()) + " vertices");
     if (holes && holes->size() != static_cast<size_t>(mesh.numFaces()))
         throw Error("writeObj: " + std::to_string(holes->size()) + " hole flags for " +
                     std::to_string(mesh.numFaces()) + " faces");
@@ -648,6 +678,13 @@ void writeObj(std::ostream& out, const Mesh& mesh, const std::vector<double>& po
         auto ev = mesh.edgeVertices(e);
         int len = std::snprintf(tmp, sizeof tmp, "t interval 2/1/0 %d %d %.17g\n", ev[0], ev[1],
                                 mesh.edgeInterval(e));
+        buf.append(tmp, static_cast<size_t>(len));
+        flush(false);
+    }
+    for (int v = 0; v < nv; ++v) {
+        const double s = sharpness ? (sharpness->empty() ? 0.0 : (*sharpness)[v]) : mesh.vertexSharpness(v);
+        if (s <= 0.0) continue;
+        const int len = std::snprintf(tmp, sizeof tmp, "t corner 1/1/0 %d %.17g\n", v, s);
         buf.append(tmp, static_cast<size_t>(len));
         flush(false);
     }

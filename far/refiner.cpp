@@ -5,6 +5,7 @@
 #include <string>
 
 #include "error.h"
+#include "internal/corner_rule.h"
 #include "internal/hybrid_step.h"
 #include "internal/memory_estimate.h"
 #include "internal/nurss_step.h"
@@ -18,10 +19,11 @@ void checkBoundaryInterpolation(const Mesh& m, BoundaryInterpolation mode) {
                             std::to_string(boundaryInterpolationTagValue(mode)) + ")";
     for (int v = 0; v < m.numVertices(); ++v) {
         if (!m.isBoundaryVertex(v)) continue;
-        if (m.vertexFaceCount(v) == 1)
+        if (m.vertexFaceCount(v) == 1 && m.vertexSharpness(v) < kInfiniteSharpness)
             throw Error(tag + ": vertex " + std::to_string(v) +
                         " is a corner (one face), which edge-only smooths; that needs boundary rules "
-                        "not supported yet (edge-and-corner, 1, interpolates it)");
+                        "not supported yet (edge-and-corner, 1, interpolates it, and so does a corner tag "
+                        "of sharpness 10 on it)");
     }
 }
 
@@ -29,7 +31,10 @@ Refiner::Refiner(Mesh control, RefineOptions options) : options_(options) {
     // At construction, so that every user (limit stencils of regular faces included, which need
     // no refinement) sees the refusal.
     checkBoundaryInterpolation(control, options_.boundaryInterpolation);
+    checkCornerTags(control);
     Level base;
+    if (control.hasSharpVertices())
+        for (int v = 0; v < control.numVertices(); ++v) base.sharpness.push_back(control.vertexSharpness(v));
     base.fromPrevious = identityTable(control.numVertices());
     base.mesh = std::make_unique<Mesh>(std::move(control));
     levels_.push_back(std::move(base));
@@ -155,7 +160,11 @@ void Refiner::refineTo(int level) {
         const Mesh& parent = first ? *hybrid_->mesh : mesh(maxLevel());
         checkEstimate(parent, maxLevel(), level, false);
         checkBudget(parent);
-        Level next = makeLevel(splitStep(parent, options_));
+        SplitResult split = splitStep(parent, options_);
+        std::vector<double> sharpness =
+            applyCornerRule(split, parent, first ? hybrid_->sharpness : levels_[maxLevel()].sharpness);
+        Level next = makeLevel(std::move(split));
+        next.sharpness = std::move(sharpness);
         // Without EPs the hybrid step changes nothing and its table is the identity.
         if (first && !isIdentity(hybrid_->fromPrevious)) next.composeWithHybrid = true;
         levels_.push_back(std::move(next));
@@ -185,7 +194,19 @@ void Refiner::refineHybrid() {
     hybrid_->mesh = std::make_unique<Mesh>(std::move(h.mesh));
     hybrid_->fromPrevious = std::move(h.table);
     hybridParents_ = std::move(h.parents);
+    hybrid_->sharpness = hybridSharpness(levels_[hybridBaseLevel_].sharpness, hybridParents_, hybrid_->fromPrevious);
     firstLevelFallbacks_ = std::move(h.fallbacks);
+}
+
+const std::vector<double>& Refiner::vertexSharpness(int level) const {
+    if (level < 0 || level > maxLevel())
+        throw Error("level " + std::to_string(level) + " has not been refined (max " + std::to_string(maxLevel()) + ")");
+    return levels_[level].sharpness;
+}
+
+const std::vector<double>& Refiner::hybridVertexSharpness() const {
+    if (!hybrid_) throw Error("the hybrid level has not been made");
+    return hybrid_->sharpness;
 }
 
 const Mesh& Refiner::mesh(int level) const {

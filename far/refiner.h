@@ -68,6 +68,10 @@ public:
     const StencilTable<double>& hybridTable() const;
     // For each hybrid-mesh vertex: the vertex of level hybridBaseLevel() it is a wedge of.
     const std::vector<int>& hybridParents() const;
+    // Vertex sharpness of corner tags (internal/corner_rule.h) at `level` and in the hybrid mesh:
+    // one value per vertex, or empty when no vertex is sharp there.
+    const std::vector<double>& vertexSharpness(int level) const;
+    const std::vector<double>& hybridVertexSharpness() const;
     // The level the hybrid step was applied to: 0, or 1 after a NURSS pre-step.
     int hybridBaseLevel() const { return hybridBaseLevel_; }
     // EPs at which the selected first-level rule could not be applied (RefineOptions::
@@ -90,6 +94,7 @@ private:
         mutable bool composeWithHybrid = false;
         std::vector<ChildOrigin> origins;
         std::vector<int> childFaceOffsets;  // in the parent mesh's faces (hybrid for the first split)
+        std::vector<double> sharpness;      // per vertex, empty without sharp vertices
     };
     static Level makeLevel(SplitResult&& s);
     void checkRefinable();

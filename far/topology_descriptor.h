@@ -16,6 +16,16 @@ struct IntervalTag {
     int sourceLine = 0;  // line of the OBJ file it came from, 0 if none (for messages)
 };
 
+// OpenSubdiv's vertex sharpness (`t corner`): sharp (the vertex point stays put) for floor(s)
+// levels, blended with the smooth rule by the fraction at the next, smooth after;
+// s >= kInfiniteSharpness is sharp at every level (far/internal/corner_rule.h).
+struct CornerTag {
+    int vertex = 0;
+    double sharpness = 0.0;
+    int sourceLine = 0;
+};
+constexpr double kInfiniteSharpness = 10.0;  // OpenSubdiv's Sdc::Crease::SHARPNESS_INFINITE
+
 struct TopologyDescriptor {
     int numVertices = 0;
     std::vector<int> faceVertexCounts;   // one entry per face
@@ -25,6 +35,7 @@ struct TopologyDescriptor {
     // their neighbours, which keep the surface they have without the tag (far/limit_holes.h).
     std::vector<int> holeFaces;
     std::vector<int> holeSourceLines;    // optional, one per holeFaces entry: OBJ line, for messages
+    std::vector<CornerTag> corners;      // a vertex tagged twice keeps the last value (OpenSubdiv's)
     std::vector<int> faceSourceLines;    // optional, one per face: OBJ line, for messages
     std::vector<int> vertexSourceLines;  // optional, one per vertex: OBJ line, for messages
     std::string sourceName;              // optional: file name used in messages

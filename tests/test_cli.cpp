@@ -981,6 +981,25 @@ TEST_F(Cli, RefineKeepsTheBoundaryModeAndTheFlagOverridesTheFile) {
                   2, {"--boundary-interpolation", "edge-and-corner|edge-only|none"});
 }
 
+TEST_F(Cli, RefineWritesTheLevelsCornersAndHoles) {
+    // Corner sharpness decrements per level (OpenSubdiv's), hole tags go to the children, and the
+    // refined file reloads (tests/test_corners.cpp and test_boundary_interpolation.cpp compare the
+    // surfaces).
+    writeFile(tmp("tags.obj"), readFile(dataMesh("grid_open_6x5.obj")) + "t corner 1/1/0 17 2.5\nt hole 1/0/0 8\n");
+    expectSuccess("refine " + sh(tmp("tags.obj")) + " --level 1 -o " + sh(tmp("tags1.obj")));
+    const std::string level1 = readFile(tmp("tags1.obj"));
+    EXPECT_TRUE(contains(level1, " 1.5\n")) << "no corner tag of sharpness 1.5";
+    size_t holes = 0;
+    for (size_t at = level1.find("\nt hole 1/0/0 "); at != std::string::npos; at = level1.find("\nt hole 1/0/0 ", at + 1)) ++holes;
+    EXPECT_EQ(holes, 4u);
+    expectSuccess("refine " + sh(tmp("tags1.obj")) + " --level 1 -o " + sh(tmp("tags2.obj")));
+    const std::string level2 = readFile(tmp("tags2.obj"));
+    EXPECT_TRUE(contains(level2, "\nt corner 1/1/0 ")) << "the 0.5 left after two levels";
+    expectSuccess("refine " + sh(tmp("tags2.obj")) + " --level 1 -o " + sh(tmp("tags3.obj")));
+    EXPECT_FALSE(contains(readFile(tmp("tags3.obj")), "\nt corner ")) << "sharpness 2.5 lasts three levels";
+    expectSuccess("limit " + sh(tmp("tags1.obj")) + " --tess 2 -o " + sh(tmp("tags1_limit.obj")));
+}
+
 TEST_F(Cli, GarbageNeverCrashes) {
     const std::string bin = tmp("garbage.obj");
     std::string bytes;

@@ -38,6 +38,8 @@ struct MeshInfo {
     far::BoundaryInterpolation boundary = far::BoundaryInterpolation::EdgeAndCorner;  // the file's tag
     int holeTags = 0;  // faces tagged as holes
     int holes = 0;     // faces not part of the limit (tagged, or at the boundary with mode none)
+    int corners = 0;   // vertices of positive sharpness (corner tags)
+    double maxSharpness = 0;
 };
 
 int total(const std::map<int, int>& h) {
@@ -70,6 +72,11 @@ MeshInfo gather(const std::string& path, const LoadedMesh& m) {
     }
     for (int f = 0; f < mesh.numFaces(); ++f) ++info.faceSizes[mesh.faceSize(f)];
     info.boundary = m.obj.boundaryInterpolation.value_or(far::BoundaryInterpolation::EdgeAndCorner);
+    for (int v = 0; v < mesh.numVertices(); ++v)
+        if (mesh.vertexSharpness(v) > 0) {
+            ++info.corners;
+            info.maxSharpness = std::max(info.maxSharpness, mesh.vertexSharpness(v));
+        }
     const std::vector<char> holes = far::limitHoles(mesh, info.boundary);
     for (int f = 0; f < mesh.numFaces(); ++f) {
         info.holeTags += mesh.isHole(f);
@@ -144,6 +151,8 @@ void printText(const MeshInfo& i) {
                               std::to_string(far::boundaryInterpolationTagValue(i.boundary)) + ")");
     row("holes:", std::to_string(i.holes) + " faces not part of the limit (" + std::to_string(i.holeTags) +
                       " tagged)");
+    row("corners:", std::to_string(i.corners) + " sharp vertices" +
+                        (i.corners ? " (max sharpness " + shortNumber(i.maxSharpness) + ")" : std::string()));
 }
 
 void printJson(const MeshInfo& i) {
@@ -173,6 +182,7 @@ void printJson(const MeshInfo& i) {
     s += ", \"zeroEdges\": " + std::to_string(i.zeroIntervalEdges) + "},\n";
     s += "  \"boundaryInterpolation\": " + jsonString(far::boundaryInterpolationName(i.boundary)) + ",\n";
     s += "  \"holes\": {\"faces\": " + std::to_string(i.holes) + ", \"tagged\": " + std::to_string(i.holeTags) + "},\n";
+    s += "  \"corners\": {\"vertices\": " + std::to_string(i.corners) + ", \"maxSharpness\": " + jsonNumber(i.maxSharpness) + "},\n";
     s += "  \"rational\": " + jsonBool(i.rational);
     if (i.rational)
         s += ",\n  \"weights\": {\"min\": " + jsonNumber(i.minWeight) +

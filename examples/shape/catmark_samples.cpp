@@ -44,7 +44,8 @@ struct Point {
 
 std::unique_ptr<Osd::Far::TopologyRefiner> makeRefiner(
     int numVertices, const std::vector<int>& counts, const std::vector<int>& indices,
-    Osd::Sdc::Options::VtxBoundaryInterpolation boundary = Osd::Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER) {
+    Osd::Sdc::Options::VtxBoundaryInterpolation boundary = Osd::Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER,
+    const std::vector<far::CornerTag>& corners = {}) {
     Osd::Sdc::Options sdc;
     sdc.SetVtxBoundaryInterpolation(boundary);
     Osd::Far::TopologyDescriptor d;
@@ -52,6 +53,15 @@ std::unique_ptr<Osd::Far::TopologyRefiner> makeRefiner(
     d.numFaces = static_cast<int>(counts.size());
     d.numVertsPerFace = counts.data();
     d.vertIndicesPerFace = indices.data();
+    std::vector<int> cornerVertices;
+    std::vector<float> cornerWeights;
+    for (const far::CornerTag& c : corners) {
+        cornerVertices.push_back(c.vertex);
+        cornerWeights.push_back(static_cast<float>(c.sharpness));
+    }
+    d.numCorners = static_cast<int>(corners.size());
+    d.cornerVertexIndices = cornerVertices.data();
+    d.cornerWeights = cornerWeights.data();
     std::unique_ptr<Osd::Far::TopologyRefiner> r(
         RefinerFactory::Create(d, RefinerFactory::Options(Osd::Sdc::SCHEME_CATMARK, sdc)));
     if (!r) throw std::runtime_error("OpenSubdiv refused the mesh");
@@ -107,7 +117,7 @@ test::LimitSamples sampleCatmarkOnControlFaces(const test::CorpusMesh& mesh, int
     const O::VtxBoundaryInterpolation mode = boundary == far::BoundaryInterpolation::None       ? O::VTX_BOUNDARY_NONE
                                              : boundary == far::BoundaryInterpolation::EdgeOnly ? O::VTX_BOUNDARY_EDGE_ONLY
                                                                                                 : O::VTX_BOUNDARY_EDGE_AND_CORNER;
-    auto refiner = makeRefiner(t.numVertices, t.faceVertexCounts, t.faceVertexIndices, mode);
+    auto refiner = makeRefiner(t.numVertices, t.faceVertexCounts, t.faceVertexIndices, mode, t.corners);
     std::vector<Point> points(static_cast<size_t>(t.numVertices));
     for (int v = 0; v < t.numVertices; ++v)
         for (int c = 0; c < 3; ++c) points[v].p[c] = mesh.positions[3 * static_cast<size_t>(v) + c];

@@ -21,7 +21,7 @@ test::LimitSamples sampleCatmark(const test::CorpusMesh& mesh, int perSide);
 // inner, (u, v) as hnuss's: docs/conventions.md §2), for comparing with test::sampleLimit point
 // by point, with OpenSubdiv's boundary interpolation of the same meaning as `boundary`; faces
 // that have no limit there (OpenSubdiv's holes: VTX_BOUNDARY_NONE's faces at the boundary) get
-// NaN samples. All faces must be quads.
+// NaN samples; the corner tags (vertex sharpness) go to OpenSubdiv too. All faces must be quads.
 test::LimitSamples sampleCatmarkOnControlFaces(const test::CorpusMesh& mesh, int perSide,
                                                far::BoundaryInterpolation boundary = far::BoundaryInterpolation::EdgeAndCorner);
 

@@ -115,8 +115,9 @@ const LimitStencilFactory::Impl::DirectPatch& LimitStencilFactory::Impl::directP
     if (d.state != 0) return d;
     PatchGrid grid;
     bool direct = gatherGrid(refiner.mesh(base), face, true, grid);
+    const std::vector<double>& sharp = refiner.vertexSharpness(base);  // corner tags: see cachedPatch
     for (int i = 0; i < 16 && direct; ++i) {
-        direct = grid.vertex[i] >= 0;
+        direct = grid.vertex[i] >= 0 && (sharp.empty() || sharp[grid.vertex[i]] <= 0.0);
         for (int j = 0; j < i && direct; ++j) direct = grid.vertex[j] != grid.vertex[i];
     }
     d.state = direct ? 1 : -1;
@@ -149,6 +150,17 @@ const LimitStencilFactory::Impl::CachedPatch& LimitStencilFactory::Impl::cachedP
     const bool deepEnough = hybrid ? base >= sourceLevel : level >= sourceLevel;
     c.regular = deepEnough && gatherPatch(m, face, !hybrid && level <= base, c.patch);
     if (c.regular) {
+        // A sharp vertex in the grid (corner tags) keeps its point put at this level's split: not
+        // a B-spline patch until the sharpness has run out (internal/corner_rule.h).
+        const std::vector<double>& sharp = hybrid ? refiner.hybridVertexSharpness() : refiner.vertexSharpness(level);
+        if (!sharp.empty()) {
+            PatchGrid grid;
+            gatherGrid(m, face, false, grid);
+            for (int x : grid.vertex)
+                if (x >= 0 && sharp[x] > 0.0) c.regular = false;
+        }
+    }
+    if (c.regular) {
         // Within a ring of a boundary EP's k-gon the knot structure is no tensor product (docs/math.md
         // §8): a grid that holds a k-gon corner is not a B-spline patch; its children are.
         PatchGrid grid;
@@ -169,6 +181,9 @@ void LimitStencilFactory::Impl::setUpLocalRefinement(const RefineOptions& option
     // non-uniform intervals); the third is a margin.
     constexpr int kRings = 3;
     const Mesh& m = refiner.mesh(0);
+    // Corner tags: the submesh would need the sharpness too; refine the whole mesh (simpler,
+    // and such meshes are refined where sharp vertices are anyway).
+    if (m.hasSharpVertices()) return;
     // Without an irregular vertex only tiny meshes (not a grid around some face) have faces to
     // delegate, and refining them whole costs nothing.
     bool irregular = false;
@@ -264,7 +279,7 @@ void LimitStencilFactory::Impl::evaluate(int locFace, double u, double v, int so
             return;
         }
         // Faces next to a boundary EP's scheme descend one level more (see cachedPatch).
-        if (!hybrid && level >= k0 + 2 && k0 >= 0)
+        if (!hybrid && level >= k0 + 2 && k0 >= 0 && !refiner.mesh(0).hasSharpVertices())
             throw Error("internal: face " + std::to_string(face) + " of level " + std::to_string(level) +
                         " is neither regular nor next to an extraordinary zero face");
         refiner.refineTo(childLevel);

@@ -100,6 +100,12 @@ text("hole_negative.obj", join(grid(2, 2) + ["t hole 1/0/0 -1"]))
 text("hole_bad_counts.obj", join(grid(2, 2) + ["t hole 2/0/0 1"]))
 text("hole_tagged.obj", join(grid(2, 2) + ["t hole 1/0/0 0"]))
 
+# --- corners (t corner N/1/0 v... s) ---------------------------------------------------------------
+text("corner_bad_counts.obj", join(grid(2, 2) + ["t corner 1/2/0 4 1 2"]))
+text("corner_out_of_range.obj", join(grid(2, 2) + ["t corner 1/1/0 9 1"]))
+text("corner_infinite_inside.obj", join(grid(2, 2) + ["t corner 1/1/0 4 10"]))
+text("corner_semisharp.obj", join(grid(2, 2) + ["t corner 1/1/0 4 1.5"]))
+
 # --- intervals ----------------------------------------------------------------------------
 text("negative_interval.obj", join(grid(2, 2) + ["t interval 2/1/0 0 1 -0.5"]))
 text("nan_interval.obj", join(grid(2, 2) + ["t interval 2/1/0 0 1 nan"]))

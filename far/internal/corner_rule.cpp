@@ -1,0 +1,119 @@
+#include "corner_rule.h"
+
+#include <string>
+
+#include "../error.h"
+#include "nurss_step.h"
+
+namespace hnuss::far {
+
+namespace {
+
+bool isOneFaceCorner(const Mesh& m, int v) { return m.isBoundaryVertex(v) && m.vertexFaceCount(v) == 1; }
+
+std::string sharpnessText(double s) {
+    std::string t = std::to_string(s);
+    while (t.size() > 1 && t.back() == '0') t.pop_back();
+    if (!t.empty() && t.back() == '.') t.pop_back();
+    return t;
+}
+
+}  // namespace
+
+void checkCornerTags(const Mesh& m) {
+    if (!m.hasSharpVertices()) return;
+    for (int v = 0; v < m.numVertices(); ++v) {
+        const double s = m.vertexSharpness(v);
+        if (s <= 0.0) continue;
+        const std::string at = "corner tag on vertex " + std::to_string(v) + " (sharpness " + sharpnessText(s) + ")";
+        if (needsNurssStep(m))
+            throw Error(at + ": corner tags on a mesh with non-quad faces are not supported yet");
+        // Interpolated at every level (edge-and-corner, none), or made so in edge-only by sharpness
+        // 10 (checkBoundaryInterpolation refuses a lower one there).
+        if (isOneFaceCorner(m, v)) continue;
+        const bool regular = m.isBoundaryVertex(v) ? m.vertexFaceCount(v) == 2 : m.valence(v) == 4;
+        if (!regular)
+            throw Error(at + ": sharpness at an extraordinary vertex (" + std::to_string(m.vertexFaceCount(v)) +
+                        " faces" + (m.isBoundaryVertex(v) ? ", on the boundary" : "") + ") is not supported yet");
+        if (s >= kInfiniteSharpness)
+            throw Error(at + ": an infinitely sharp corner at a vertex of " + std::to_string(m.vertexFaceCount(v)) +
+                        " faces is not supported yet (sharpness below 10 is)");
+    }
+}
+
+std::vector<double> hybridSharpness(const std::vector<double>& base, const std::vector<int>& parents,
+                                    const StencilTable<double>& hybridTable) {
+    if (base.empty()) return {};
+    std::vector<int> wedges(base.size(), 0);
+    for (int p : parents) ++wedges[p];
+    std::vector<double> out(parents.size(), 0.0);
+    for (size_t h = 0; h < parents.size(); ++h) {
+        const int p = parents[h];
+        if (base[p] <= 0.0) continue;
+        const int64_t o = hybridTable.offsets[h];
+        const bool identity = hybridTable.sizes[h] == 1 && hybridTable.indices[o] == p && hybridTable.weights[o] == 1.0;
+        if (wedges[p] != 1 || !identity)
+            throw Error("corner tag on vertex " + std::to_string(p) +
+                        ": the vertex lies on a parametric line from an extraordinary vertex, which the first "
+                        "level splits; sharpness there is not supported yet");
+        out[h] = base[p];
+    }
+    return out;
+}
+
+std::vector<double> applyCornerRule(SplitResult& split, const Mesh& parent, const std::vector<double>& sharpness) {
+    if (sharpness.empty()) return {};
+    const StencilTable<double>& in = split.table;
+    StencilTable<double> out;
+    out.numSources = in.numSources;
+    out.sizes.reserve(in.sizes.size());
+    out.offsets.reserve(in.offsets.size());
+    out.indices.reserve(in.indices.size());
+    out.weights.reserve(in.weights.size());
+    std::vector<double> next(split.origins.size(), 0.0);
+    bool any = false;
+    for (int r = 0; r < in.numStencils(); ++r) {
+        const int64_t o = in.offsets[r];
+        const int n = in.sizes[r];
+        out.offsets.push_back(static_cast<int64_t>(out.indices.size()));
+        const ChildOrigin origin = split.origins[r];
+        const double s = origin.kind == ChildKind::Vertex ? sharpness[origin.index] : 0.0;
+        if (origin.kind == ChildKind::Vertex) {
+            next[r] = childSharpness(s);
+            any |= next[r] > 0.0;
+        }
+        if (s <= 0.0 || isOneFaceCorner(parent, origin.index)) {  // smooth, or a corner already
+            out.indices.insert(out.indices.end(), in.indices.begin() + o, in.indices.begin() + o + n);
+            out.weights.insert(out.weights.end(), in.weights.begin() + o, in.weights.begin() + o + n);
+            out.sizes.push_back(n);
+            continue;
+        }
+        // Sharp: P' = P; fractional: P' = s P + (1 - s) P'_smooth (OpenSubdiv's blend).
+        const double t = s >= 1.0 ? 1.0 : s;
+        bool placed = false;
+        int size = 0;
+        if (t < 1.0)
+            for (int k = 0; k < n; ++k) {
+                const int src = in.indices[o + k];
+                double w = (1.0 - t) * in.weights[o + k];
+                if (src == origin.index) {
+                    w += t;
+                    placed = true;
+                }
+                out.indices.push_back(src);
+                out.weights.push_back(w);
+                ++size;
+            }
+        if (!placed) {
+            out.indices.push_back(origin.index);
+            out.weights.push_back(t);
+            ++size;
+        }
+        out.sizes.push_back(size);
+    }
+    split.table = std::move(out);
+    if (!any) next.clear();
+    return next;
+}
+
+}  // namespace hnuss::far

@@ -1,0 +1,41 @@
+#pragma once
+// OpenSubdiv's vertex sharpness (`t corner`, TopologyDescriptor::corners) where its meaning needs
+// no rule beyond the vertex point's: at regular vertices (valence 4 inside, two faces on the
+// boundary) and at corners of one face. A vertex of sharpness s keeps its vertex point where it is
+// (P' = P) at each split while s >= 1, blends P' = s P + (1 - s) P'_smooth at the split where
+// 0 < s < 1, and is smooth after; its vertex point carries s - 1 to the next level (s >= 10 is
+// infinite and stays). Edge and face points never change, as in OpenSubdiv. At a regular vertex
+// the smooth rule is the tensor product of knot insertions, Catmull–Clark's with uniform intervals,
+// so with uniform intervals this is OpenSubdiv's surface (tests/test_corners.cpp). Level 1's split
+// is the first to use s: the hybrid step leaves a vertex that is on no EP's parametric line
+// where it is (checked: its hybrid row is the identity).
+//
+// Not yet (refused, naming the vertex): sharpness at EPs, infinite sharpness at regular vertices
+// (the limit there is not a B-spline patch at any depth), vertices the hybrid step splits, and
+// meshes with non-quad faces. A corner of one face is interpolated in edge-and-corner and none at
+// every level already; in edge-only an infinite sharpness makes it such a corner again.
+#include <vector>
+
+#include "../mesh.h"
+#include "../refine_options.h"
+#include "../stencil_table.h"
+#include "split_step.h"
+
+namespace hnuss::far {
+
+// Throws Error naming the first tagged vertex whose sharpness hnuss cannot honour yet.
+void checkCornerTags(const Mesh& control);
+
+// The next level's sharpness of a vertex point.
+inline double childSharpness(double s) { return s >= kInfiniteSharpness ? kInfiniteSharpness : (s > 1.0 ? s - 1.0 : 0.0); }
+
+// Sharpness of the hybrid mesh's vertices from their parents' (empty stays empty). Throws Error if
+// a sharp vertex became more than one wedge or its hybrid point is not the vertex itself.
+std::vector<double> hybridSharpness(const std::vector<double>& base, const std::vector<int>& parents,
+                                    const StencilTable<double>& hybridTable);
+
+// Applies the rule to a split of `parent` whose vertices have `sharpness` (empty: none) and
+// returns the new level's sharpness (empty when none is left).
+std::vector<double> applyCornerRule(SplitResult& split, const Mesh& parent, const std::vector<double>& sharpness);
+
+}  // namespace hnuss::far

@@ -1,0 +1,246 @@
+// Corner tags (`t corner`, OpenSubdiv's vertex sharpness; far/internal/corner_rule.h): parsing and
+// refusals, the rule read back from the refinement (the vertex point stays put for floor(s)
+// levels and blends by the fraction at the next; every other point is the untagged refinement's;
+// the sharpness decrements per level), the limit against OpenSubdiv's Catmull–Clark with the same
+// vertex sharpness (uniform intervals: the same surface), and refined meshes that reload with the
+// same surface.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "examples/shape/catmark_samples.h"
+#include "far/error.h"
+#include "far/limit_stencil_factory.h"
+#include "far/obj_io.h"
+#include "far/refiner.h"
+
+using namespace hnuss;
+
+namespace {
+
+far::ObjData parse(const std::string& text) {
+    std::istringstream in(text);
+    return far::parseObj(in, "test.obj");
+}
+
+std::string errorOf(const std::function<void()>& f) {
+    try {
+        f();
+    } catch (const far::Error& e) {
+        return e.what();
+    }
+    return "<no error>";
+}
+
+// An open n x n grid of unit quads over a paraboloid; vertex (i, j) is j (n + 1) + i.
+struct Grid {
+    far::TopologyDescriptor topology;
+    std::vector<double> positions;
+    int at(int i, int j) const { return j * (n + 1) + i; }
+    int n = 0;
+};
+
+Grid grid(int n) {
+    Grid g;
+    g.n = n;
+    g.topology.numVertices = (n + 1) * (n + 1);
+    for (int j = 0; j <= n; ++j)
+        for (int i = 0; i <= n; ++i) {
+            const double x = i - 0.5 * n, y = j - 0.5 * n;
+            g.positions.insert(g.positions.end(), {x, y, 0.05 * (x * x - 0.5 * y * y)});
+        }
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+            g.topology.faceVertexCounts.push_back(4);
+            g.topology.faceVertexIndices.insert(g.topology.faceVertexIndices.end(),
+                                                {g.at(i, j), g.at(i + 1, j), g.at(i + 1, j + 1), g.at(i, j + 1)});
+        }
+    return g;
+}
+
+// The level-`level` vertex point of control vertex v (a mesh without EPs: the hybrid step is the
+// identity, so vertex points chain through the origins).
+int vertexPointOf(const far::Refiner& r, int v, int level) {
+    for (int l = 1; l <= level; ++l) {
+        const std::vector<far::ChildOrigin>& o = r.origins(l);
+        int next = -1;
+        for (size_t c = 0; c < o.size(); ++c)
+            if (o[c].kind == far::ChildKind::Vertex && o[c].index == v) next = static_cast<int>(c);
+        v = next;
+    }
+    return v;
+}
+
+}  // namespace
+
+TEST(Corners, TagsParseWithOpenSubdivsCounts) {
+    const std::string mesh = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n";
+    const far::ObjData one = parse(mesh + "t corner 1/1/0 2 0.5\nt corner 2/1/0 0 1 3\nt corner 2/2/0 3 1 1.5 2.5\n");
+    ASSERT_EQ(one.topology.corners.size(), 5u);
+    EXPECT_EQ(one.topology.corners[0].vertex, 2);
+    EXPECT_EQ(one.topology.corners[0].sharpness, 0.5);
+    EXPECT_EQ(one.topology.corners[2].sharpness, 3.0);
+    EXPECT_EQ(one.topology.corners[3].vertex, 3);
+    EXPECT_EQ(one.topology.corners[4].sharpness, 2.5);
+    EXPECT_EQ(one.topology.corners[4].sourceLine, 8);
+    // The last tag of a vertex wins (vertex 1: 3, then 2.5).
+    EXPECT_EQ(far::Mesh::fromDescriptor(one.topology).vertexSharpness(1), 2.5);
+    EXPECT_NE(errorOf([&] { parse(mesh + "t corner 2/3/0 0 1 1 2 3\n"); }).find("must be N/1/0 or N/N/0"), std::string::npos);
+    EXPECT_NE(errorOf([&] { parse(mesh + "t corner 2/1/0 0 1\n"); }).find("test.obj:6: corner tag has 2 values after 2/1/0 (expected 3)"),
+              std::string::npos);
+    EXPECT_NE(errorOf([&] { parse(mesh + "t corner 1/1/0 0 -1\n"); }).find("negative sharpness"), std::string::npos);
+    EXPECT_NE(errorOf([&] { far::Mesh::fromDescriptor(parse(mesh + "t corner 1/1/0 4 1\n").topology); })
+                  .find("test.obj:6: corner tag names vertex 4, but the mesh has 4 vertices"),
+              std::string::npos);
+}
+
+TEST(Corners, WhatHasNoRuleYetIsRefusedNamingTheVertex) {
+    const far::ObjData square = far::readObj(std::string(HNUSS_SOURCE_DIR) + "/examples/data/square_val5.obj");
+    auto refuse = [&](int vertex, double s) {
+        far::TopologyDescriptor t = square.topology;
+        t.corners = {{vertex, s, 0}};
+        return errorOf([&] { far::Refiner r(far::Mesh::fromDescriptor(t)); r.refineTo(1); });
+    };
+    EXPECT_NE(refuse(0, 1.0).find("corner tag on vertex 0 (sharpness 1): sharpness at an extraordinary vertex (5 faces)"),
+              std::string::npos);
+    // Vertex 1 is on spoke 0 of the EP: the first level splits it.
+    EXPECT_NE(refuse(1, 1.0).find("corner tag on vertex 1: the vertex lies on a parametric line"), std::string::npos)
+        << refuse(1, 1.0);
+    Grid g = grid(4);
+    g.topology.corners = {{g.at(2, 2), 10.0, 0}};
+    EXPECT_NE(errorOf([&] { far::Refiner r(far::Mesh::fromDescriptor(g.topology)); })
+                  .find("an infinitely sharp corner at a vertex of 4 faces is not supported yet"),
+              std::string::npos);
+    // A corner of one face in edge-only mode: smoothed after s levels has no rule yet; 10 makes
+    // it the corner it is in edge-and-corner (other corners untagged are still refused).
+    far::RefineOptions edgeOnly;
+    edgeOnly.boundaryInterpolation = far::BoundaryInterpolation::EdgeOnly;
+    g.topology.corners = {{g.at(0, 0), 2.0, 0}};
+    const std::string smoothed = errorOf([&] { far::Refiner r(far::Mesh::fromDescriptor(g.topology), edgeOnly); });
+    EXPECT_NE(smoothed.find("interpolateboundary edge-only (2): vertex 0 is a corner"), std::string::npos) << smoothed;
+    g.topology.corners = {{g.at(0, 0), 10, 0}, {g.at(4, 0), 10, 0}, {g.at(4, 4), 10, 0}, {g.at(0, 4), 10, 0}};
+    far::Refiner tagged(far::Mesh::fromDescriptor(g.topology), edgeOnly), plain(far::Mesh::fromDescriptor(grid(4).topology));
+    tagged.refineTo(2);
+    plain.refineTo(2);
+    EXPECT_EQ(tagged.factorizedTable(2).weights, plain.factorizedTable(2).weights);
+    EXPECT_EQ(tagged.vertexSharpness(2)[vertexPointOf(tagged, g.at(4, 4), 2)], 10.0);  // infinite stays
+}
+
+// The rule, read from the refined points of a grid with non-uniform intervals: an interior vertex
+// of sharpness 2.5 and a boundary vertex (two faces) of 0.5.
+TEST(Corners, TheVertexPointStaysForFloorSLevelsAndBlendsByTheFraction) {
+    Grid g = grid(6);
+    g.topology.intervals = {{g.at(0, 0), g.at(1, 0), 2.0, 0}, {g.at(0, 2), g.at(0, 3), 0.5, 0}, {g.at(3, 4), g.at(4, 4), 3.0, 0}};
+    const far::Mesh plainMesh = far::Mesh::fromDescriptor(g.topology);
+    const int inner = g.at(3, 3), edge = g.at(0, 2);
+    g.topology.corners = {{inner, 2.5, 0}, {edge, 0.5, 0}};
+    const far::Mesh mesh = far::Mesh::fromDescriptor(g.topology);
+    far::Refiner r(mesh), plain(plainMesh);
+    r.refineTo(3);
+    plain.refineTo(3);
+    std::vector<std::vector<double>> p(4), q(4);
+    for (int l = 0; l <= 3; ++l) {
+        p[l] = far::refinePoints(r, l, g.positions, 3);
+        q[l] = far::refinePoints(plain, l, g.positions, 3);
+    }
+    auto point = [](const std::vector<double>& x, int v) { return std::vector<double>(x.begin() + 3 * v, x.begin() + 3 * v + 3); };
+    // Levels 1 and 2: the inner vertex's point stays exactly.
+    for (int l : {1, 2}) EXPECT_EQ(point(p[l], vertexPointOf(r, inner, l)), point(g.positions, inner)) << "level " << l;
+    // Level 3: half the point, half the smooth rule applied to level 2 (a refiner of level 2's
+    // mesh without tags gives the smooth rule).
+    far::Refiner smooth(r.mesh(2));
+    smooth.refineTo(1);
+    const std::vector<double> s3 = far::refinePoints(smooth, 1, p[2], 3);
+    const int c2 = vertexPointOf(r, inner, 2), c3 = vertexPointOf(r, inner, 3);
+    int smoothChild = -1;
+    for (size_t c = 0; c < smooth.origins(1).size(); ++c)
+        if (smooth.origins(1)[c].kind == far::ChildKind::Vertex && smooth.origins(1)[c].index == c2) smoothChild = static_cast<int>(c);
+    ASSERT_GE(smoothChild, 0);
+    for (int d = 0; d < 3; ++d) EXPECT_NEAR(p[3][3 * c3 + d], 0.5 * p[2][3 * c2 + d] + 0.5 * s3[3 * smoothChild + d], 1e-14);
+    // The boundary vertex at level 1: half its point, half the untagged refinement's.
+    const int e1 = vertexPointOf(r, edge, 1);
+    for (int d = 0; d < 3; ++d) EXPECT_NEAR(p[1][3 * e1 + d], 0.5 * g.positions[3 * edge + d] + 0.5 * q[1][3 * e1 + d], 1e-15);
+    // Every edge and face point of level 1 is the untagged one; the sharpness decrements.
+    const std::vector<far::ChildOrigin>& o = r.origins(1);
+    for (size_t c = 0; c < o.size(); ++c)
+        if (o[c].kind != far::ChildKind::Vertex)
+            for (int d = 0; d < 3; ++d) EXPECT_EQ(p[1][3 * c + d], q[1][3 * c + d]) << "level-1 vertex " << c;
+    EXPECT_EQ(r.vertexSharpness(1)[vertexPointOf(r, inner, 1)], 1.5);
+    EXPECT_EQ(r.vertexSharpness(1)[e1], 0.0);
+    EXPECT_EQ(r.vertexSharpness(2)[c2], 0.5);
+    EXPECT_TRUE(r.vertexSharpness(3).empty());
+}
+
+// With uniform intervals the scheme is Catmull–Clark at regular vertices, and OpenSubdiv's corner
+// rule is this one: the limits agree to round-off everywhere (sharpness values exact in float, as
+// OpenSubdiv stores them), and differ from the untagged surface (the comparison sees the tags).
+TEST(Corners, TheLimitIsOpenSubdivsWithTheSameVertexSharpness) {
+    if (!shape::haveCatmark()) GTEST_SKIP() << "this build has no OpenSubdiv";
+    Grid g = grid(6);
+    g.topology.corners = {{g.at(3, 3), 2.25, 0}, {g.at(1, 4), 0.5, 0}, {g.at(2, 1), 1.0, 0},
+                          {g.at(0, 3), 1.75, 0}, {g.at(6, 6), 0.5, 0}};
+    test::CorpusMesh cm;
+    cm.name = "grid with corners";
+    cm.topology = g.topology;
+    cm.positions = g.positions;
+    const test::LimitSamples cc = shape::sampleCatmarkOnControlFaces(cm, 4);
+    far::LimitStencilFactory factory(far::Mesh::fromDescriptor(g.topology));
+    far::TopologyDescriptor untagged = g.topology;
+    untagged.corners.clear();
+    far::LimitStencilFactory plain(far::Mesh::fromDescriptor(untagged));
+    std::vector<far::LimitLocation> at;
+    for (int f = 0; f < 36; ++f)
+        for (int j = 0; j <= 4; ++j)
+            for (int i = 0; i <= 4; ++i) at.push_back({f, i / 4.0, j / 4.0});
+    const far::LimitPoints ours = far::applyLimitTable(factory.create(at), g.positions, 3);
+    const far::LimitPoints smooth = far::applyLimitTable(plain.create(at), g.positions, 3);
+    ASSERT_EQ(ours.position.size(), cc.points.position.size());
+    double worst = 0, worstDu = 0, changed = 0;
+    for (size_t k = 0; k < ours.position.size(); ++k) {
+        worst = std::max(worst, std::abs(ours.position[k] - cc.points.position[k]));
+        worstDu = std::max(worstDu, std::abs(ours.du[k] - cc.points.du[k]));
+        changed = std::max(changed, std::abs(smooth.position[k] - cc.points.position[k]));
+    }
+    EXPECT_LT(worst, 1e-12);
+    EXPECT_LT(worstDu, 1e-11);
+    EXPECT_GT(changed, 1e-3);
+}
+
+// `hnuss refine` writes the level's decremented sharpness as corner tags: the reloaded level has
+// the same limit at every vertex of every face.
+TEST(Corners, RefinedMeshesReloadWithTheSameSurface) {
+    Grid g = grid(5);
+    g.topology.intervals = {{g.at(0, 0), g.at(1, 0), 2.0, 0}, {g.at(0, 1), g.at(0, 2), 0.5, 0}};
+    g.topology.corners = {{g.at(2, 2), 2.5, 0}, {g.at(0, 3), 1.25, 0}};
+    const far::Mesh mesh = far::Mesh::fromDescriptor(g.topology);
+    far::LimitStencilFactory original(mesh);
+    const_cast<far::Refiner&>(original.refiner()).refineTo(1);
+    const far::Refiner& r = original.refiner();
+    const std::vector<double> points = far::refinePoints(r, 1, g.positions, 3);
+    std::ostringstream out;
+    far::writeObj(out, r.mesh(1), points, nullptr, far::BoundaryInterpolation::EdgeAndCorner, nullptr,
+                  &r.vertexSharpness(1));
+    const far::ObjData back = parse(out.str());
+    ASSERT_EQ(back.topology.corners.size(), 2u);  // 1.5 and 0.25
+    const far::Mesh reloaded = far::Mesh::fromDescriptor(back.topology);
+    EXPECT_EQ(reloaded.vertexSharpness(vertexPointOf(r, g.at(2, 2), 1)), 1.5);
+    EXPECT_EQ(reloaded.vertexSharpness(vertexPointOf(r, g.at(0, 3), 1)), 0.25);
+    far::LimitStencilFactory again(reloaded);
+    const far::LimitPoints atVertices = far::applyLimitTable(original.createForVertices(1), g.positions, 3);
+    const double corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    double worst = 0;
+    for (int f = 0; f < reloaded.numFaces(); ++f) {
+        std::vector<far::LimitLocation> at;
+        for (const auto& c : corner) at.push_back({f, c[0], c[1]});
+        const far::LimitPoints p = far::applyLimitTable(again.create(at), points, 3);
+        for (int c = 0; c < 4; ++c)
+            for (int d = 0; d < 3; ++d)
+                worst = std::max(worst, std::abs(p.position[3 * c + d] - atVertices.position[3 * reloaded.faceVertex(f, c) + d]));
+    }
+    EXPECT_LT(worst, 1e-12);
+}
