@@ -948,16 +948,13 @@ TEST_F(Cli, WriteFailureIsReportedAndDevicesAreKept) {
 }
 
 TEST_F(Cli, RefinementErrorNamesTheMesh) {
-    // A boundary vertex of valence 4 (three quads fanned around it): not supported by the rules
-    // (yet), so refine must fail cleanly, naming the file.
-    const std::string fan = tmp("fan.obj");
-    writeFile(fan,
-              "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv -1 1 0\nv -1 0 0\nv -1 -1 0\nv 0 -1 0\n"
-              "f 1 2 3 4\nf 1 4 5 6\nf 1 6 7 8\n");
-    const std::string out = tmp("fan1.obj");
-    Result r = run("refine " + sh(fan) + " --level 1 -o " + sh(out));
-    if (r.status == 0) return;  // boundary EPs are supported now
-    checkFailure(r, 1, {"fan.obj"});
+    // A corner tag on an EP (a cube corner): read fine, refused by the rules (not supported
+    // yet), so refine must fail cleanly, naming the file and the vertex, and leave no output.
+    const std::string corner = tmp("corner.obj");
+    writeFile(corner, readFile(dataMesh("cube.obj")) + "t corner 1/1/0 0 1\n");
+    const std::string out = tmp("corner1.obj");
+    checkFailure(run("refine " + sh(corner) + " --level 1 -o " + sh(out)), 1,
+                 {"corner.obj", "corner tag on vertex 0", "extraordinary vertex"});
     EXPECT_FALSE(fs::exists(out)) << "a failed refine left its output behind";
 }
 

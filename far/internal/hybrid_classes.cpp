@@ -42,7 +42,9 @@ void validate(const Mesh& m) {
             continue;
         }
         if (n < 3)
-            throw Error("interior vertex " + std::to_string(v) + " has valence " + std::to_string(n));
+            throw Error("interior vertex " + std::to_string(v) + " has valence " + std::to_string(n) +
+                        ": not supported yet (the first level would replace it by a zero " + std::to_string(n) +
+                        "-gon, which is no face)");
         if (n == 4) continue;
         checkSpokes(m, v, "extraordinary vertex");
     }

@@ -30,7 +30,9 @@ void validate(const Mesh& m) {
     for (int v = 0; v < m.numVertices(); ++v) {
         const int n = m.valence(v);
         if (!m.isBoundaryVertex(v) && n < 3)
-            throw Error("interior vertex " + std::to_string(v) + " has valence " + std::to_string(n));
+            throw Error("interior vertex " + std::to_string(v) + " has valence " + std::to_string(n) +
+                        ": not supported yet (the first level would replace it by a zero " + std::to_string(n) +
+                        "-gon, which is no face)");
     }
     for (int f = 0; f < m.numFaces(); ++f) {
         const int n = m.faceSize(f);
