@@ -438,6 +438,8 @@ private:
             holeTag();
         else if (name == "corner")
             cornerTag();
+        else if (const char* why = ignoredTagReason(name))
+            ignoredTag(name, why);
         else
             fail("unsupported tag " + quote(name));
     }
@@ -510,6 +512,32 @@ private:
             if (s < 0) fail("corner tag on vertex " + std::to_string(v) + ": negative sharpness " + quote(tokens_[static_cast<size_t>(3 + counts[0] + sk)]));
             topo.corners.push_back({static_cast<int>(v), s, line_});
         }
+    }
+
+    // OpenSubdiv's tags that do not change this scheme's surface, and why.
+    static const char* ignoredTagReason(std::string_view name) {
+        if (name == "facevaryinginterpolateboundary" || name == "facevaryingpropagatecorners")
+            return "face-varying interpolation; hnuss does not refine face-varying data (vt) yet";
+        if (name == "smoothtriangles")
+            return "it selects Catmull-Clark's triangle weights; hnuss splits non-quad faces with its NURSS step";
+        if (name == "creasemethod")
+            return "it selects how semi-sharp creases decay; this file's creases would be refused anyway";
+        return nullptr;
+    }
+
+    // Checked like any tag (counts and values), then named once.
+    void ignoredTag(std::string_view name, const char* why) {
+        if (tokens_.size() < 3) fail(std::string(name) + " tag without counts (expected ints/floats/strings)");
+        const std::array<int64_t, 3> counts = tagCounts(tokens_[2]);
+        const int64_t values = static_cast<int64_t>(tokens_.size()) - 3;
+        if (values != counts[0] + counts[1] + counts[2])
+            fail(std::string(name) + " tag has " + std::to_string(values) + " values after " + std::string(tokens_[2]) +
+                 " (expected " + std::to_string(counts[0] + counts[1] + counts[2]) + ")");
+        for (int64_t k = 0; k < counts[0]; ++k) parseInt(tokens_[static_cast<size_t>(3 + k)], "tag");
+        for (int64_t k = 0; k < counts[1]; ++k) parseReal(tokens_[static_cast<size_t>(3 + counts[0] + k)], "tag");
+        for (const std::string& w : data_.warnings)
+            if (w.find("tag " + quote(name) + " ignored") != std::string::npos) return;
+        data_.warnings.push_back(name_ + ":" + std::to_string(line_) + ": tag " + quote(name) + " ignored: " + why);
     }
 
     // "numInts/numFloats/numStrings": exactly three non-negative integers.

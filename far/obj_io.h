@@ -21,6 +21,9 @@ struct ObjData {
     // "t interpolateboundary 1/0/0 N" if the file has one (OpenSubdiv's boundary mode,
     // refine_options.h); repeated tags must agree.
     std::optional<BoundaryInterpolation> boundaryInterpolation;
+    // One line per tag name that OpenSubdiv defines and that does not change this scheme's surface
+    // ("FILE:LINE: tag 'smoothtriangles' ignored: ..."), first occurrence; the tools print them.
+    std::vector<std::string> warnings;
 };
 
 // Throws Error("FILE:LINE: what is wrong") on malformed input.

@@ -167,9 +167,10 @@ TEST(Corners, TheVertexPointStaysForFloorSLevelsAndBlendsByTheFraction) {
     for (int d = 0; d < 3; ++d) EXPECT_NEAR(p[1][3 * e1 + d], 0.5 * g.positions[3 * edge + d] + 0.5 * q[1][3 * e1 + d], 1e-15);
     // Every edge and face point of level 1 is the untagged one; the sharpness decrements.
     const std::vector<far::ChildOrigin>& o = r.origins(1);
-    for (size_t c = 0; c < o.size(); ++c)
-        if (o[c].kind != far::ChildKind::Vertex)
-            for (int d = 0; d < 3; ++d) EXPECT_EQ(p[1][3 * c + d], q[1][3 * c + d]) << "level-1 vertex " << c;
+    for (size_t c = 0; c < o.size(); ++c) {
+        if (o[c].kind == far::ChildKind::Vertex) continue;
+        for (int d = 0; d < 3; ++d) EXPECT_EQ(p[1][3 * c + d], q[1][3 * c + d]) << "level-1 vertex " << c;
+    }
     EXPECT_EQ(r.vertexSharpness(1)[vertexPointOf(r, inner, 1)], 1.5);
     EXPECT_EQ(r.vertexSharpness(1)[e1], 0.0);
     EXPECT_EQ(r.vertexSharpness(2)[c2], 0.5);

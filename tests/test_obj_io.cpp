@@ -193,6 +193,22 @@ TEST(ObjIo, UnsupportedTag) {
     expectError("t\n", 1, "tag without a name");
 }
 
+// OpenSubdiv's tags that do not change this scheme's surface: checked, then named once per tag
+// name with the line of its first use; anything malformed in them is still an error.
+TEST(ObjIo, TagsThatDoNotChangeTheSurfaceAreNamedOnce) {
+    const ObjData d = parse("v 0 0 0\nt smoothtriangles 1/0/0 1\nt facevaryinginterpolateboundary 1/0/0 2\n"
+                            "t smoothtriangles 1/0/0 1\nt creasemethod 1/0/0 1\nt facevaryingpropagatecorners 1/0/0 0\n");
+    ASSERT_EQ(d.warnings.size(), 4u);
+    EXPECT_NE(d.warnings[0].find("x.obj:2: tag 'smoothtriangles' ignored: "), std::string::npos) << d.warnings[0];
+    EXPECT_NE(d.warnings[1].find("x.obj:3: tag 'facevaryinginterpolateboundary' ignored: face-varying"), std::string::npos);
+    EXPECT_NE(d.warnings[2].find("x.obj:5: tag 'creasemethod'"), std::string::npos);
+    EXPECT_NE(d.warnings[3].find("x.obj:6: tag 'facevaryingpropagatecorners'"), std::string::npos);
+    EXPECT_TRUE(parse("v 0 0 0\n").warnings.empty());
+    expectError("v 0 0 0\nt smoothtriangles 1/0/0\n", 2, "smoothtriangles tag has 0 values after 1/0/0 (expected 1)");
+    expectError("v 0 0 0\nt creasemethod 1/0/0 x\n", 2, "malformed integer 'x'");
+    expectError("v 0 0 0\nt vertexedit 1/0/0 1\n", 2, "unsupported tag 'vertexedit'");
+}
+
 TEST(ObjIo, IntervalTagCounts) {
     expectError("t interval 2/0/0 0 1\n", 1, "interval tag counts '2/0/0' must be 2/1/0");
     expectError("t interval 2/1 0 1 1\n", 1, "malformed tag counts '2/1'");

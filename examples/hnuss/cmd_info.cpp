@@ -246,6 +246,7 @@ int runInfo(const ParsedArgs& args) {
 
 LoadedMesh loadMesh(const std::string& path) {
     far::ObjData obj = far::readObj(path);
+    for (const std::string& w : obj.warnings) std::cerr << "hnuss: warning: " << w << "\n";
     far::Mesh mesh = far::Mesh::fromDescriptor(obj.topology);
     return LoadedMesh{std::move(obj), std::move(mesh)};
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <iostream>
 
 #include "far/error.h"
 
@@ -38,6 +39,7 @@ ControlCage loadControlCage(const std::string& path) {
     ControlCage cage;
     cage.path = path;
     cage.obj = far::readObj(path);
+    for (const std::string& w : cage.obj.warnings) std::cerr << "hnuss_viewer: warning: " << w << "\n";
     try {
         cage.mesh = far::Mesh::fromDescriptor(cage.obj.topology);
     } catch (const far::Error& e) {
