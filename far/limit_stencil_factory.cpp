@@ -50,6 +50,10 @@ LimitStencilTable<Real> LimitStencilFactory::createAs(const std::vector<LimitLoc
             throw Error("location " + std::to_string(i) + ": (u, v) = (" + std::to_string(l.u) + ", " +
                         std::to_string(l.v) + ") is not in [0, 1]^2");
         const int control = impl_->locationControlFace[l.face];
+        if (!impl_->zeroArea.empty() && impl_->zeroArea[control])
+            throw Error("location " + std::to_string(i) + ": face " + std::to_string(l.face) +
+                        " has no area (a zero polygon, strip or zero quad of a refined level): evaluate the quads "
+                        "beside it, which meet along it");
         if (impl_->maskHoles && impl_->controlHoles[control])
             throw Error("location " + std::to_string(i) + " is not on the limit surface: " +
                         holeReason(impl_->refiner.mesh(0), impl_->refiner.options().boundaryInterpolation, control) +
@@ -256,6 +260,7 @@ LimitStencilTable<double> LimitStencilFactory::createForVertices(int level, cons
                     loc = locationOfBaseFace[f];
                 }
             }
+            if (!impl_->zeroArea.empty() && impl_->zeroArea[loc]) continue;  // another face has the vertex
             locations[vtx] = {loc, std::clamp(u, 0.0, 1.0), std::clamp(v, 0.0, 1.0)};
             found = true;
         }
@@ -277,7 +282,8 @@ LimitStencilTable<double> LimitStencilFactory::createForVertices(int level, cons
 bool LimitStencilFactory::isHole(int face) const {
     if (face < 0 || face >= numFaces())
         throw Error("face " + std::to_string(face) + " out of range (" + std::to_string(numFaces()) + " faces)");
-    return impl_->controlHoles[impl_->locationControlFace[face]] != 0;
+    const int control = impl_->locationControlFace[face];
+    return impl_->controlHoles[control] != 0 || (!impl_->zeroArea.empty() && impl_->zeroArea[control]);
 }
 
 }  // namespace hnuss::far

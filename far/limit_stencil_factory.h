@@ -43,8 +43,9 @@ public:
 
     // Number of faces a LimitLocation may name.
     int numFaces() const;
-    // Whether a location face is not part of the limit surface (limit_holes.h): create() refuses
-    // locations on it; createForVertices() does not mask.
+    // Whether a location face is not part of the limit surface (limit_holes.h), or a face without
+    // area of a reloaded refined level (zero polygon, strip, zero quad): create() refuses
+    // locations on it; createForVertices() does not mask holes.
     bool isHole(int face) const;
 
     // Throws Error for a bad location (face out of range, u or v outside [0, 1], NaN, on a hole),

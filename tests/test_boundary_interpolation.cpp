@@ -231,7 +231,6 @@ TEST(BoundaryInterpolation, HoleTagsMaskTheirFacesOnly) {
 TEST(BoundaryInterpolation, RefinedMeshesWithHolesReloadWithTheSameSurface) {
     for (BoundaryInterpolation mode : {BoundaryInterpolation::None, BoundaryInterpolation::EdgeAndCorner}) {
         SCOPED_TRACE(far::boundaryInterpolationName(mode));
-        // (A level with EPs holds zero polygons, which do not reload yet: docs/scheme.md.)
         far::ObjData obj = dataObj("grid_open_6x5.obj");  // non-uniform intervals
         obj.topology.holeFaces = {7};
         const far::Mesh mesh = far::Mesh::fromDescriptor(obj.topology);

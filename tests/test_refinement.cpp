@@ -10,9 +10,13 @@
 #include <complex>
 #include <map>
 #include <random>
+#include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "far/error.h"
+#include "far/limit_stencil_factory.h"
 #include "far/mesh.h"
 #include "far/obj_io.h"
 #include "far/refiner.h"
@@ -248,4 +252,65 @@ TEST(Tables, HybridWeightsAreConvexOnAUniformFan) {
     const auto& t = r.hybridTable();
     for (int s = 0; s < t.numStencils(); ++s)
         for (int k = 0; k < t.sizes[s]; ++k) EXPECT_GT(t.weights[t.offsets[s] + k], 0.0);
+}
+
+// A refined level written out (zero polygons, strips and all) reads back as that level: refining
+// it once more gives the next level of the original bit for bit, and its limit at the corners of
+// its quads is the original's limit at those vertices (interior EPs, boundary EPs of 3 and 4
+// faces, non-uniform intervals). Faces without area are not locations, and say so.
+TEST(Refinement, RefinedLevelsWithEpsReloadAsThemselves) {
+    std::vector<std::pair<std::string, far::ObjData>> meshes;
+    meshes.push_back({"square_val5_nonuniform",
+                      far::readObj(std::string(HNUSS_SOURCE_DIR) + "/examples/data/square_val5_nonuniform.obj")});
+    for (int k : {3, 4}) {
+        const test::Fan fan = test::makeHalfFan(k, 0.3, 10.0, 2);
+        far::ObjData obj;
+        obj.topology = fan.topology;
+        obj.positions = fan.positions;
+        meshes.push_back({"half fan of " + std::to_string(k) + " sectors", obj});
+    }
+    for (const auto& [name, obj] : meshes) {
+        SCOPED_TRACE(name);
+        const Mesh control = Mesh::fromDescriptor(obj.topology);
+        far::LimitStencilFactory original(control);
+        const_cast<Refiner&>(original.refiner()).refineTo(3);
+        const Refiner& r = original.refiner();
+        const std::vector<double> level2 = far::refinePoints(r, 2, obj.positions, 3);
+        std::ostringstream out;
+        far::writeObj(out, r.mesh(2), level2);
+        std::istringstream in(out.str());
+        const Mesh reloaded = Mesh::fromDescriptor(far::parseObj(in, "level2.obj").topology);
+        Refiner again(reloaded);
+        again.refineTo(1);
+        EXPECT_EQ(far::refinePoints(again, 1, level2, 3), far::refinePoints(r, 3, obj.positions, 3));
+        far::LimitStencilFactory limit(reloaded);
+        const far::LimitPoints atVertices = far::applyLimitTable(original.createForVertices(2), obj.positions, 3);
+        const double corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+        double worst = 0;
+        int quads = 0, noArea = 0;
+        for (int f = 0; f < reloaded.numFaces(); ++f) {
+            if (limit.isHole(f)) {
+                ++noArea;
+                continue;
+            }
+            ++quads;
+            std::vector<far::LimitLocation> at;
+            for (const auto& c : corner) at.push_back({f, c[0], c[1]});
+            const far::LimitPoints p = far::applyLimitTable(limit.create(at), level2, 3);
+            for (int c = 0; c < 4; ++c)
+                for (int d = 0; d < 3; ++d)
+                    worst = std::max(worst, std::abs(p.position[3 * c + d] - atVertices.position[3 * reloaded.faceVertex(f, c) + d]));
+        }
+        EXPECT_GT(noArea, 0);
+        EXPECT_EQ(quads, 16 * control.numFaces());  // every control quad's 16 grandchildren
+        EXPECT_LT(worst, 1e-12);
+        int strip = 0;
+        while (!limit.isHole(strip)) ++strip;
+        try {
+            limit.create({{strip, 0.5, 0.5}});
+            ADD_FAILURE() << "a face without area was evaluated";
+        } catch (const far::Error& e) {
+            EXPECT_NE(std::string(e.what()).find("has no area"), std::string::npos) << e.what();
+        }
+    }
 }

@@ -2,7 +2,7 @@
 // the evaluation domain (far/limit_stencil_table.h), with normals.
 //
 // Faces that are not part of the limit (holes, boundary interpolation none: far/limit_holes.h)
-// are left out; the n-th face drawn gets (K+1)^2 vertices row-major (v outer, u inner) at u = i/K,
+// and faces without area of a reloaded refined level (LimitStencilFactory::isHole) are left out; the n-th face drawn gets (K+1)^2 vertices row-major (v outer, u inner) at u = i/K,
 // v = j/K, so vertex (i, j) of it is OBJ vertex n (K+1)^2 + j (K+1) + i + 1 (n = the face itself
 // without holes); the same index for its "vn". Quads
 // (i,j) (i+1,j) (i+1,j+1) (i,j+1): the orientation of the control face ((0,0) at its first
@@ -264,7 +264,7 @@ void writeTessellation(OutputFile& out, const Tessellation& t, const std::string
     b += "# tess " + std::to_string(k) + ": " + std::to_string(t.faces) + " faces, " +
          std::to_string(t.size()) + " vertices, " + std::to_string(quads) + " quads\n";
     if (t.holes)
-        b += "# " + std::to_string(t.holes) + " faces left out: not part of the limit surface (holes)\n";
+        b += "# " + std::to_string(t.holes) + " faces left out: holes, or no area (zero polygons and strips of a refined level)\n";
     b += "# per face (K+1)^2 vertices, row-major (v outer, u inner) at u = i/K, v = j/K, then K*K\n"
          "# quads oriented like the face; vn = normalized du x dv, " +
          std::to_string(t.fallbacks) + " from the fallback (degenerate du x dv)\n";
@@ -337,7 +337,7 @@ int runLimit(const ParsedArgs& args) {
     if (!out.isStdout()) {
         std::cout << outPath << ": tess " << tess << ", " << t.faces << " faces, " << t.size()
                   << " vertices, " << int64_t(t.faces) * tess * tess << " quads";
-        if (t.holes) std::cout << ", " << t.holes << " hole faces left out";
+        if (t.holes) std::cout << ", " << t.holes << " faces left out (holes or no area)";
         if (t.fallbacks)
             std::cout << ", " << t.fallbacks << " degenerate normals replaced"
                       << (t.defaultNormals ? " (" + std::to_string(t.defaultNormals) + " by (0,0,1))"

@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "../error.h"
+#include "nurss_step.h"
 
 namespace hnuss::far {
 
@@ -31,7 +32,7 @@ std::string number(double x) {
 
 void validate(const Mesh& m) {
     for (int f = 0; f < m.numFaces(); ++f)
-        if (m.faceSize(f) != 4)
+        if (m.faceSize(f) != 4 && !isZeroPolygon(m, f))
             throw Error("face " + std::to_string(f) + " has " + std::to_string(m.faceSize(f)) +
                         " sides: only quad control meshes are supported so far (the NURSS "
                         "pre-step for other faces is not implemented)");

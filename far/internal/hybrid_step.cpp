@@ -5,11 +5,26 @@
 #include "../error.h"
 #include "hybrid_classes.h"
 #include "hybrid_rules.h"
+#include "split_classes.h"
 #include "stencil_builder.h"
 
 namespace hnuss::far {
 
+bool isRefinedLevel(const Mesh& m) {
+    for (int f = 0; f < m.numFaces(); ++f)
+        if (isExtraordinaryZeroFace(m, f)) return true;
+    return false;
+}
+
 HybridResult hybridStep(const Mesh& m, const RefineOptions& options) {
+    if (isRefinedLevel(m)) {
+        // The first level was made already: the corners of its zero polygons are no EPs to
+        // replace (a boundary k-gon's corner looks like one); the splits take it from here.
+        HybridResult same{m, identityTable(m.numVertices()), {}, {}};
+        same.parents.resize(m.numVertices());
+        for (int v = 0; v < m.numVertices(); ++v) same.parents[v] = v;
+        return same;
+    }
     // Validation, the virtual lines and every vertex's class, once; rules are looked up by class.
     const HybridLevel level = classifyForHybrid(m, options);
     const std::vector<char>& virt = level.virtualEdge;

@@ -20,6 +20,10 @@ struct HybridResult {
     std::vector<FirstLevelFallback> fallbacks;  // EPs where the selected rule fell back to Section 3
 };
 
+// Whether `m` is a refined level read back (it holds an extraordinary zero face, split_classes.h):
+// then the hybrid step is the identity.
+bool isRefinedLevel(const Mesh& m);
+
 // Checks what the rules need (all faces quads, no EP on the boundary, positive spoke intervals at
 // EPs, no rule dividing by zero). Throws Error naming the vertex / face.
 HybridResult hybridStep(const Mesh& control, const RefineOptions& options);

@@ -4,6 +4,7 @@
 #include "limit_factory_impl.h"
 
 #include "../limit_holes.h"
+#include "hybrid_step.h"
 
 #include <Eigen/Dense>
 #include <Eigen/SparseCore>
@@ -63,6 +64,15 @@ LimitStencilFactory::Impl::Impl(const Mesh& control, RefineOptions options, bool
                 }
     }
     controlHoles = limitHoles(m0, options.boundaryInterpolation);
+    // A reloaded refined level (it holds zero polygons, nurss_step.h): its zero polygons, zero-width
+    // strips and zero quads have no area, and a strip's end at a zero polygon is no corner the EP's
+    // scheme knows: no location lies on them (the quads beside them cover the surface).
+    if (base == 0 && isRefinedLevel(m0)) {
+        zeroArea.assign(m0.numFaces(), 0);
+        for (int f = 0; f < m0.numFaces(); ++f)
+            zeroArea[f] = m0.faceSize(f) != 4 || m0.edgeInterval(m0.faceEdge(f, 0)) == 0.0 ||
+                          m0.edgeInterval(m0.faceEdge(f, 1)) == 0.0;
+    }
     if (localRefinement && base == 0) setUpLocalRefinement(options);
 }
 

@@ -29,6 +29,7 @@ struct LimitStencilFactory::Impl {
     std::vector<int> locationControlFace;  // location face -> control face
     std::vector<char> controlHoles;        // per control face: not part of the limit (limit_holes.h)
     bool maskHoles = true;                 // create() refuses locations on holes
+    std::vector<char> zeroArea;            // per control face of a reloaded level (else empty): never a location
     // Local stationary schemes around extraordinary n-gons, keyed by corner face at level K0.
     // The stationary local matrix of one EP neighbourhood and what follows from it alone; EPs
     // with identical matrices and patch structure (e.g. the 8 corners of a cube) share one.

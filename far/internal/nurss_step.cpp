@@ -58,9 +58,16 @@ bool regularGrid(const Mesh& m, int v) {
 
 }  // namespace
 
+bool isZeroPolygon(const Mesh& mesh, int f) {
+    if (mesh.faceSize(f) == 4) return false;
+    for (int k = 0; k < mesh.faceSize(f); ++k)
+        if (mesh.edgeInterval(mesh.faceEdge(f, k)) != 0.0) return false;
+    return true;
+}
+
 bool needsNurssStep(const Mesh& mesh) {
     for (int f = 0; f < mesh.numFaces(); ++f)
-        if (mesh.faceSize(f) != 4) return true;
+        if (mesh.faceSize(f) != 4 && !isZeroPolygon(mesh, f)) return true;
     return false;
 }
 

@@ -18,7 +18,12 @@
 
 namespace hnuss::far {
 
-// True if any face is not a quad.
+// A face of more or fewer than 4 sides whose edges all have interval 0: the zero polygon that
+// stands for an EP in every refined level (hybrid_step.h). A refined level written out and read
+// back holds such faces; it is refined on as the level it was (no NURSS step, no hybrid step).
+bool isZeroPolygon(const Mesh& mesh, int f);
+
+// True if any face is neither a quad nor a zero polygon.
 bool needsNurssStep(const Mesh& mesh);
 
 SplitResult nurssStep(const Mesh& mesh);
