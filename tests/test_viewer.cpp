@@ -231,6 +231,28 @@ TEST(Viewer, ScalingAStripIntervalMovesTheSurface) {
     EXPECT_GT(d.fractionOver, 0.02) << "the interval change did not show";
 }
 
+// OpenSubdiv's boundary mode none masks the faces at the boundary: the viewer takes the mode from
+// the file and draws less of the same open grid (12 of its 30 faces).
+TEST(Viewer, BoundaryModeNoneLeavesTheBoundaryFacesOut) {
+    ASSERT_TRUE(haveXvfbRun()) << "xvfb-run not found: install xvfb and xauth";
+    const std::string grid = std::string(HNUSS_SOURCE_DIR) + "/examples/data/grid_open_6x5.obj";
+    const fs::path none = workDir() / "grid_none.obj";
+    {
+        std::ifstream in(grid);
+        std::ofstream out(none);
+        out << in.rdbuf() << "t interpolateboundary 1/0/0 0\n";
+    }
+    const Image all = screenshot("grid-all", "--backend serial --no-cage " + sh(grid));
+    const Image masked = screenshot("grid-none", "--backend serial --no-cage " + sh(none.string()));
+    ASSERT_FALSE(all.rgba.empty());
+    ASSERT_FALSE(masked.rgba.empty());
+    const Coverage a = coverage(all), m = coverage(masked);
+    std::printf("[ viewer   ] open grid: %.1f%% of the pixels drawn, with boundary mode none %.1f%%\n",
+                100 * a.fraction, 100 * m.fraction);
+    EXPECT_GT(m.fraction, 0.02) << "nothing drawn with mode none";
+    EXPECT_LT(m.fraction, 0.8 * a.fraction) << "mode none drew the boundary faces";
+}
+
 TEST(Viewer, APanelScreenshotOfOneFrameShowsThePanel) {
     // Dear ImGui draws a new window from its second frame: --frames 1 --panel used to be the
     // picture without the panel.
