@@ -187,7 +187,8 @@ bool runPipeline(const uint8_t* data, size_t size) {
         std::vector<far::LimitLocation> locations;
         const double uv[][2] = {{0, 0}, {1, 0.5}, {0.3, 0.7}, {1, 1}};
         for (int f = 0; f < std::min(factory.numFaces(), kMaxLimitFaces); ++f)
-            for (const auto& p : uv) locations.push_back({f, p[0], p[1]});
+            if (!factory.isHole(f))  // holes and faces without area are no locations
+                for (const auto& p : uv) locations.push_back({f, p[0], p[1]});
         far::LimitOptions limitOptions;
         limitOptions.secondDerivatives = (size & 4) != 0;
         const far::LimitStencilTable<double> limit = factory.create(locations, limitOptions);
