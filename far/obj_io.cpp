@@ -1,4 +1,5 @@
-// OBJ reading and writing (docs/conventions.md §1).
+// OBJ reading (docs/conventions.md §1); tags are read by internal/obj_tags.cpp, files written by
+// obj_write.cpp.
 //
 // Decisions worth knowing:
 // - Vertices must be defined before the faces that use them (OBJ semantics; it is also what makes
@@ -15,9 +16,7 @@
 // - Lines end at LF, CR LF or a lone CR (old Mac files).
 #include "obj_io.h"
 
-#include <array>
 #include <cerrno>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -25,41 +24,30 @@
 #include <fstream>
 #include <istream>
 #include <limits>
-#include <ostream>
 #include <string_view>
 #include <system_error>
 
 #include "error.h"
+#include "internal/obj_statement.h"
+#include "internal/obj_tags.h"
 #include "mesh.h"
 
 namespace hnuss::far {
 
 namespace {
 
+using obj::kEndLine;
+using obj::kHeaderPrefix;
+using obj::kMaxCount;
+using obj::printable;
+using obj::quote;
+
 constexpr int64_t kMaxFaceCorners = 1000000;
-constexpr int64_t kMaxCount = std::numeric_limits<int>::max();
 // A statement longer than this is not a mesh a person meant to write; refuse before allocating.
 constexpr size_t kMaxStatementBytes = size_t(64) << 20;
 
-// What writeObj puts first and last: "# hnuss: V vertices, F faces, T interval tags" and the end
-// line. A file that starts with the first must end with the second and hold those counts.
-constexpr const char* kHeaderPrefix = "# hnuss:";
-constexpr const char* kEndLine = "# hnuss: end";
-
 bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 
-// A token as shown in a message: bounded length, printable characters only (one-line messages).
-std::string printable(std::string_view token) {
-    constexpr size_t kMax = 40;
-    std::string s;
-    for (size_t i = 0; i < token.size() && i < kMax; ++i) {
-        unsigned char c = static_cast<unsigned char>(token[i]);
-        s += (c >= 0x20 && c < 0x7f) ? static_cast<char>(c) : '?';
-    }
-    if (token.size() > kMax) s += "...";
-    return s;
-}
-std::string quote(std::string_view token) { return "'" + printable(token) + "'"; }
 std::string vertexCount(int64_t n) {
     return std::to_string(n) + (n == 1 ? " vertex" : " vertices");
 }
@@ -133,10 +121,10 @@ private:
     bool afterCr_ = false;  // the last line ended at a CR that was the chunk's last byte
 };
 
-class Parser {
+class Parser : public obj::Reporter {
 public:
     Parser(std::istream& in, std::string sourceName)
-        : reader_(in), source_(std::move(sourceName)), name_(source_.empty() ? "input" : source_) {}
+        : reader_(in), source_(std::move(sourceName)), name_(source_.empty() ? "input" : source_), tags_(data_) {}
 
     ObjData run() {
         data_.topology.sourceName = source_;
@@ -187,8 +175,8 @@ private:
     std::string source_;
     std::string name_;  // for messages
     int line_ = 0;
-    int boundaryLine_ = 0;  // of the interpolateboundary tag, for a conflicting one
     ObjData data_;
+    obj::TagReader tags_;
     int64_t numVertices_ = 0;
     bool haveWeights_ = false;
     // First face index that named a vertex not yet defined (reported at the end, when we know
@@ -239,8 +227,10 @@ private:
                           ", " + std::to_string(tags));
     }
 
+    int line() const override { return line_; }
+    const std::string& sourceName() const override { return name_; }
     // Errors are reported in line order: a face index still pending from an earlier line wins.
-    [[noreturn]] void fail(const std::string& what) const {
+    [[noreturn]] void fail(const std::string& what) const override {
         if (pendingLine_ != 0 && pendingLine_ < line_) failPending(false);
         failAt(line_, what);
     }
@@ -288,34 +278,8 @@ private:
         return true;
     }
 
-    double parseReal(std::string_view t, const char* where) const {
-        std::string_view u = t;
-        // from_chars rejects a leading '+', which OBJ writers occasionally emit.
-        if (u.size() > 1 && u[0] == '+' && u[1] != '-' && u[1] != '+') u.remove_prefix(1);
-        double v = 0;
-        auto r = std::from_chars(u.data(), u.data() + u.size(), v);
-        if (r.ec == std::errc::result_out_of_range)
-            fail("number " + quote(t) + " out of range in " + where);
-        if (r.ec != std::errc() || r.ptr != u.data() + u.size())
-            fail("malformed number " + quote(t) + " in " + where);
-        if (!std::isfinite(v)) fail("non-finite number " + quote(t) + " in " + where);
-        return v;
-    }
-
-    // Integer with overflow detection; int64 so that callers can name absurd values exactly.
-    int64_t parseInt(std::string_view t, const char* where) const {
-        std::string_view u = t;
-        if (u.size() > 1 && u[0] == '+' && u[1] != '-' && u[1] != '+') u.remove_prefix(1);
-        int64_t v = 0;
-        auto r = std::from_chars(u.data(), u.data() + u.size(), v);
-        if (r.ec == std::errc::result_out_of_range ||
-            (r.ec == std::errc() && r.ptr == u.data() + u.size() &&
-             (v > kMaxCount || v < -kMaxCount)))
-            fail("integer " + quote(t) + " out of range in " + where);
-        if (r.ec != std::errc() || r.ptr != u.data() + u.size())
-            fail("malformed integer " + quote(t) + " in " + where);
-        return v;
-    }
+    double parseReal(std::string_view t, const char* where) const { return obj::parseReal(t, where, *this); }
+    int64_t parseInt(std::string_view t, const char* where) const { return obj::parseInt(t, where, *this); }
 
     static bool ignored(std::string_view kw) {
         return kw == "vt" || kw == "vn" || kw == "g" || kw == "o" || kw == "s" || kw == "usemtl" ||
@@ -427,185 +391,7 @@ private:
         topo.faceSourceLines.push_back(line_);
     }
 
-    void tag() {
-        if (tokens_.size() < 2) fail("tag without a name");
-        std::string_view name = tokens_[1];
-        if (name == "interval")
-            intervalTag();
-        else if (name == "interpolateboundary")
-            boundaryTag();
-        else if (name == "hole")
-            holeTag();
-        else if (name == "corner")
-            cornerTag();
-        else if (const char* why = ignoredTagReason(name))
-            ignoredTag(name, why);
-        else
-            fail("unsupported tag " + quote(name));
-    }
-
-    // "t interpolateboundary 1/0/0 N": OpenSubdiv's boundary mode (refine_options.h), N = 0, 1, 2.
-    void boundaryTag() {
-        if (tokens_.size() < 3) fail("interpolateboundary tag without counts (expected 1/0/0 N)");
-        const std::array<int64_t, 3> counts = tagCounts(tokens_[2]);
-        if (counts[0] != 1 || counts[1] != 0 || counts[2] != 0)
-            fail("interpolateboundary tag counts " + quote(tokens_[2]) + " must be 1/0/0 (one integer)");
-        if (tokens_.size() != 4)
-            fail("interpolateboundary tag has " + std::to_string(tokens_.size() - 3) +
-                 " values after 1/0/0 (expected 1: 0 none, 1 edge and corner, 2 edge only)");
-        const int64_t n = parseInt(tokens_[3], "interpolateboundary tag");
-        if (n < 0 || n > 2)
-            fail("interpolateboundary " + std::to_string(n) +
-                 " is not a boundary mode (0 none, 1 edge and corner, 2 edge only)");
-        const BoundaryInterpolation mode = n == 0   ? BoundaryInterpolation::None
-                                           : n == 1 ? BoundaryInterpolation::EdgeAndCorner
-                                                    : BoundaryInterpolation::EdgeOnly;
-        if (data_.boundaryInterpolation && *data_.boundaryInterpolation != mode)
-            fail("interpolateboundary " + std::to_string(n) + " conflicts with interpolateboundary " +
-                 std::to_string(boundaryInterpolationTagValue(*data_.boundaryInterpolation)) + " on line " +
-                 std::to_string(boundaryLine_));
-        data_.boundaryInterpolation = mode;
-        boundaryLine_ = line_;
-    }
-
-    // "t hole N/0/0 f0 ... fN-1": faces (0-based) that are not part of the limit (limit_holes.h).
-    void holeTag() {
-        if (tokens_.size() < 3) fail("hole tag without counts (expected N/0/0 f0 ... fN-1)");
-        const std::array<int64_t, 3> counts = tagCounts(tokens_[2]);
-        if (counts[0] < 1 || counts[1] != 0 || counts[2] != 0)
-            fail("hole tag counts " + quote(tokens_[2]) + " must be N/0/0 (N >= 1 face indices)");
-        if (static_cast<int64_t>(tokens_.size()) - 3 != counts[0])
-            fail("hole tag has " + std::to_string(tokens_.size() - 3) + " values after " +
-                 std::string(tokens_[2]) + " (expected " + std::to_string(counts[0]) + " face indices)");
-        auto& topo = data_.topology;
-        if (static_cast<int64_t>(topo.holeFaces.size()) + counts[0] > kMaxCount)
-            fail("more than " + std::to_string(kMaxCount) + " hole faces in the file");
-        for (size_t k = 3; k < tokens_.size(); ++k) {
-            const int64_t f = parseInt(tokens_[k], "hole tag");
-            if (f < 0 || f >= kMaxCount)
-                fail("hole tag names face " + std::to_string(f) + " (tag indices are 0-based)");
-            topo.holeFaces.push_back(static_cast<int>(f));
-            topo.holeSourceLines.push_back(line_);
-        }
-    }
-
-    // "t corner N/M/0 v0 ... vN-1 s0 ... sM-1": vertex sharpness (OpenSubdiv's), one value per
-    // vertex (M = N) or one for all (M = 1); vertices 0-based.
-    void cornerTag() {
-        if (tokens_.size() < 3) fail("corner tag without counts (expected N/1/0 v0 ... vN-1 s)");
-        const std::array<int64_t, 3> counts = tagCounts(tokens_[2]);
-        if (counts[0] < 1 || counts[2] != 0 || (counts[1] != 1 && counts[1] != counts[0]))
-            fail("corner tag counts " + quote(tokens_[2]) +
-                 " must be N/1/0 or N/N/0 (N vertices, one sharpness or one per vertex)");
-        if (static_cast<int64_t>(tokens_.size()) - 3 != counts[0] + counts[1])
-            fail("corner tag has " + std::to_string(tokens_.size() - 3) + " values after " + std::string(tokens_[2]) +
-                 " (expected " + std::to_string(counts[0] + counts[1]) + ")");
-        auto& topo = data_.topology;
-        if (static_cast<int64_t>(topo.corners.size()) + counts[0] > kMaxCount)
-            fail("more than " + std::to_string(kMaxCount) + " corner tags in the file");
-        for (int64_t k = 0; k < counts[0]; ++k) {
-            const int64_t v = parseInt(tokens_[static_cast<size_t>(3 + k)], "corner tag");
-            if (v < 0 || v >= kMaxCount)
-                fail("corner tag names vertex " + std::to_string(v) + " (tag indices are 0-based)");
-            const int64_t sk = counts[1] == 1 ? 0 : k;
-            const double s = parseReal(tokens_[static_cast<size_t>(3 + counts[0] + sk)], "corner tag");
-            if (s < 0) fail("corner tag on vertex " + std::to_string(v) + ": negative sharpness " + quote(tokens_[static_cast<size_t>(3 + counts[0] + sk)]));
-            topo.corners.push_back({static_cast<int>(v), s, line_});
-        }
-    }
-
-    // OpenSubdiv's tags that do not change this scheme's surface, and why.
-    static const char* ignoredTagReason(std::string_view name) {
-        if (name == "facevaryinginterpolateboundary" || name == "facevaryingpropagatecorners")
-            return "face-varying interpolation; hnuss does not refine face-varying data (vt) yet";
-        if (name == "smoothtriangles")
-            return "it selects Catmull-Clark's triangle weights; hnuss splits non-quad faces with its NURSS step";
-        if (name == "creasemethod")
-            return "it selects how semi-sharp creases decay; this file's creases would be refused anyway";
-        return nullptr;
-    }
-
-    // Checked like any tag (counts and values), then named once.
-    void ignoredTag(std::string_view name, const char* why) {
-        if (tokens_.size() < 3) fail(std::string(name) + " tag without counts (expected ints/floats/strings)");
-        const std::array<int64_t, 3> counts = tagCounts(tokens_[2]);
-        const int64_t values = static_cast<int64_t>(tokens_.size()) - 3;
-        if (values != counts[0] + counts[1] + counts[2])
-            fail(std::string(name) + " tag has " + std::to_string(values) + " values after " + std::string(tokens_[2]) +
-                 " (expected " + std::to_string(counts[0] + counts[1] + counts[2]) + ")");
-        for (int64_t k = 0; k < counts[0]; ++k) parseInt(tokens_[static_cast<size_t>(3 + k)], "tag");
-        for (int64_t k = 0; k < counts[1]; ++k) parseReal(tokens_[static_cast<size_t>(3 + counts[0] + k)], "tag");
-        for (const std::string& w : data_.warnings)
-            if (w.find("tag " + quote(name) + " ignored") != std::string::npos) return;
-        data_.warnings.push_back(name_ + ":" + std::to_string(line_) + ": tag " + quote(name) + " ignored: " + why);
-    }
-
-    // "numInts/numFloats/numStrings": exactly three non-negative integers.
-    std::array<int64_t, 3> tagCounts(std::string_view c) const {
-        std::array<int64_t, 3> counts = {-1, -1, -1};
-        {
-            size_t pos = 0;
-            int k = 0;
-            for (; k < 3; ++k) {
-                size_t slash = c.find('/', pos);
-                std::string_view part =
-                    c.substr(pos, slash == std::string_view::npos ? c.npos : slash - pos);
-                auto r = std::from_chars(part.data(), part.data() + part.size(), counts[k]);
-                if (part.empty() || r.ec != std::errc() || r.ptr != part.data() + part.size() ||
-                    counts[k] < 0)
-                    break;
-                if (slash == std::string_view::npos) {
-                    if (k != 2) break;
-                    k = 3;
-                    break;
-                }
-                if (k == 2) break;  // a fourth part ("2/1/0/x")
-                pos = slash + 1;
-            }
-            if (k != 3)
-                fail("malformed tag counts " + quote(c) + " (expected ints/floats/strings)");
-        }
-        return counts;
-    }
-
-    void intervalTag() {
-        if (tokens_.size() < 3) fail("interval tag without counts (expected 2/1/0 i j d)");
-        std::string_view c = tokens_[2];
-        const std::array<int64_t, 3> counts = tagCounts(c);
-        if (counts[0] != 2 || counts[1] != 1 || counts[2] != 0)
-            fail("interval tag counts " + quote(c) + " must be 2/1/0 (two vertices, one interval)");
-        if (tokens_.size() != 6)
-            fail("interval tag has " + std::to_string(tokens_.size() - 3) +
-                 " values after 2/1/0 (expected 3: i j d)");
-        int64_t i = parseInt(tokens_[3], "interval tag");
-        int64_t j = parseInt(tokens_[4], "interval tag");
-        if (i < 0 || j < 0)
-            fail("negative vertex index " + std::to_string(i < 0 ? i : j) +
-                 " in interval tag (tag indices are 0-based)");
-        std::string edge = std::to_string(i) + "-" + std::to_string(j);
-        if (i == j) fail("interval tag names edge " + edge + " (same vertex twice)");
-        std::string_view dt = tokens_[5];
-        double d = 0;
-        {
-            std::string_view u = dt;
-            if (u.size() > 1 && u[0] == '+' && u[1] != '-' && u[1] != '+') u.remove_prefix(1);
-            auto r = std::from_chars(u.data(), u.data() + u.size(), d);
-            if (r.ec == std::errc::result_out_of_range)
-                fail("knot interval " + quote(dt) + " out of range on edge " + edge);
-            if (r.ec != std::errc() || r.ptr != u.data() + u.size())
-                fail("malformed knot interval " + quote(dt) + " on edge " + edge);
-        }
-        if (!std::isfinite(d)) fail("non-finite knot interval " + quote(dt) + " on edge " + edge);
-        if (d < 0) fail("negative knot interval " + printable(dt) + " on edge " + edge);
-        if (static_cast<int64_t>(data_.topology.intervals.size()) >= kMaxCount)
-            fail("more than " + std::to_string(kMaxCount) + " interval tags");
-        IntervalTag t;
-        t.vertex0 = static_cast<int>(i);
-        t.vertex1 = static_cast<int>(j);
-        t.value = d == 0 ? 0.0 : d;  // no negative zero
-        t.sourceLine = line_;
-        data_.topology.intervals.push_back(t);
-    }
+    void tag() { tags_.read(tokens_, *this); }
 
     void finish() {
         auto& topo = data_.topology;
@@ -638,99 +424,6 @@ ObjData readObj(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw Error(path + ": cannot open file (" + std::strerror(errno) + ")");
     return parseObj(in, name.empty() ? path : name);
-}
-
-void writeObj(std::ostream& out, const Mesh& mesh, const std::vector<double>& positions,
-              const std::vector<double>* weights, std::optional<BoundaryInterpolation> boundary,
-              const std::vector<char>* holes, const std::vector<double>* sharpness) {
-    if (sharpness && !sharpness->empty() && sharpness->size() != static_cast<size_t>(mesh.numVertices()))
-        throw Error("writeObj: " + std::to_string(sharpness->size()) + " sharpness values for " +
-                    std::to_string(mesh.numVertices()) + " vertices");
-    if (holes && holes->size() != static_cast<size_t>(mesh.numFaces()))
-        throw Error("writeObj: " + std::to_string(holes->size()) + " hole flags for " +
-                    std::to_string(mesh.numFaces()) + " faces");
-    const int nv = mesh.numVertices();
-    if (positions.size() != static_cast<size_t>(nv) * 3)
-        throw Error("writeObj: " + std::to_string(positions.size()) + " position values for " +
-                    std::to_string(nv) + " vertices (expected " + std::to_string(int64_t(nv) * 3) +
-                    ")");
-    if (weights && weights->size() != static_cast<size_t>(nv))
-        throw Error("writeObj: " + std::to_string(weights->size()) + " weights for " +
-                    std::to_string(nv) + " vertices");
-    // Refuse what would not reload (parseObj requires finite coordinates and weights > 0).
-    for (size_t i = 0; i < positions.size(); ++i)
-        if (!std::isfinite(positions[i]))
-            throw Error("writeObj: vertex " + std::to_string(i / 3) +
-                        " has a non-finite coordinate");
-    if (weights)
-        for (size_t i = 0; i < weights->size(); ++i)
-            if (!((*weights)[i] > 0) || !std::isfinite((*weights)[i]))
-                throw Error("writeObj: vertex " + std::to_string(i) + " has weight " +
-                            std::to_string((*weights)[i]) + " (must be finite and > 0)");
-    // Format into a local buffer and write in blocks: ostream formatting per number is slow.
-    std::string buf;
-    buf.reserve(size_t(1) << 16);
-    char tmp[160];
-    auto flush = [&](bool force) {
-        if (force || buf.size() > (size_t(1) << 16) - 200) {
-            out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
-            buf.clear();
-        }
-    };
-    // First and last lines: the counts, and the end (docs/conventions.md §1), so that a reader can
-    // tell a complete file from one cut short.
-    {
-        const int len = std::snprintf(tmp, sizeof tmp, "%s %d vertices, %d faces, %d interval tags\n",
-                                      kHeaderPrefix, nv, mesh.numFaces(), mesh.numEdges());
-        buf.append(tmp, static_cast<size_t>(len));
-    }
-    for (int v = 0; v < nv; ++v) {
-        const double* p = &positions[static_cast<size_t>(v) * 3];
-        int len = weights
-                      ? std::snprintf(tmp, sizeof tmp, "v %.17g %.17g %.17g %.17g\n", p[0], p[1],
-                                      p[2], (*weights)[v])
-                      : std::snprintf(tmp, sizeof tmp, "v %.17g %.17g %.17g\n", p[0], p[1], p[2]);
-        buf.append(tmp, static_cast<size_t>(len));
-        flush(false);
-    }
-    for (int f = 0; f < mesh.numFaces(); ++f) {
-        buf += 'f';
-        for (int k = 0; k < mesh.faceSize(f); ++k) {
-            int len = std::snprintf(tmp, sizeof tmp, " %d", mesh.faceVertex(f, k) + 1);
-            buf.append(tmp, static_cast<size_t>(len));
-            flush(false);
-        }
-        buf += '\n';
-    }
-    for (int e = 0; e < mesh.numEdges(); ++e) {
-        auto ev = mesh.edgeVertices(e);
-        int len = std::snprintf(tmp, sizeof tmp, "t interval 2/1/0 %d %d %.17g\n", ev[0], ev[1],
-                                mesh.edgeInterval(e));
-        buf.append(tmp, static_cast<size_t>(len));
-        flush(false);
-    }
-    for (int v = 0; v < nv; ++v) {
-        const double s = sharpness ? (sharpness->empty() ? 0.0 : (*sharpness)[v]) : mesh.vertexSharpness(v);
-        if (s <= 0.0) continue;
-        const int len = std::snprintf(tmp, sizeof tmp, "t corner 1/1/0 %d %.17g\n", v, s);
-        buf.append(tmp, static_cast<size_t>(len));
-        flush(false);
-    }
-    for (int f = 0; f < mesh.numFaces(); ++f)
-        if (holes ? (*holes)[f] != 0 : mesh.isHole(f)) {
-            const int len = std::snprintf(tmp, sizeof tmp, "t hole 1/0/0 %d\n", f);
-            buf.append(tmp, static_cast<size_t>(len));
-            flush(false);
-        }
-    if (boundary) {
-        const int len = std::snprintf(tmp, sizeof tmp, "t interpolateboundary 1/0/0 %d\n",
-                                      boundaryInterpolationTagValue(*boundary));
-        buf.append(tmp, static_cast<size_t>(len));
-    }
-    buf += kEndLine;
-    buf += '\n';
-    flush(true);
-    if (!out) throw Error("writeObj: write failed");
 }
 
 }  // namespace hnuss::far

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "far/error.h"
+#include "far_test_support.h"
 #include "far/limit_elements.h"
 #include "far/limit_holes.h"
 #include "far/limit_stencil_factory.h"
@@ -25,19 +26,8 @@ using far::BoundaryInterpolation;
 
 namespace {
 
-far::ObjData parse(const std::string& text) {
-    std::istringstream in(text);
-    return far::parseObj(in, "test.obj");
-}
-
-std::string errorOf(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const far::Error& e) {
-        return e.what();
-    }
-    return "<no error>";
-}
+far::ObjData parse(const std::string& text) { return test::parseObjText(text); }
+using test::errorOf;
 
 // An open 3 x 3 grid: four corners (one face each), boundary vertices of valence 3.
 std::string openGrid() {

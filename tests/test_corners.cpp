@@ -15,6 +15,7 @@
 
 #include "examples/shape/catmark_samples.h"
 #include "far/error.h"
+#include "far_test_support.h"
 #include "far/limit_stencil_factory.h"
 #include "far/obj_io.h"
 #include "far/refiner.h"
@@ -23,19 +24,8 @@ using namespace hnuss;
 
 namespace {
 
-far::ObjData parse(const std::string& text) {
-    std::istringstream in(text);
-    return far::parseObj(in, "test.obj");
-}
-
-std::string errorOf(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const far::Error& e) {
-        return e.what();
-    }
-    return "<no error>";
-}
+far::ObjData parse(const std::string& text) { return test::parseObjText(text); }
+using test::errorOf;
 
 // An open n x n grid of unit quads over a paraboloid; vertex (i, j) is j (n + 1) + i.
 struct Grid {
