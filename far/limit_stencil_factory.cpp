@@ -50,14 +50,9 @@ LimitStencilTable<Real> LimitStencilFactory::createAs(const std::vector<LimitLoc
             throw Error("location " + std::to_string(i) + ": (u, v) = (" + std::to_string(l.u) + ", " +
                         std::to_string(l.v) + ") is not in [0, 1]^2");
         const int control = impl_->locationControlFace[l.face];
-        if (!impl_->zeroArea.empty() && impl_->zeroArea[control])
-            throw Error("location " + std::to_string(i) + ": face " + std::to_string(l.face) +
-                        " has no area (a zero polygon, strip or zero quad of a refined level): evaluate the quads "
-                        "beside it, which meet along it");
-        if (impl_->maskHoles && impl_->controlHoles[control])
-            throw Error("location " + std::to_string(i) + " is not on the limit surface: " +
-                        holeReason(impl_->refiner.mesh(0), impl_->refiner.options().boundaryInterpolation, control) +
-                        (l.face != control ? " (location face " + std::to_string(l.face) + ")" : ""));
+        const bool zeroArea = !impl_->zeroArea.empty() && impl_->zeroArea[control];
+        if (zeroArea || (impl_->maskHoles && impl_->controlHoles[control]))
+            throw Error("location " + std::to_string(i) + " is not on the limit surface: " + holeReason(l.face));
     }
     // Before allocating: 16 sources per location (a regular patch; near EPs more), each with its
     // index and one weight per quantity. Row indices are int.
@@ -277,6 +272,17 @@ LimitStencilTable<double> LimitStencilFactory::createForVertices(int level, cons
         impl_->maskHoles = true;
         throw;
     }
+}
+
+std::string LimitStencilFactory::holeReason(int face) const {
+    if (!isHole(face)) return "";
+    const int control = impl_->locationControlFace[face];
+    if (!impl_->zeroArea.empty() && impl_->zeroArea[control])
+        return "face " + std::to_string(face) +
+               " has no area (a zero polygon, strip or zero quad of a refined level): evaluate the quads beside it, "
+               "which meet along it";
+    return far::holeReason(impl_->refiner.mesh(0), impl_->refiner.options().boundaryInterpolation, control) +
+           (face != control ? " (location face " + std::to_string(face) + ")" : "");
 }
 
 bool LimitStencilFactory::isHole(int face) const {

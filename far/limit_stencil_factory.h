@@ -12,6 +12,7 @@
 // 2^-60 in (u, v) are the EP (the difference is below rounding). Second derivatives do not exist
 // at an EP; there the table holds those at (2^-61, 2^-61), a documented stand-in.
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "limit_stencil_table.h"
@@ -47,6 +48,8 @@ public:
     // area of a reloaded refined level (zero polygon, strip, zero quad): create() refuses
     // locations on it; createForVertices() does not mask holes.
     bool isHole(int face) const;
+    // Why (one line, "" if it is no hole): "face 3 is tagged as a hole", ...
+    std::string holeReason(int face) const;
 
     // Throws Error for a bad location (face out of range, u or v outside [0, 1], NaN, on a hole),
     // naming its index in the list.

@@ -997,6 +997,14 @@ TEST_F(Cli, RefineWritesTheLevelsCornersAndHoles) {
     expectSuccess("limit " + sh(tmp("tags1.obj")) + " --tess 2 -o " + sh(tmp("tags1_limit.obj")));
 }
 
+TEST_F(Cli, EvalOnAHoleNamesTheLineOfTheLocation) {
+    writeFile(tmp("locs_hole.txt"), "14 0.5 0.5\n# a comment\n0 0.5 0.5\n");
+    checkFailure(run("eval " + sh(dataMesh("grid_open_6x5.obj")) + " --boundary-interpolation none --at " +
+                     sh(tmp("locs_hole.txt")) + " -o " + sh(tmp("hole_out.txt"))),
+                 1, {"locs_hole.txt:3:", "not on the limit surface", "face 0 touches the boundary at vertex 0"});
+    EXPECT_FALSE(fs::exists(tmp("hole_out.txt")));
+}
+
 TEST_F(Cli, GarbageNeverCrashes) {
     const std::string bin = tmp("garbage.obj");
     std::string bytes;

@@ -213,6 +213,11 @@ int runEval(const ParsedArgs& args) {
     warnFirstLevelFallbacks(path, factory->refiner());
     const Locations locs = readLocations(locsPath, numFaces, options.memoryBudgetBytes);
     const std::string locsName = locsPath == "-" ? std::string("<stdin>") : locsPath;
+    // Holes (and faces without area) are refused here, naming the line of the locations file.
+    for (size_t i = 0; i < locs.locations.size(); ++i)
+        if (factory->isHole(locs.locations[i].face))
+            throw far::Error(locsName + ":" + std::to_string(locs.lines[i]) + ": not on the limit surface: " +
+                             factory->holeReason(locs.locations[i].face));
 
     OutputFile out(outPath);
     tools::Progress progress("hnuss eval", progressForced(args));
