@@ -87,7 +87,8 @@ int64_t Mesh::memoryBytes() const {
     return bytes(faceOffsets_) + bytes(heVertex_) + bytes(heFace_) + bytes(heEdge_) + bytes(heTwin_) +
            bytes(heNext_) + bytes(edgeHalfEdge_) + bytes(edgeInterval_) + bytes(vertexOffsets_) +
            bytes(vertexCorner_) + bytes(vertexNeighbor_) + bytes(vertexEdge_) + bytes(vertexIsBoundary_) +
-           bytes(faceIsHole_) + bytes(vertexSharpness_);
+           bytes(faceIsHole_) + bytes(vertexSharpness_) +
+           bytes(edgeSharpness_);
 }
 
 int Mesh::vertexEdgeSlot(int v, int e) const {
@@ -294,7 +295,7 @@ Mesh Mesh::fromDescriptor(const TopologyDescriptor& desc, double defaultInterval
     auto key = [](int a, int b) {
         return (static_cast<uint64_t>(std::min(a, b)) << 32) | static_cast<uint32_t>(std::max(a, b));
     };
-    if (!desc.intervals.empty()) {
+    if (!desc.intervals.empty() || !desc.creases.empty()) {
         edgeKeys.reserve(static_cast<size_t>(numEdges));
         for (int e = 0; e < numEdges; ++e) {
             const auto ends = mesh.edgeVertices(e);
@@ -360,6 +361,19 @@ Mesh Mesh::fromDescriptor(const TopologyDescriptor& desc, double defaultInterval
     bool anySharp = false;
     for (double s : mesh.vertexSharpness_) anySharp |= s > 0.0;
     if (!anySharp) mesh.vertexSharpness_.clear();
+    for (const CreaseTag& c : desc.creases) {
+        const std::string at = (c.sourceLine > 0 ? src + ":" + std::to_string(c.sourceLine) : src) +
+                               ": crease tag on edge " + std::to_string(c.vertex0) + "-" + std::to_string(c.vertex1);
+        const int e = edgeBetween(c.vertex0, c.vertex1);
+        if (e < 0) throw Error(at + ": these vertices share no edge");
+        if (!(c.sharpness >= 0.0) || !std::isfinite(c.sharpness))
+            throw Error(at + ": sharpness " + std::to_string(c.sharpness) + " (must be finite and >= 0)");
+        if (mesh.edgeSharpness_.empty()) mesh.edgeSharpness_.assign(numEdges, 0.0);
+        mesh.edgeSharpness_[e] = std::min(c.sharpness, kInfiniteSharpness);
+    }
+    anySharp = false;
+    for (double s : mesh.edgeSharpness_) anySharp |= s > 0.0;
+    if (!anySharp) mesh.edgeSharpness_.clear();
     checkKnotMultiplicity(mesh, desc.sourceName);
     return mesh;
 }

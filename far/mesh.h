@@ -69,6 +69,9 @@ public:
     // Vertex sharpness of corner tags (TopologyDescriptor::corners; only fromDescriptor sets it).
     double vertexSharpness(int v) const { return vertexSharpness_.empty() ? 0.0 : vertexSharpness_[v]; }
     bool hasSharpVertices() const { return !vertexSharpness_.empty(); }
+    // Edge sharpness of crease tags (TopologyDescriptor::creases; only fromDescriptor sets it).
+    double edgeSharpness(int e) const { return edgeSharpness_.empty() ? 0.0 : edgeSharpness_[e]; }
+    bool hasSharpEdges() const { return !edgeSharpness_.empty(); }
     const std::vector<double>& edgeIntervals() const { return edgeInterval_; }
 
     // Vertices. The edges around v in rotation order (slot k+1 follows slot k through the face
@@ -112,6 +115,7 @@ private:
     std::vector<char> vertexIsBoundary_;
     std::vector<char> faceIsHole_;  // empty without holes
     std::vector<double> vertexSharpness_;  // empty without corner tags
+    std::vector<double> edgeSharpness_;    // empty without crease tags
 
     void build(int numVertices, const std::vector<int>& counts, const std::vector<int>& indices,
                const std::vector<int>* faceLines, const std::vector<int>* vertexLines,

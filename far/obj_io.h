@@ -35,12 +35,14 @@ ObjData parseObj(std::istream& in, const std::string& sourceName);
 // first line gives the counts and the last ends the file, so that parseObj refuses a copy that was
 // cut short (docs/conventions.md §1).
 // One "t corner" tag per vertex of positive `sharpness` (one value per vertex, or empty for none;
-// null: the mesh's own, Mesh::vertexSharpness), one "t hole" tag per face flagged in `holes` (one
+// null: the mesh's own, Mesh::vertexSharpness), one "t crease" per edge of positive
+// `edgeSharpness` (the same way, Mesh::edgeSharpness), one "t hole" tag per face flagged in `holes` (one
 // flag per face; null: the mesh's own hole tags, Mesh::isHole). With `boundary`, the file ends with
 // its "t interpolateboundary" tag, so that it reloads with that mode.
 void writeObj(std::ostream& out, const Mesh& mesh, const std::vector<double>& positions,
               const std::vector<double>* weights = nullptr,
               std::optional<BoundaryInterpolation> boundary = std::nullopt,
-              const std::vector<char>* holes = nullptr, const std::vector<double>* sharpness = nullptr);
+              const std::vector<char>* holes = nullptr, const std::vector<double>* sharpness = nullptr,
+              const std::vector<double>* edgeSharpness = nullptr);
 
 }  // namespace hnuss::far

@@ -16,7 +16,11 @@ using obj::kHeaderPrefix;
 
 void writeObj(std::ostream& out, const Mesh& mesh, const std::vector<double>& positions,
               const std::vector<double>* weights, std::optional<BoundaryInterpolation> boundary,
-              const std::vector<char>* holes, const std::vector<double>* sharpness) {
+              const std::vector<char>* holes, const std::vector<double>* sharpness,
+              const std::vector<double>* edgeSharpness) {
+    if (edgeSharpness && !edgeSharpness->empty() && edgeSharpness->size() != static_cast<size_t>(mesh.numEdges()))
+        throw Error("writeObj: " + std::to_string(edgeSharpness->size()) + " edge sharpness values for " +
+                    std::to_string(mesh.numEdges()) + " edges");
     if (sharpness && !sharpness->empty() && sharpness->size() != static_cast<size_t>(mesh.numVertices()))
         throw Error("writeObj: " + std::to_string(sharpness->size()) + " sharpness values for " +
                     std::to_string(mesh.numVertices()) + " vertices");
@@ -87,6 +91,14 @@ void writeObj(std::ostream& out, const Mesh& mesh, const std::vector<double>& po
         const double s = sharpness ? (sharpness->empty() ? 0.0 : (*sharpness)[v]) : mesh.vertexSharpness(v);
         if (s <= 0.0) continue;
         const int len = std::snprintf(tmp, sizeof tmp, "t corner 1/1/0 %d %.17g\n", v, s);
+        buf.append(tmp, static_cast<size_t>(len));
+        flush(false);
+    }
+    for (int e = 0; e < mesh.numEdges(); ++e) {
+        const double s = edgeSharpness ? (edgeSharpness->empty() ? 0.0 : (*edgeSharpness)[e]) : mesh.edgeSharpness(e);
+        if (s <= 0.0) continue;
+        const auto ev = mesh.edgeVertices(e);
+        const int len = std::snprintf(tmp, sizeof tmp, "t crease 2/1/0 %d %d %.17g\n", ev[0], ev[1], s);
         buf.append(tmp, static_cast<size_t>(len));
         flush(false);
     }

@@ -6,6 +6,7 @@
 
 #include "error.h"
 #include "internal/corner_rule.h"
+#include "internal/crease_rule.h"
 #include "internal/hybrid_step.h"
 #include "internal/memory_estimate.h"
 #include "internal/nurss_step.h"
@@ -32,9 +33,12 @@ Refiner::Refiner(Mesh control, RefineOptions options) : options_(options) {
     // no refinement) sees the refusal.
     checkBoundaryInterpolation(control, options_.boundaryInterpolation);
     checkCornerTags(control);
+    checkCreaseTags(control);
     Level base;
     if (control.hasSharpVertices())
         for (int v = 0; v < control.numVertices(); ++v) base.sharpness.push_back(control.vertexSharpness(v));
+    if (control.hasSharpEdges())
+        for (int e = 0; e < control.numEdges(); ++e) base.edgeSharpness.push_back(control.edgeSharpness(e));
     base.fromPrevious = identityTable(control.numVertices());
     base.mesh = std::make_unique<Mesh>(std::move(control));
     levels_.push_back(std::move(base));
@@ -161,10 +165,16 @@ void Refiner::refineTo(int level) {
         checkEstimate(parent, maxLevel(), level, false);
         checkBudget(parent);
         SplitResult split = splitStep(parent, options_);
-        std::vector<double> sharpness =
-            applyCornerRule(split, parent, first ? hybrid_->sharpness : levels_[maxLevel()].sharpness);
+        const Level& from = first ? *hybrid_ : levels_[maxLevel()];
+        const std::vector<char> creaseRuled = applyCreaseRule(split, parent, from.edgeSharpness, from.sharpness);
+        std::vector<double> sharpness = applyCornerRule(split, parent, from.sharpness, creaseRuled);
         Level next = makeLevel(std::move(split));
         next.sharpness = std::move(sharpness);
+        if (!from.edgeSharpness.empty()) {
+            next.mesh = std::make_unique<Mesh>(Mesh::fromFaceList(next.faces));
+            next.faces = FaceList();
+            next.edgeSharpness = childEdgeSharpness(parent, from.edgeSharpness, *next.mesh, next.origins);
+        }
         // Without EPs the hybrid step changes nothing and its table is the identity.
         if (first && !isIdentity(hybrid_->fromPrevious)) next.composeWithHybrid = true;
         levels_.push_back(std::move(next));
@@ -195,6 +205,8 @@ void Refiner::refineHybrid() {
     hybrid_->fromPrevious = std::move(h.table);
     hybridParents_ = std::move(h.parents);
     hybrid_->sharpness = hybridSharpness(levels_[hybridBaseLevel_].sharpness, hybridParents_, hybrid_->fromPrevious);
+    hybrid_->edgeSharpness = far::hybridEdgeSharpness(mesh(hybridBaseLevel_), levels_[hybridBaseLevel_].edgeSharpness,
+                                                      *hybrid_->mesh, hybridParents_);
     firstLevelFallbacks_ = std::move(h.fallbacks);
 }
 
@@ -202,6 +214,17 @@ const std::vector<double>& Refiner::vertexSharpness(int level) const {
     if (level < 0 || level > maxLevel())
         throw Error("level " + std::to_string(level) + " has not been refined (max " + std::to_string(maxLevel()) + ")");
     return levels_[level].sharpness;
+}
+
+const std::vector<double>& Refiner::edgeSharpness(int level) const {
+    if (level < 0 || level > maxLevel())
+        throw Error("level " + std::to_string(level) + " has not been refined (max " + std::to_string(maxLevel()) + ")");
+    return levels_[level].edgeSharpness;
+}
+
+const std::vector<double>& Refiner::hybridEdgeSharpness() const {
+    if (!hybrid_) throw Error("the hybrid level has not been made");
+    return hybrid_->edgeSharpness;
 }
 
 const std::vector<double>& Refiner::hybridVertexSharpness() const {

@@ -72,6 +72,9 @@ public:
     // one value per vertex, or empty when no vertex is sharp there.
     const std::vector<double>& vertexSharpness(int level) const;
     const std::vector<double>& hybridVertexSharpness() const;
+    // Edge sharpness of crease tags (internal/crease_rule.h), per edge of that level's mesh, or empty.
+    const std::vector<double>& edgeSharpness(int level) const;
+    const std::vector<double>& hybridEdgeSharpness() const;
     // The level the hybrid step was applied to: 0, or 1 after a NURSS pre-step.
     int hybridBaseLevel() const { return hybridBaseLevel_; }
     // EPs at which the selected first-level rule could not be applied (RefineOptions::
@@ -95,6 +98,7 @@ private:
         std::vector<ChildOrigin> origins;
         std::vector<int> childFaceOffsets;  // in the parent mesh's faces (hybrid for the first split)
         std::vector<double> sharpness;      // per vertex, empty without sharp vertices
+        std::vector<double> edgeSharpness;  // per edge, empty without sharp edges
     };
     static Level makeLevel(SplitResult&& s);
     void checkRefinable();

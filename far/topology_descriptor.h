@@ -26,6 +26,16 @@ struct CornerTag {
 };
 constexpr double kInfiniteSharpness = 10.0;  // OpenSubdiv's Sdc::Crease::SHARPNESS_INFINITE
 
+// OpenSubdiv's edge sharpness (`t crease`), one per edge of a chain: the edge and its children
+// follow the sharp rules for floor(s) levels, blend at the next, are smooth after
+// (far/internal/crease_rule.h).
+struct CreaseTag {
+    int vertex0 = 0;
+    int vertex1 = 0;
+    double sharpness = 0.0;
+    int sourceLine = 0;
+};
+
 struct TopologyDescriptor {
     int numVertices = 0;
     std::vector<int> faceVertexCounts;   // one entry per face
@@ -36,6 +46,7 @@ struct TopologyDescriptor {
     std::vector<int> holeFaces;
     std::vector<int> holeSourceLines;    // optional, one per holeFaces entry: OBJ line, for messages
     std::vector<CornerTag> corners;      // a vertex tagged twice keeps the last value (OpenSubdiv's)
+    std::vector<CreaseTag> creases;      // an edge tagged twice keeps the last value
     std::vector<int> faceSourceLines;    // optional, one per face: OBJ line, for messages
     std::vector<int> vertexSourceLines;  // optional, one per vertex: OBJ line, for messages
     std::string sourceName;              // optional: file name used in messages

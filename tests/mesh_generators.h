@@ -116,6 +116,32 @@ inline Fan makeHalfFan(int k, double h, double ratio, unsigned seed, int g = 2, 
     return fan;
 }
 
+// An open n x n grid of unit quads over a paraboloid; vertex (i, j) is j (n + 1) + i.
+struct Grid {
+    far::TopologyDescriptor topology;
+    std::vector<double> positions;
+    int at(int i, int j) const { return j * (n + 1) + i; }
+    int n = 0;
+};
+
+inline Grid makeGrid(int n) {
+    Grid g;
+    g.n = n;
+    g.topology.numVertices = (n + 1) * (n + 1);
+    for (int j = 0; j <= n; ++j)
+        for (int i = 0; i <= n; ++i) {
+            const double x = i - 0.5 * n, y = j - 0.5 * n;
+            g.positions.insert(g.positions.end(), {x, y, 0.05 * (x * x - 0.5 * y * y)});
+        }
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+            g.topology.faceVertexCounts.push_back(4);
+            g.topology.faceVertexIndices.insert(g.topology.faceVertexIndices.end(),
+                                                {g.at(i, j), g.at(i + 1, j), g.at(i + 1, j + 1), g.at(i, j + 1)});
+        }
+    return g;
+}
+
 // Random spoke intervals with ratios up to `ratio`:1 (log-uniform in [1, ratio]).
 inline std::vector<std::vector<double>> randomSpokeIntervals(int n, int k, double ratio,
                                                              std::mt19937& rng) {

@@ -19,6 +19,7 @@
 #include "far/limit_stencil_factory.h"
 #include "far/obj_io.h"
 #include "far/refiner.h"
+#include "mesh_generators.h"
 
 using namespace hnuss;
 
@@ -27,31 +28,8 @@ namespace {
 far::ObjData parse(const std::string& text) { return test::parseObjText(text); }
 using test::errorOf;
 
-// An open n x n grid of unit quads over a paraboloid; vertex (i, j) is j (n + 1) + i.
-struct Grid {
-    far::TopologyDescriptor topology;
-    std::vector<double> positions;
-    int at(int i, int j) const { return j * (n + 1) + i; }
-    int n = 0;
-};
-
-Grid grid(int n) {
-    Grid g;
-    g.n = n;
-    g.topology.numVertices = (n + 1) * (n + 1);
-    for (int j = 0; j <= n; ++j)
-        for (int i = 0; i <= n; ++i) {
-            const double x = i - 0.5 * n, y = j - 0.5 * n;
-            g.positions.insert(g.positions.end(), {x, y, 0.05 * (x * x - 0.5 * y * y)});
-        }
-    for (int j = 0; j < n; ++j)
-        for (int i = 0; i < n; ++i) {
-            g.topology.faceVertexCounts.push_back(4);
-            g.topology.faceVertexIndices.insert(g.topology.faceVertexIndices.end(),
-                                                {g.at(i, j), g.at(i + 1, j), g.at(i + 1, j + 1), g.at(i, j + 1)});
-        }
-    return g;
-}
+using test::Grid;
+Grid grid(int n) { return test::makeGrid(n); }
 
 // The level-`level` vertex point of control vertex v (a mesh without EPs: the hybrid step is the
 // identity, so vertex points chain through the origins).

@@ -189,7 +189,7 @@ TEST(ObjIo, FaceWithTooManyCorners) {
 }
 
 TEST(ObjIo, UnsupportedTag) {
-    expectError("v 0 0 0\nt crease 2/1/0 0 1 2.0\n", 2, "unsupported tag 'crease'");
+    expectError("v 0 0 0\nt edgeedit 2/1/0 0 1 2.0\n", 2, "unsupported tag 'edgeedit'");
     expectError("t\n", 1, "tag without a name");
 }
 
@@ -197,7 +197,7 @@ TEST(ObjIo, UnsupportedTag) {
 // name with the line of its first use; anything malformed in them is still an error.
 TEST(ObjIo, TagsThatDoNotChangeTheSurfaceAreNamedOnce) {
     const ObjData d = parse("v 0 0 0\nt smoothtriangles 1/0/0 1\nt facevaryinginterpolateboundary 1/0/0 2\n"
-                            "t smoothtriangles 1/0/0 1\nt creasemethod 1/0/0 1\nt facevaryingpropagatecorners 1/0/0 0\n");
+                            "t smoothtriangles 1/0/0 1\nt creasemethod 1/0/0 0\nt facevaryingpropagatecorners 1/0/0 0\n");
     ASSERT_EQ(d.warnings.size(), 4u);
     EXPECT_NE(d.warnings[0].find("x.obj:2: tag 'smoothtriangles' ignored: "), std::string::npos) << d.warnings[0];
     EXPECT_NE(d.warnings[1].find("x.obj:3: tag 'facevaryinginterpolateboundary' ignored: face-varying"), std::string::npos);
@@ -207,6 +207,7 @@ TEST(ObjIo, TagsThatDoNotChangeTheSurfaceAreNamedOnce) {
     expectError("v 0 0 0\nt smoothtriangles 1/0/0\n", 2, "smoothtriangles tag has 0 values after 1/0/0 (expected 1)");
     expectError("v 0 0 0\nt creasemethod 1/0/0 x\n", 2, "malformed integer 'x'");
     expectError("v 0 0 0\nt vertexedit 1/0/0 1\n", 2, "unsupported tag 'vertexedit'");
+    expectError("v 0 0 0\nt creasemethod 1/0/0 1\n", 2, "creasemethod 1 (Chaikin) is not supported yet");
 }
 
 TEST(ObjIo, IntervalTagCounts) {

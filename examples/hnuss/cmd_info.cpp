@@ -40,6 +40,8 @@ struct MeshInfo {
     int holes = 0;     // faces not part of the limit (tagged, or at the boundary with mode none)
     int corners = 0;   // vertices of positive sharpness (corner tags)
     double maxSharpness = 0;
+    int creases = 0;   // edges of positive sharpness (crease tags)
+    double maxEdgeSharpness = 0;
 };
 
 int total(const std::map<int, int>& h) {
@@ -72,6 +74,11 @@ MeshInfo gather(const std::string& path, const LoadedMesh& m) {
     }
     for (int f = 0; f < mesh.numFaces(); ++f) ++info.faceSizes[mesh.faceSize(f)];
     info.boundary = m.obj.boundaryInterpolation.value_or(far::BoundaryInterpolation::EdgeAndCorner);
+    for (int e = 0; e < mesh.numEdges(); ++e)
+        if (mesh.edgeSharpness(e) > 0) {
+            ++info.creases;
+            info.maxEdgeSharpness = std::max(info.maxEdgeSharpness, mesh.edgeSharpness(e));
+        }
     for (int v = 0; v < mesh.numVertices(); ++v)
         if (mesh.vertexSharpness(v) > 0) {
             ++info.corners;
@@ -153,6 +160,8 @@ void printText(const MeshInfo& i) {
                       " tagged)");
     row("corners:", std::to_string(i.corners) + " sharp vertices" +
                         (i.corners ? " (max sharpness " + shortNumber(i.maxSharpness) + ")" : std::string()));
+    row("creases:", std::to_string(i.creases) + " sharp edges" +
+                        (i.creases ? " (max sharpness " + shortNumber(i.maxEdgeSharpness) + ")" : std::string()));
 }
 
 void printJson(const MeshInfo& i) {
@@ -183,6 +192,7 @@ void printJson(const MeshInfo& i) {
     s += "  \"boundaryInterpolation\": " + jsonString(far::boundaryInterpolationName(i.boundary)) + ",\n";
     s += "  \"holes\": {\"faces\": " + std::to_string(i.holes) + ", \"tagged\": " + std::to_string(i.holeTags) + "},\n";
     s += "  \"corners\": {\"vertices\": " + std::to_string(i.corners) + ", \"maxSharpness\": " + jsonNumber(i.maxSharpness) + "},\n";
+    s += "  \"creases\": {\"edges\": " + std::to_string(i.creases) + ", \"maxSharpness\": " + jsonNumber(i.maxEdgeSharpness) + "},\n";
     s += "  \"rational\": " + jsonBool(i.rational);
     if (i.rational)
         s += ",\n  \"weights\": {\"min\": " + jsonNumber(i.minWeight) +

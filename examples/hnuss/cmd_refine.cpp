@@ -60,12 +60,12 @@ RefinedPoints refinedPoints(const far::Refiner& refiner, int level, const far::O
 
 void writeFile(const std::string& path, const far::Mesh& mesh, const RefinedPoints& p,
                far::BoundaryInterpolation boundary, const std::vector<char>& holes,
-               const std::vector<double>& sharpness) {
+               const std::vector<double>& sharpness, const std::vector<double>& edgeSharpness) {
     const std::vector<double>* w = p.weights.empty() ? nullptr : &p.weights;
     OutputFile out(path);  // a temporary file beside the target, renamed over it when complete
     try {
-        // The mode, holes and corners go with the mesh, so that it reloads with the same surface.
-        far::writeObj(out.stream(), mesh, p.positions, w, boundary, &holes, &sharpness);
+        // The mode, holes, corners and creases go with the mesh, so that it reloads with the same surface.
+        far::writeObj(out.stream(), mesh, p.positions, w, boundary, &holes, &sharpness, &edgeSharpness);
     } catch (const far::Error& e) {
         // writeObj's own messages do not name the file.
         const std::string what = e.what();
@@ -112,7 +112,7 @@ int runRefine(const ParsedArgs& args) {
     const far::Mesh& mesh = refiner.mesh(level);
     // Corner sharpness of the level (decremented per level, as OpenSubdiv's), the holes, the mode.
     writeFile(outPath, mesh, p, options.boundaryInterpolation, far::levelHoles(refiner, level),
-              refiner.vertexSharpness(level));
+              refiner.vertexSharpness(level), refiner.edgeSharpness(level));
     progress.clear();
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

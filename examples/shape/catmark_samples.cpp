@@ -45,7 +45,7 @@ struct Point {
 std::unique_ptr<Osd::Far::TopologyRefiner> makeRefiner(
     int numVertices, const std::vector<int>& counts, const std::vector<int>& indices,
     Osd::Sdc::Options::VtxBoundaryInterpolation boundary = Osd::Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER,
-    const std::vector<far::CornerTag>& corners = {}) {
+    const std::vector<far::CornerTag>& corners = {}, const std::vector<far::CreaseTag>& creases = {}) {
     Osd::Sdc::Options sdc;
     sdc.SetVtxBoundaryInterpolation(boundary);
     Osd::Far::TopologyDescriptor d;
@@ -59,6 +59,15 @@ std::unique_ptr<Osd::Far::TopologyRefiner> makeRefiner(
         cornerVertices.push_back(c.vertex);
         cornerWeights.push_back(static_cast<float>(c.sharpness));
     }
+    std::vector<int> creasePairs;
+    std::vector<float> creaseWeights;
+    for (const far::CreaseTag& c : creases) {
+        creasePairs.insert(creasePairs.end(), {c.vertex0, c.vertex1});
+        creaseWeights.push_back(static_cast<float>(c.sharpness));
+    }
+    d.numCreases = static_cast<int>(creases.size());
+    d.creaseVertexIndexPairs = creasePairs.data();
+    d.creaseWeights = creaseWeights.data();
     d.numCorners = static_cast<int>(corners.size());
     d.cornerVertexIndices = cornerVertices.data();
     d.cornerWeights = cornerWeights.data();
@@ -117,7 +126,7 @@ test::LimitSamples sampleCatmarkOnControlFaces(const test::CorpusMesh& mesh, int
     const O::VtxBoundaryInterpolation mode = boundary == far::BoundaryInterpolation::None       ? O::VTX_BOUNDARY_NONE
                                              : boundary == far::BoundaryInterpolation::EdgeOnly ? O::VTX_BOUNDARY_EDGE_ONLY
                                                                                                 : O::VTX_BOUNDARY_EDGE_AND_CORNER;
-    auto refiner = makeRefiner(t.numVertices, t.faceVertexCounts, t.faceVertexIndices, mode, t.corners);
+    auto refiner = makeRefiner(t.numVertices, t.faceVertexCounts, t.faceVertexIndices, mode, t.corners, t.creases);
     std::vector<Point> points(static_cast<size_t>(t.numVertices));
     for (int v = 0; v < t.numVertices; ++v)
         for (int c = 0; c < 3; ++c) points[v].p[c] = mesh.positions[3 * static_cast<size_t>(v) + c];

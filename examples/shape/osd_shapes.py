@@ -50,12 +50,14 @@ def shape_names(shapes_dir):
 
 def run(cmd):
     r = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
-    return r.returncode, (r.stderr.strip().splitlines() or [""])[0]
+    errors = [l for l in r.stderr.splitlines() if l.strip() and not l.startswith("hnuss: warning:")]
+    return r.returncode, (errors or [""])[0]
 
 
 def normalized(message, name):
     m = re.sub(r'^hnuss:\s*', '', message)
     m = re.sub(re.escape(name) + r'\.obj(:\d+)?:?\s*', '', m)
+    m = re.sub(r'\(sharpness [0-9.]+\)', '(sharpness S)', m)
     return re.sub(r'\b(vertex|face|edge) \d+(-\d+)?', lambda x: x.group(1) + ' N' + ('-N' if x.group(2) else ''), m)
 
 

@@ -11,14 +11,14 @@ namespace {
 
 bool isOneFaceCorner(const Mesh& m, int v) { return m.isBoundaryVertex(v) && m.vertexFaceCount(v) == 1; }
 
+}  // namespace
+
 std::string sharpnessText(double s) {
     std::string t = std::to_string(s);
     while (t.size() > 1 && t.back() == '0') t.pop_back();
     if (!t.empty() && t.back() == '.') t.pop_back();
     return t;
 }
-
-}  // namespace
 
 void checkCornerTags(const Mesh& m) {
     if (!m.hasSharpVertices()) return;
@@ -61,7 +61,8 @@ std::vector<double> hybridSharpness(const std::vector<double>& base, const std::
     return out;
 }
 
-std::vector<double> applyCornerRule(SplitResult& split, const Mesh& parent, const std::vector<double>& sharpness) {
+std::vector<double> applyCornerRule(SplitResult& split, const Mesh& parent, const std::vector<double>& sharpness,
+                                    const std::vector<char>& keep) {
     if (sharpness.empty()) return {};
     const StencilTable<double>& in = split.table;
     StencilTable<double> out;
@@ -82,7 +83,8 @@ std::vector<double> applyCornerRule(SplitResult& split, const Mesh& parent, cons
             next[r] = childSharpness(s);
             any |= next[r] > 0.0;
         }
-        if (s <= 0.0 || isOneFaceCorner(parent, origin.index)) {  // smooth, or a corner already
+        const bool kept = origin.kind == ChildKind::Vertex && !keep.empty() && keep[origin.index];
+        if (s <= 0.0 || kept || isOneFaceCorner(parent, origin.index)) {  // smooth, crease-ruled, or a corner already
             out.indices.insert(out.indices.end(), in.indices.begin() + o, in.indices.begin() + o + n);
             out.weights.insert(out.weights.end(), in.weights.begin() + o, in.weights.begin() + o + n);
             out.sizes.push_back(n);

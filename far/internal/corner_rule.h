@@ -14,6 +14,7 @@
 // (the limit there is not a B-spline patch at any depth), vertices the hybrid step splits, and
 // meshes with non-quad faces. A corner of one face is interpolated in edge-and-corner and none at
 // every level already; in edge-only an infinite sharpness makes it such a corner again.
+#include <string>
 #include <vector>
 
 #include "../mesh.h"
@@ -26,6 +27,9 @@ namespace hnuss::far {
 // Throws Error naming the first tagged vertex whose sharpness hnuss cannot honour yet.
 void checkCornerTags(const Mesh& control);
 
+// A sharpness as messages print it ("2.5", "10").
+std::string sharpnessText(double s);
+
 // The next level's sharpness of a vertex point.
 inline double childSharpness(double s) { return s >= kInfiniteSharpness ? kInfiniteSharpness : (s > 1.0 ? s - 1.0 : 0.0); }
 
@@ -35,7 +39,9 @@ std::vector<double> hybridSharpness(const std::vector<double>& base, const std::
                                     const StencilTable<double>& hybridTable);
 
 // Applies the rule to a split of `parent` whose vertices have `sharpness` (empty: none) and
-// returns the new level's sharpness (empty when none is left).
-std::vector<double> applyCornerRule(SplitResult& split, const Mesh& parent, const std::vector<double>& sharpness);
+// returns the new level's sharpness (empty when none is left). Vertices flagged in `keep` (the
+// crease rule set their points, crease_rule.h) keep their rows; their sharpness still decrements.
+std::vector<double> applyCornerRule(SplitResult& split, const Mesh& parent, const std::vector<double>& sharpness,
+                                    const std::vector<char>& keep = {});
 
 }  // namespace hnuss::far

@@ -119,15 +119,29 @@ Sparse LimitStencilFactory::Impl::applyRows(const StencilTable<double>& t, const
     return r;
 }
 
+namespace {
+
+// Corner or crease tags not yet run out at vertex v: its point is not knot insertion at this split.
+bool touchesSharpness(const Mesh& m, int v, const std::vector<double>& vertices, const std::vector<double>& edges) {
+    if (!vertices.empty() && vertices[v] > 0.0) return true;
+    if (!edges.empty())
+        for (int k = 0; k < m.valence(v); ++k)
+            if (edges[m.vertexEdge(v, k)] > 0.0) return true;
+    return false;
+}
+
+}  // namespace
+
 const LimitStencilFactory::Impl::DirectPatch& LimitStencilFactory::Impl::directPatch(int face) {
     if (directPatches.empty()) directPatches.resize(refiner.mesh(base).numFaces());
     DirectPatch& d = directPatches[face];
     if (d.state != 0) return d;
     PatchGrid grid;
     bool direct = gatherGrid(refiner.mesh(base), face, true, grid);
-    const std::vector<double>& sharp = refiner.vertexSharpness(base);  // corner tags: see cachedPatch
+    const std::vector<double>& sharp = refiner.vertexSharpness(base);  // corner and crease tags: see cachedPatch
+    const std::vector<double>& creases = refiner.edgeSharpness(base);
     for (int i = 0; i < 16 && direct; ++i) {
-        direct = grid.vertex[i] >= 0 && (sharp.empty() || sharp[grid.vertex[i]] <= 0.0);
+        direct = grid.vertex[i] >= 0 && !touchesSharpness(refiner.mesh(base), grid.vertex[i], sharp, creases);
         for (int j = 0; j < i && direct; ++j) direct = grid.vertex[j] != grid.vertex[i];
     }
     d.state = direct ? 1 : -1;
@@ -163,11 +177,12 @@ const LimitStencilFactory::Impl::CachedPatch& LimitStencilFactory::Impl::cachedP
         // A sharp vertex in the grid (corner tags) keeps its point put at this level's split: not
         // a B-spline patch until the sharpness has run out (internal/corner_rule.h).
         const std::vector<double>& sharp = hybrid ? refiner.hybridVertexSharpness() : refiner.vertexSharpness(level);
-        if (!sharp.empty()) {
+        const std::vector<double>& creases = hybrid ? refiner.hybridEdgeSharpness() : refiner.edgeSharpness(level);
+        if (!sharp.empty() || !creases.empty()) {
             PatchGrid grid;
             gatherGrid(m, face, false, grid);
             for (int x : grid.vertex)
-                if (x >= 0 && sharp[x] > 0.0) c.regular = false;
+                if (x >= 0 && touchesSharpness(m, x, sharp, creases)) c.regular = false;
         }
     }
     if (c.regular) {
@@ -193,7 +208,7 @@ void LimitStencilFactory::Impl::setUpLocalRefinement(const RefineOptions& option
     const Mesh& m = refiner.mesh(0);
     // Corner tags: the submesh would need the sharpness too; refine the whole mesh (simpler,
     // and such meshes are refined where sharp vertices are anyway).
-    if (m.hasSharpVertices()) return;
+    if (m.hasSharpVertices() || m.hasSharpEdges()) return;
     // Without an irregular vertex only tiny meshes (not a grid around some face) have faces to
     // delegate, and refining them whole costs nothing.
     bool irregular = false;
@@ -289,7 +304,8 @@ void LimitStencilFactory::Impl::evaluate(int locFace, double u, double v, int so
             return;
         }
         // Faces next to a boundary EP's scheme descend one level more (see cachedPatch).
-        if (!hybrid && level >= k0 + 2 && k0 >= 0 && !refiner.mesh(0).hasSharpVertices())
+        if (!hybrid && level >= k0 + 2 && k0 >= 0 && !refiner.mesh(0).hasSharpVertices() &&
+            !refiner.mesh(0).hasSharpEdges())
             throw Error("internal: face " + std::to_string(face) + " of level " + std::to_string(level) +
                         " is neither regular nor next to an extraordinary zero face");
         refiner.refineTo(childLevel);

@@ -27,6 +27,8 @@ public:
             holeTag();
         else if (name == "corner")
             cornerTag();
+        else if (name == "crease")
+            creaseTag();
         else if (const char* why = ignoredTagReason(name))
             ignoredTag(name, why);
         else
@@ -80,6 +82,35 @@ public:
 
     // "t corner N/M/0 v0 ... vN-1 s0 ... sM-1": vertex sharpness (OpenSubdiv's), one value per
     // vertex (M = N) or one for all (M = 1); vertices 0-based.
+    // "t crease N/M/0 v0 ... vN-1 s..." (OpenSubdiv's): the chain's N-1 edges, one sharpness for
+    // all (M = 1) or one per edge (M = N-1); vertices 0-based, edges checked by the mesh.
+    void creaseTag() {
+        if (tokens_.size() < 3) fail("crease tag without counts (expected N/1/0 v0 ... vN-1 s)");
+        const std::array<int64_t, 3> counts = parseTagCounts(tokens_[2], at_);
+        if (counts[0] < 2 || counts[2] != 0 || (counts[1] != 1 && counts[1] != counts[0] - 1))
+            fail("crease tag counts " + quote(tokens_[2]) +
+                 " must be N/1/0 or N/(N-1)/0 (a chain of N >= 2 vertices, one sharpness or one per edge)");
+        if (static_cast<int64_t>(tokens_.size()) - 3 != counts[0] + counts[1])
+            fail("crease tag has " + std::to_string(tokens_.size() - 3) + " values after " + std::string(tokens_[2]) +
+                 " (expected " + std::to_string(counts[0] + counts[1]) + ")");
+        auto& topo = data_.topology;
+        if (static_cast<int64_t>(topo.creases.size()) + counts[0] > kMaxCount)
+            fail("more than " + std::to_string(kMaxCount) + " crease edges in the file");
+        std::vector<int64_t> chain;
+        for (int64_t k = 0; k < counts[0]; ++k) {
+            const int64_t v = parseInt(tokens_[static_cast<size_t>(3 + k)], "crease tag", at_);
+            if (v < 0 || v >= kMaxCount) fail("crease tag names vertex " + std::to_string(v) + " (tag indices are 0-based)");
+            chain.push_back(v);
+        }
+        for (int64_t k = 0; k + 1 < counts[0]; ++k) {
+            const std::string_view token = tokens_[static_cast<size_t>(3 + counts[0] + (counts[1] == 1 ? 0 : k))];
+            const double s = parseReal(token, "crease tag", at_);
+            if (s < 0) fail("crease tag on edge " + std::to_string(chain[k]) + "-" + std::to_string(chain[k + 1]) +
+                            ": negative sharpness " + quote(token));
+            topo.creases.push_back({static_cast<int>(chain[k]), static_cast<int>(chain[k + 1]), s, at_.line()});
+        }
+    }
+
     void cornerTag() {
         if (tokens_.size() < 3) fail("corner tag without counts (expected N/1/0 v0 ... vN-1 s)");
         const std::array<int64_t, 3> counts = parseTagCounts(tokens_[2], at_);
@@ -110,7 +141,7 @@ public:
         if (name == "smoothtriangles")
             return "it selects Catmull-Clark's triangle weights; hnuss splits non-quad faces with its NURSS step";
         if (name == "creasemethod")
-            return "it selects how semi-sharp creases decay; this file's creases would be refused anyway";
+            return "uniform (0) is how hnuss decays semi-sharp creases (OpenSubdiv's default)";
         return nullptr;
     }
 
@@ -124,6 +155,9 @@ public:
                  " (expected " + std::to_string(counts[0] + counts[1] + counts[2]) + ")");
         for (int64_t k = 0; k < counts[0]; ++k) parseInt(tokens_[static_cast<size_t>(3 + k)], "tag", at_);
         for (int64_t k = 0; k < counts[1]; ++k) parseReal(tokens_[static_cast<size_t>(3 + counts[0] + k)], "tag", at_);
+        // Chaikin's decay of semi-sharp creases (1) would change the surface: not ignorable.
+        if (name == "creasemethod" && counts[0] >= 1 && parseInt(tokens_[3], "tag", at_) != 0)
+            fail("creasemethod " + std::string(tokens_[3]) + " (Chaikin) is not supported yet (uniform, 0, is)");
         for (const std::string& w : data_.warnings)
             if (w.find("tag " + quote(name) + " ignored") != std::string::npos) return;
         data_.warnings.push_back(at_.sourceName() + ":" + std::to_string(at_.line()) + ": tag " + quote(name) + " ignored: " + why);

@@ -78,7 +78,7 @@ text("two_vertex_face.obj", join(SQUARE + ["f 1 2 3 4", "f 1 2"]))
 text("unknown_statement.obj", join(SQUARE + ["l 1 2", "f 1 2 3 4"]))
 
 # --- syntax: tags -------------------------------------------------------------------------
-text("unsupported_tag.obj", join(SQUARE + ["f 1 2 3 4", "t crease 1/1/0 0 1 2.5"]))
+text("unsupported_tag.obj", join(SQUARE + ["f 1 2 3 4", "t vertexedit 1/0/0 0"]))
 text("bad_tag_counts.obj", join(SQUARE + ["f 1 2 3 4", "t interval 1/1/0 0 2"]))
 text("tag_counts_extra_part.obj", join(SQUARE + ["f 1 2 3 4", "t interval 2/1/0/garbage 0 1 1"]))
 text("tag_same_vertex.obj", join(SQUARE + ["f 1 2 3 4", "t interval 2/1/0 1 1 2"]))
@@ -105,6 +105,12 @@ text("corner_bad_counts.obj", join(grid(2, 2) + ["t corner 1/2/0 4 1 2"]))
 text("corner_out_of_range.obj", join(grid(2, 2) + ["t corner 1/1/0 9 1"]))
 text("corner_infinite_inside.obj", join(grid(2, 2) + ["t corner 1/1/0 4 10"]))
 text("corner_semisharp.obj", join(grid(2, 2) + ["t corner 1/1/0 4 1.5"]))
+
+# --- creases (t crease N/1/0 v... s) ---------------------------------------------------------------
+text("crease_no_edge.obj", join(grid(2, 2) + ["t crease 2/1/0 0 4 1"]))
+text("crease_bad_counts.obj", join(grid(2, 2) + ["t crease 3/3/0 1 4 7 1 1 1"]))
+text("crease_infinite.obj", join(grid(2, 2) + ["t crease 3/1/0 1 4 7 10"]))
+text("crease_semisharp.obj", join(grid(2, 2) + ["t crease 3/1/0 1 4 7 2.5"]))
 
 # --- intervals ----------------------------------------------------------------------------
 text("negative_interval.obj", join(grid(2, 2) + ["t interval 2/1/0 0 1 -0.5"]))
