@@ -253,6 +253,33 @@ TEST(Viewer, BoundaryModeNoneLeavesTheBoundaryFacesOut) {
     EXPECT_LT(m.fraction, 0.8 * a.fraction) << "mode none drew the boundary faces";
 }
 
+// Cage edges with crease tags are drawn in their own colour (scene_renderer.cpp's kCrease,
+// (0.1, 0.75, 0.3): green well above red and blue, which nothing else drawn is); without tags no
+// pixel is.
+TEST(Viewer, CreaseEdgesAreDrawnOnTheCage) {
+    ASSERT_TRUE(haveXvfbRun()) << "xvfb-run not found: install xvfb and xauth";
+    const std::string grid = std::string(HNUSS_SOURCE_DIR) + "/examples/data/grid_open_6x5.obj";
+    const fs::path creased = workDir() / "grid_creased.obj";
+    {
+        std::ifstream in(grid);
+        std::ofstream out(creased);
+        out << in.rdbuf() << "t crease 5/1/0 15 16 17 18 19 2.5\n";  // along the third row of vertices
+    }
+    auto creasePixels = [](const Image& img) {
+        int n = 0;
+        for (size_t p = 0; p + 3 < img.rgba.size(); p += 4)
+            n += img.rgba[p + 1] > img.rgba[p] + 60 && img.rgba[p + 1] > img.rgba[p + 2] + 40;  // green above all
+        return n;
+    };
+    const Image tagged = screenshot("grid-creased", "--backend serial " + sh(creased.string()));
+    const Image plain = screenshot("grid-plain", "--backend serial " + sh(grid));
+    ASSERT_FALSE(tagged.rgba.empty());
+    ASSERT_FALSE(plain.rgba.empty());
+    std::printf("[ viewer   ] crease colour: %d pixels with the tags, %d without\n", creasePixels(tagged), creasePixels(plain));
+    EXPECT_GT(creasePixels(tagged), 50);
+    EXPECT_EQ(creasePixels(plain), 0);
+}
+
 TEST(Viewer, APanelScreenshotOfOneFrameShowsThePanel) {
     // Dear ImGui draws a new window from its second frame: --frames 1 --panel used to be the
     // picture without the panel.

@@ -16,6 +16,7 @@ constexpr float kCage[3] = {0.55f, 0.58f, 0.62f};
 constexpr float kHighlight[3] = {1.0f, 0.45f, 0.1f};
 constexpr float kEp[3] = {0.9f, 0.12f, 0.15f};        // on the limit surface
 constexpr float kCageEp[3] = {0.62f, 0.22f, 0.24f};   // the control vertex
+constexpr float kCrease[3] = {0.1f, 0.75f, 0.3f};     // cage edges with crease tags
 
 void uploadIndices(const GlBuffer& buffer, const std::vector<uint32_t>& indices) {
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, buffer.id());
@@ -101,6 +102,12 @@ void SceneRenderer::setCage(const ControlCage& cage) {
     std::vector<uint32_t> eps(cage.extraordinaryVertices.begin(), cage.extraordinaryVertices.end());
     uploadIndices(cageEps_, eps);
     cageEpCount_ = int(eps.size());
+    std::vector<uint32_t> creases;
+    for (int e = 0; e < cage.mesh.numEdges(); ++e)
+        if (cage.mesh.edgeSharpness(e) > 0.0)
+            creases.insert(creases.end(), {cage.edgeIndices[2 * size_t(e)], cage.edgeIndices[2 * size_t(e) + 1]});
+    uploadIndices(cageCreases_, creases);
+    creaseIndices_ = int(creases.size());
     glBindVertexArray(0);
     highlightIndices_ = 0;
 }
@@ -158,6 +165,11 @@ void SceneRenderer::draw(const CameraMatrices& camera, const SceneStyle& style, 
         glUniform3fv(color, 1, kCage);
         glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, cageEdges_.id());
         glDrawElements(GL_LINES, cageEdgeIndices_, GL_UNSIGNED_INT, nullptr);
+        if (creaseIndices_ > 0) {
+            glUniform3fv(color, 1, kCrease);
+            glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, cageCreases_.id());
+            glDrawElements(GL_LINES, creaseIndices_, GL_UNSIGNED_INT, nullptr);
+        }
         if (highlightIndices_ > 0) {
             glUniform3fv(color, 1, kHighlight);
             glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, cageHighlight_.id());

@@ -1,6 +1,6 @@
 #pragma once
-// Draws the limit surface (shaded, with patch boundary lines), the control cage (its edges, the
-// selected knot strip highlighted, its vertices) and the EPs (discs on the limit surface and on
+// Draws the limit surface (shaded, with patch boundary lines), the control cage (its edges, those
+// with crease tags in green, the selected knot strip highlighted, its vertices) and the EPs (discs on the limit surface and on
 // the cage). Buffers are sized when the tessellation or the mesh changes (setSurfaceLayout,
 // setCage) and only overwritten every frame (uploadSurface, uploadCage): no per-frame allocation.
 #include <cstdint>
@@ -40,11 +40,12 @@ private:
     GlProgram surfaceProgram_, flatProgram_;
     GlVertexArray surfaceVao_, cageVao_;
     GlBuffer surfaceVertices_, surfaceUv_, surfaceTriangles_, epSurfaceIndices_;
-    GlBuffer cageVertices_, cageEdges_, cageHighlight_, cageEps_;
+    GlBuffer cageVertices_, cageEdges_, cageHighlight_, cageEps_, cageCreases_;
     GlVertexArray epSurfaceVao_;
     int64_t surfaceFloats_ = 0, cageFloats_ = 0;
     int triangleIndices_ = 0, epSurfaceCount_ = 0;
     int cageEdgeIndices_ = 0, highlightIndices_ = 0, cageEpCount_ = 0, cageVertexCount_ = 0;
+    int creaseIndices_ = 0;  // cage edges with crease sharpness, drawn over the cage
 };
 
 }  // namespace hnuss::viewer
