@@ -1,11 +1,16 @@
 #pragma once
-// Small helpers of the far tests: an OBJ text parsed as the file "test.obj", and the message of
-// the far::Error a call throws ("<no error>" if it throws none).
+// Small helpers of the far tests: an OBJ text parsed as the file "test.obj", the message of the
+// far::Error a call throws ("<no error>" if it throws none), and the distance of a reloaded
+// refined level's limit from the original's.
+#include <algorithm>
+#include <cmath>
 #include <sstream>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "far/error.h"
+#include "far/limit_stencil_factory.h"
 #include "far/obj_io.h"
 
 namespace hnuss::test {
@@ -23,6 +28,33 @@ std::string errorOf(F&& f) {
         return e.what();
     }
     return "<no error>";
+}
+
+// A refined level written out and read back (`reloaded`, evaluated by `again` with control points
+// `points`) against the original: the largest distance between the reloaded limit at the corners
+// of its faces and `atVertices`, the original's limit at those vertices (createForVertices).
+// Faces that are no locations (holes, no area) and faces of a zero interval are skipped;
+// `compared` counts the faces that were not.
+inline double reloadedCornerDistance(const far::Mesh& reloaded, far::LimitStencilFactory& again,
+                                     const std::vector<double>& points, const far::LimitPoints& atVertices,
+                                     int* compared = nullptr) {
+    const double corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    double worst = 0;
+    int faces = 0;
+    for (int f = 0; f < reloaded.numFaces(); ++f) {
+        if (again.isHole(f) || reloaded.edgeInterval(reloaded.faceEdge(f, 0)) == 0 ||
+            reloaded.edgeInterval(reloaded.faceEdge(f, 1)) == 0)
+            continue;
+        std::vector<far::LimitLocation> at;
+        for (const auto& c : corner) at.push_back({f, c[0], c[1]});
+        const far::LimitPoints p = far::applyLimitTable(again.create(at), points, 3);
+        for (int c = 0; c < 4; ++c)
+            for (int d = 0; d < 3; ++d)
+                worst = std::max(worst, std::abs(p.position[3 * c + d] - atVertices.position[3 * reloaded.faceVertex(f, c) + d]));
+        ++faces;
+    }
+    if (compared) *compared = faces;
+    return worst;
 }
 
 }  // namespace hnuss::test

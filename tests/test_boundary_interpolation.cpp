@@ -238,31 +238,13 @@ TEST(BoundaryInterpolation, RefinedMeshesWithHolesReloadWithTheSameSurface) {
         far::LimitStencilFactory again(reloaded, withMode(mode));
         const far::LimitPoints atVertices = far::applyLimitTable(original.createForVertices(1), obj.positions, 3);
         const std::vector<char> reloadedHoles = far::limitHoles(reloaded, mode);
-        int compared = 0, masked = 0;
-        double worst = 0;
-        const double corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
         // The tags alone are the mask again (with none, the faces at the new boundary are
         // descendants of faces at the old one).
         EXPECT_EQ(reloadedHoles, holes);
-        for (int g = 0; g < reloaded.numFaces(); ++g) {
-            if (reloadedHoles[g]) {
-                ++masked;
-                continue;
-            }
-            if (reloaded.edgeInterval(reloaded.faceEdge(g, 0)) == 0 || reloaded.edgeInterval(reloaded.faceEdge(g, 1)) == 0)
-                continue;  // no area (zero strips and polygons of the hybrid step)
-            std::vector<far::LimitLocation> at;
-            for (const auto& c : corner) at.push_back({g, c[0], c[1]});
-            const far::LimitPoints p = far::applyLimitTable(again.create(at), points, 3);
-            for (int c = 0; c < 4; ++c) {
-                const int w = reloaded.faceVertex(g, c);
-                for (int d = 0; d < 3; ++d)
-                    worst = std::max(worst, std::abs(p.position[3 * c + d] - atVertices.position[3 * w + d]));
-            }
-            ++compared;
-        }
+        int compared = 0;
+        const double worst = test::reloadedCornerDistance(reloaded, again, points, atVertices, &compared);
         EXPECT_EQ(compared, mode == BoundaryInterpolation::None ? 4 * (4 * 3 - 1) : 4 * (6 * 5 - 1));
-        EXPECT_GE(masked, 4);  // face 7's four children at least
+        EXPECT_GE(std::count(reloadedHoles.begin(), reloadedHoles.end(), 1), 4);  // face 7's four children at least
         EXPECT_LT(worst, 1e-12);
     }
 }

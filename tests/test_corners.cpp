@@ -201,15 +201,5 @@ TEST(Corners, RefinedMeshesReloadWithTheSameSurface) {
     EXPECT_EQ(reloaded.vertexSharpness(vertexPointOf(r, g.at(0, 3), 1)), 0.25);
     far::LimitStencilFactory again(reloaded);
     const far::LimitPoints atVertices = far::applyLimitTable(original.createForVertices(1), g.positions, 3);
-    const double corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
-    double worst = 0;
-    for (int f = 0; f < reloaded.numFaces(); ++f) {
-        std::vector<far::LimitLocation> at;
-        for (const auto& c : corner) at.push_back({f, c[0], c[1]});
-        const far::LimitPoints p = far::applyLimitTable(again.create(at), points, 3);
-        for (int c = 0; c < 4; ++c)
-            for (int d = 0; d < 3; ++d)
-                worst = std::max(worst, std::abs(p.position[3 * c + d] - atVertices.position[3 * reloaded.faceVertex(f, c) + d]));
-    }
-    EXPECT_LT(worst, 1e-12);
+    EXPECT_LT(test::reloadedCornerDistance(reloaded, again, points, atVertices), 1e-12);
 }

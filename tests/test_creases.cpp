@@ -147,7 +147,9 @@ TEST(Creases, TheLimitIsOpenSubdivsWithTheSameCreases) {
         std::printf("[ creases  ] sharpness x %.2f: distance to OpenSubdiv %.2e, to the untagged surface %.3e\n", s,
                     maxDifference(ours.position, cc.points.position), change);
         EXPECT_GT(change, 1e-5);
-        if (previousChange >= 0) EXPECT_LT(change, previousChange);
+        if (previousChange >= 0) {
+            EXPECT_LT(change, previousChange);
+        }
         previousChange = change;
     }
 }
@@ -169,15 +171,5 @@ TEST(Creases, RefinedMeshesReloadWithTheSameSurface) {
     const far::Mesh reloaded = far::Mesh::fromDescriptor(back.topology);
     far::LimitStencilFactory again(reloaded);
     const far::LimitPoints atVertices = far::applyLimitTable(original.createForVertices(1), g.positions, 3);
-    const double corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
-    double worst = 0;
-    for (int f = 0; f < reloaded.numFaces(); ++f) {
-        std::vector<far::LimitLocation> at;
-        for (const auto& c : corner) at.push_back({f, c[0], c[1]});
-        const far::LimitPoints p = far::applyLimitTable(again.create(at), points, 3);
-        for (int c = 0; c < 4; ++c)
-            for (int d = 0; d < 3; ++d)
-                worst = std::max(worst, std::abs(p.position[3 * c + d] - atVertices.position[3 * reloaded.faceVertex(f, c) + d]));
-    }
-    EXPECT_LT(worst, 1e-12);
+    EXPECT_LT(test::reloadedCornerDistance(reloaded, again, points, atVertices), 1e-12);
 }

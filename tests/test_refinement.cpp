@@ -21,6 +21,7 @@
 #include "far/obj_io.h"
 #include "far/refiner.h"
 #include "far/internal/zero_face_rule.h"
+#include "far_test_support.h"
 #include "local_subdivision_matrix.h"
 #include "mesh_generators.h"
 
@@ -285,25 +286,11 @@ TEST(Refinement, RefinedLevelsWithEpsReloadAsThemselves) {
         EXPECT_EQ(far::refinePoints(again, 1, level2, 3), far::refinePoints(r, 3, obj.positions, 3));
         far::LimitStencilFactory limit(reloaded);
         const far::LimitPoints atVertices = far::applyLimitTable(original.createForVertices(2), obj.positions, 3);
-        const double corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
-        double worst = 0;
         int quads = 0, noArea = 0;
-        for (int f = 0; f < reloaded.numFaces(); ++f) {
-            if (limit.isHole(f)) {
-                ++noArea;
-                continue;
-            }
-            ++quads;
-            std::vector<far::LimitLocation> at;
-            for (const auto& c : corner) at.push_back({f, c[0], c[1]});
-            const far::LimitPoints p = far::applyLimitTable(limit.create(at), level2, 3);
-            for (int c = 0; c < 4; ++c)
-                for (int d = 0; d < 3; ++d)
-                    worst = std::max(worst, std::abs(p.position[3 * c + d] - atVertices.position[3 * reloaded.faceVertex(f, c) + d]));
-        }
+        for (int f = 0; f < reloaded.numFaces(); ++f) noArea += limit.isHole(f);
+        EXPECT_LT(test::reloadedCornerDistance(reloaded, limit, level2, atVertices, &quads), 1e-12);
         EXPECT_GT(noArea, 0);
         EXPECT_EQ(quads, 16 * control.numFaces());  // every control quad's 16 grandchildren
-        EXPECT_LT(worst, 1e-12);
         int strip = 0;
         while (!limit.isHole(strip)) ++strip;
         try {
