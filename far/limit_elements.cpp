@@ -3,6 +3,7 @@
 #include <string>
 
 #include "error.h"
+#include "internal/smooth_corner.h"
 #include "limit_holes.h"
 #include "refiner.h"
 
@@ -15,6 +16,10 @@ constexpr int kCornerU[4] = {0, 1, 1, 0}, kCornerV[4] = {0, 0, 1, 1};
 
 bool isBoundaryEp(const Mesh& m, int v) { return m.isBoundaryVertex(v) && m.vertexFaceCount(v) >= 3; }
 
+bool smoothCorner(const Mesh& m, int v, BoundaryInterpolation mode) {
+    return isSmoothCorner(m, v, mode, {}) && m.vertexSharpness(v) < kInfiniteSharpness;
+}
+
 // Whether edge e at boundary EP v is its first or last interior spoke (slots 1 and valence - 2:
 // slots 0 and valence - 1 are the boundary edges, far/mesh.h).
 bool isSpokeNextToBoundary(const Mesh& m, int v, int e) {
@@ -23,9 +28,11 @@ bool isSpokeNextToBoundary(const Mesh& m, int v, int e) {
 }
 
 // The children of face f's corner square at corner c that continue it along a boundary EP's first
-// or last interior spoke (bits by child = face corner).
-int fineChildrenAt(const Mesh& m, int f, int c) {
+// or last interior spoke, or along both boundary edges of a smooth corner (docs/math.md §9; bits
+// by child = face corner).
+int fineChildrenAt(const Mesh& m, int f, int c, BoundaryInterpolation mode) {
     const int v = m.faceVertex(f, c);
+    if (smoothCorner(m, v, mode)) return 1 << ((c + 1) % 4) | 1 << ((c + 3) % 4);
     if (!isBoundaryEp(m, v)) return 0;
     int bits = 0;
     if (isSpokeNextToBoundary(m, v, m.faceEdge(f, c))) bits |= 1 << ((c + 1) % 4);
@@ -35,11 +42,11 @@ int fineChildrenAt(const Mesh& m, int f, int c) {
 
 // Level 0: the faces that continue a boundary EP's corner face along those spokes (across the
 // corner face's side at the spoke's far end).
-std::vector<char> facesToSplitAtLevelZero(const Mesh& m) {
+std::vector<char> facesToSplitAtLevelZero(const Mesh& m, BoundaryInterpolation mode) {
     std::vector<char> split(m.numFaces(), 0);
     for (int f = 0; f < m.numFaces(); ++f)
         for (int c = 0; c < 4; ++c) {
-            const int bits = fineChildrenAt(m, f, c);
+            const int bits = fineChildrenAt(m, f, c, mode);
             for (int j = 0; j < 4; ++j) {
                 if (!(bits & (1 << j))) continue;
                 // Child j = c + 1: the far side is f's side j -> j + 1; child j = c - 1: side j - 1 -> j.
@@ -53,7 +60,8 @@ std::vector<char> facesToSplitAtLevelZero(const Mesh& m) {
 
 }  // namespace
 
-bool isExtraordinaryPoint(const Mesh& control, int v) {
+bool isExtraordinaryPoint(const Mesh& control, int v, BoundaryInterpolation mode) {
+    if (smoothCorner(control, v, mode)) return true;
     return control.isBoundaryVertex(v) ? isBoundaryEp(control, v) : control.valence(v) != 4;
 }
 
@@ -67,7 +75,7 @@ std::vector<LimitElement> limitElements(const Mesh& control, int level, Boundary
                         std::to_string(control.faceSize(f)) + " corners (only all-quad control meshes)");
     const int perSide = 1 << level;
     const double size = 1.0 / perSide;
-    const std::vector<char> splitFace = level == 0 ? facesToSplitAtLevelZero(control) : std::vector<char>();
+    const std::vector<char> splitFace = level == 0 ? facesToSplitAtLevelZero(control, mode) : std::vector<char>();
     const std::vector<char> holes = limitHoles(control, mode);
     std::vector<LimitElement> out;
     for (int f = 0; f < control.numFaces(); ++f) {
@@ -77,9 +85,9 @@ std::vector<LimitElement> limitElements(const Mesh& control, int level, Boundary
             continue;
         int faceEps = 0, fine[4] = {0, 0, 0, 0};
         for (int j = 0; j < 4; ++j)
-            if (isExtraordinaryPoint(control, control.faceVertex(f, j))) {
+            if (isExtraordinaryPoint(control, control.faceVertex(f, j), mode)) {
                 faceEps |= 1 << j;
-                fine[j] = fineChildrenAt(control, f, j);
+                fine[j] = fineChildrenAt(control, f, j, mode);
             }
         // Level >= 1: the squares next to a corner square that must be split, within the face.
         std::vector<char> split(static_cast<size_t>(perSide) * perSide, level == 0 ? splitFace[f] : 0);

@@ -21,7 +21,9 @@
 // only on its four children, at every depth (measured: docs/math.md §8,
 // tests/test_limit_elements.cpp). So that
 // square is listed as its four children (at level 0 it lies in the next face along the spoke),
-// and the corner square names its children along such spokes in `fineChildren`.
+// and the corner square names its children along such spokes in `fineChildren`. A corner of one
+// face that edge-only smooths (docs/math.md §9) is flagged like an EP, and there the same holds
+// along both boundary edges: the squares that continue its corner square along them are split.
 // The zero-width strips and zero n-gons of the hybrid mesh have no parameter area and so no
 // elements. tests/test_limit_elements.cpp checks that the basis is polynomial on every square
 // that has no flagged corner (levels 0-2, non-uniform intervals too) and not on flagged ones.
@@ -56,7 +58,7 @@ std::vector<LimitElement> limitElements(const Mesh& control, int level,
                                         BoundaryInterpolation mode = BoundaryInterpolation::EdgeAndCorner);
 
 // Whether vertex v of a control mesh is an extraordinary point: interior with valence != 4, or on
-// the boundary with 3 faces or more.
-bool isExtraordinaryPoint(const Mesh& control, int v);
+// the boundary with 3 faces or more, or (in edge-only) a corner of one face that it smooths.
+bool isExtraordinaryPoint(const Mesh& control, int v, BoundaryInterpolation mode = BoundaryInterpolation::EdgeAndCorner);
 
 }  // namespace hnuss::far

@@ -14,17 +14,18 @@
 namespace hnuss::far {
 
 void checkBoundaryInterpolation(const Mesh& m, BoundaryInterpolation mode) {
-    // None masks the faces at the boundary (limit_holes.h) and refines with EdgeAndCorner's rules.
-    if (mode != BoundaryInterpolation::EdgeOnly) return;
+    // None masks the faces at the boundary (limit_holes.h) and refines with EdgeAndCorner's rules;
+    // EdgeOnly smooths the corners of one face (internal/smooth_corner.h), on all-quad meshes.
+    if (mode != BoundaryInterpolation::EdgeOnly || !needsNurssStep(m)) return;
     const std::string tag = std::string("interpolateboundary ") + boundaryInterpolationName(mode) + " (" +
                             std::to_string(boundaryInterpolationTagValue(mode)) + ")";
     for (int v = 0; v < m.numVertices(); ++v) {
         if (!m.isBoundaryVertex(v)) continue;
         if (m.vertexFaceCount(v) == 1 && m.vertexSharpness(v) < kInfiniteSharpness)
             throw Error(tag + ": vertex " + std::to_string(v) +
-                        " is a corner (one face), which edge-only smooths; that needs boundary rules "
-                        "not supported yet (edge-and-corner, 1, interpolates it, and so does a corner tag "
-                        "of sharpness 10 on it)");
+                        " is a corner (one face), which edge-only smooths; on a mesh with non-quad faces "
+                        "that is not supported yet (edge-and-corner, 1, interpolates it, and so does a "
+                        "corner tag of sharpness 10 on it)");
     }
 }
 
@@ -164,10 +165,10 @@ void Refiner::refineTo(int level) {
         const Mesh& parent = first ? *hybrid_->mesh : mesh(maxLevel());
         checkEstimate(parent, maxLevel(), level, false);
         checkBudget(parent);
-        SplitResult split = splitStep(parent, options_);
         const Level& from = first ? *hybrid_ : levels_[maxLevel()];
+        SplitResult split = splitStep(parent, options_, from.sharpness);
         const std::vector<char> creaseRuled = applyCreaseRule(split, parent, from.edgeSharpness, from.sharpness);
-        std::vector<double> sharpness = applyCornerRule(split, parent, from.sharpness, creaseRuled);
+        std::vector<double> sharpness = applyCornerRule(split, from.sharpness, creaseRuled);
         Level next = makeLevel(std::move(split));
         next.sharpness = std::move(sharpness);
         if (!from.edgeSharpness.empty()) {

@@ -113,7 +113,8 @@ private:
 };
 
 // Throws Error naming the first vertex for which `mode` needs rules hnuss does not have yet (a
-// corner for EdgeOnly; refine_options.h); on a closed mesh every mode is accepted. Refiner's
+// corner of one face for EdgeOnly on a mesh with non-quad faces; refine_options.h); on a closed
+// mesh every mode is accepted. Refiner's
 // constructor calls it.
 void checkBoundaryInterpolation(const Mesh& mesh, BoundaryInterpolation mode);
 

@@ -1,8 +1,8 @@
 // OpenSubdiv's boundary modes (RefineOptions::boundaryInterpolation, OBJ tag
 // `t interpolateboundary 1/0/0 N` with OpenSubdiv's numbers: 0 none, 1 edge and corner, 2 edge
 // only). Edge-and-corner everywhere; none as OpenSubdiv's mask of the faces at the boundary (and
-// hole tags, the same mask); edge-only where it means edge-and-corner (no corners), elsewhere a
-// refusal naming the corner.
+// hole tags, the same mask); edge-only where it means edge-and-corner (no corners), its smooth
+// corners in tests/test_smooth_corners.cpp, and a refusal naming the corner on non-quad meshes.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -125,12 +125,15 @@ TEST(BoundaryInterpolation, EdgeOnlyWithoutCornersIsEdgeAndCorner) {
     expectSameTables(far::Mesh::fromDescriptor(parse(openTube()).topology), BoundaryInterpolation::EdgeOnly);
 }
 
-TEST(BoundaryInterpolation, EdgeOnlyWithACornerIsRefusedNamingTheVertex) {
-    const far::Mesh grid = far::Mesh::fromDescriptor(parse(openGrid()).topology);
-    const std::string edgeOnly = errorOf([&] { far::Refiner r(grid, withMode(BoundaryInterpolation::EdgeOnly)); });
-    EXPECT_NE(edgeOnly.find("interpolateboundary edge-only (2): vertex 0 is a corner"), std::string::npos) << edgeOnly;
-    // Limit stencils of regular faces need no refinement: the factory refuses as well.
-    EXPECT_NE(errorOf([&] { far::LimitStencilFactory f(grid, withMode(BoundaryInterpolation::EdgeOnly)); }),
+TEST(BoundaryInterpolation, EdgeOnlyWithACornerOnANonQuadMeshIsRefusedNamingTheVertex) {
+    // Edge-only's corners on all-quad meshes: tests/test_smooth_corners.cpp.
+    const far::Mesh triangles =
+        far::Mesh::fromDescriptor(parse("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nf 1 3 4\n").topology);
+    const std::string edgeOnly = errorOf([&] { far::Refiner r(triangles, withMode(BoundaryInterpolation::EdgeOnly)); });
+    EXPECT_NE(edgeOnly.find("interpolateboundary edge-only (2): vertex 1 is a corner (one face)"), std::string::npos)
+        << edgeOnly;
+    EXPECT_NE(edgeOnly.find("non-quad faces"), std::string::npos) << edgeOnly;
+    EXPECT_NE(errorOf([&] { far::LimitStencilFactory f(triangles, withMode(BoundaryInterpolation::EdgeOnly)); }),
               "<no error>");
 }
 

@@ -962,13 +962,18 @@ TEST_F(Cli, RefineKeepsTheBoundaryModeAndTheFlagOverridesTheFile) {
     // The mode travels with the refined mesh (OpenSubdiv's tag), so that it reloads the same.
     expectSuccess("refine " + sh(dataMesh("grid_open_6x5.obj")) + " --level 1 -o " + sh(tmp("g1.obj")));
     EXPECT_TRUE(contains(readFile(tmp("g1.obj")), "\nt interpolateboundary 1/0/0 1\n"));
-    // Edge only on a mesh with corners has no rules yet; the flag overrides the file's tag.
+    // Edge only smooths the corners and is kept; the flag overrides the file's tag.
     writeFile(tmp("edge_only.obj"), readFile(dataMesh("grid_open_6x5.obj")) + "t interpolateboundary 1/0/0 2\n");
-    expectFailure("refine " + sh(tmp("edge_only.obj")) + " --level 1 -o " + sh(tmp("x.obj")), 1,
-                  {"edge_only.obj", "interpolateboundary edge-only (2)", "is a corner"});
+    expectSuccess("refine " + sh(tmp("edge_only.obj")) + " --level 1 -o " + sh(tmp("x.obj")));
+    EXPECT_TRUE(contains(readFile(tmp("x.obj")), "\nt interpolateboundary 1/0/0 2\n"));
+    const std::string smoothed = readFile(tmp("x.obj"));
     expectSuccess("refine " + sh(tmp("edge_only.obj")) + " --level 1 --boundary-interpolation edge-and-corner -o " +
                   sh(tmp("x.obj")));
     EXPECT_TRUE(contains(readFile(tmp("x.obj")), "\nt interpolateboundary 1/0/0 1\n"));
+    // Vertex 0 is a corner: edge-and-corner keeps it at the origin, edge-only moves it.
+    const auto firstVertex = [](const std::string& obj) { return obj.substr(obj.find("\nv "), obj.find('\n', obj.find("\nv ") + 1) - obj.find("\nv ")); };
+    EXPECT_EQ(firstVertex(readFile(tmp("x.obj"))), "\nv 0 0 0");
+    EXPECT_NE(firstVertex(smoothed), "\nv 0 0 0");
     // On a closed mesh every mode is accepted and kept.
     writeFile(tmp("torus_none.obj"), readFile(dataMesh("torus_nonuniform.obj")) + "t interpolateboundary 1/0/0 0\n");
     expectSuccess("refine " + sh(tmp("torus_none.obj")) + " --level 1 -o " + sh(tmp("c1.obj")));

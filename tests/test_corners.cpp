@@ -84,13 +84,10 @@ TEST(Corners, WhatHasNoRuleYetIsRefusedNamingTheVertex) {
     EXPECT_NE(errorOf([&] { far::Refiner r(far::Mesh::fromDescriptor(g.topology)); })
                   .find("an infinitely sharp corner at a vertex of 4 faces is not supported yet"),
               std::string::npos);
-    // A corner of one face in edge-only mode: smoothed after s levels has no rule yet; 10 makes
-    // it the corner it is in edge-and-corner (other corners untagged are still refused).
+    // A corner of one face in edge-only mode: 10 makes it the corner it is in edge-and-corner
+    // (finite sharpness there: tests/test_smooth_corners.cpp).
     far::RefineOptions edgeOnly;
     edgeOnly.boundaryInterpolation = far::BoundaryInterpolation::EdgeOnly;
-    g.topology.corners = {{g.at(0, 0), 2.0, 0}};
-    const std::string smoothed = errorOf([&] { far::Refiner r(far::Mesh::fromDescriptor(g.topology), edgeOnly); });
-    EXPECT_NE(smoothed.find("interpolateboundary edge-only (2): vertex 0 is a corner"), std::string::npos) << smoothed;
     g.topology.corners = {{g.at(0, 0), 10, 0}, {g.at(4, 0), 10, 0}, {g.at(4, 4), 10, 0}, {g.at(0, 4), 10, 0}};
     far::Refiner tagged(far::Mesh::fromDescriptor(g.topology), edgeOnly), plain(far::Mesh::fromDescriptor(grid(4).topology));
     tagged.refineTo(2);

@@ -4,7 +4,8 @@
 // its parameterization is affine in the knots), at level 0 next to EPs too; on squares at an EP
 // corner they are not. Next to an extraordinary boundary vertex the squares that continue a corner
 // square along the first and last interior spokes are bicubic only on their children: listed as
-// such and named by `fineChildren` at every depth (open fans with random intervals).
+// such and named by `fineChildren` at every depth (open fans with random intervals); at corners
+// that edge-only smooths, the same along both boundary edges.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -136,6 +137,68 @@ const double kCu[4] = {0, 1, 1, 0}, kCv[4] = {0, 0, 1, 1};
 
 }  // namespace
 
+namespace {
+
+struct SplitCounts {
+    int flagged = 0, split = 0, fine = 0;  // corner squares, listed splits, named fine children
+};
+
+// The elements of `level` tile every face; unflagged ones are bicubic; the flagged corner squares,
+// followed three rings down as their flags say to integrate them, are not, their children other
+// than the corner one are (split in four where `fineChildren` says), and every listed or named
+// split is needed (its parent square is not bicubic).
+SplitCounts checkListedSplits(const far::Mesh& m, far::LimitStencilFactory& factory, int level,
+                              far::BoundaryInterpolation mode = far::BoundaryInterpolation::EdgeAndCorner) {
+    const auto elements = far::limitElements(m, level, mode);
+    std::vector<double> area(m.numFaces(), 0.0);
+    SplitCounts n;
+    double worstBicubic = 0, leastAtEp = 1, leastUnsplit = 1;
+    for (const auto& e : elements) {
+        area[e.face] += e.size * e.size;
+        if (e.epCorners == 0) {
+            worstBicubic = std::max(worstBicubic, bicubicResidual(factory, e, level));
+            if (e.size < 1.0 / (1 << level) && e.u0 == std::floor(e.u0 * (1 << level)) / (1 << level) &&
+                e.v0 == std::floor(e.v0 * (1 << level)) / (1 << level)) {
+                // The first child of a listed split: its parent square is not bicubic.
+                ++n.split;
+                leastUnsplit = std::min(leastUnsplit, bicubicResidual(factory, square(e.face, e.u0, e.v0, 2 * e.size), level));
+            }
+            continue;
+        }
+        ++n.flagged;
+        // Down three rings towards the EP corner, as the flags say to integrate.
+        int c = 0;
+        while (!(e.epCorners & (1 << c))) ++c;
+        double u0 = e.u0, v0 = e.v0, size = e.size;
+        for (int depth = 0; depth < 3; ++depth) {
+            leastAtEp = std::min(leastAtEp, bicubicResidual(factory, square(e.face, u0, v0, size), level));
+            const double h = size / 2;
+            for (int j = 0; j < 4; ++j) {
+                if (j == c) continue;
+                const double u = u0 + kCu[j] * h, v = v0 + kCv[j] * h;
+                if (e.fineChildren & (1 << j)) {
+                    ++n.fine;
+                    leastUnsplit = std::min(leastUnsplit, bicubicResidual(factory, square(e.face, u, v, h), level));
+                    for (int q = 0; q < 4; ++q)
+                        worstBicubic = std::max(worstBicubic, bicubicResidual(factory, square(e.face, u + kCu[q] * h / 2, v + kCv[q] * h / 2, h / 2), level));
+                } else {
+                    worstBicubic = std::max(worstBicubic, bicubicResidual(factory, square(e.face, u, v, h), level));
+                }
+            }
+            u0 += kCu[c] * h;
+            v0 += kCv[c] * h;
+            size = h;
+        }
+    }
+    for (int f = 0; f < m.numFaces(); ++f) EXPECT_NEAR(area[f], 1.0, 1e-15) << "face " << f;
+    EXPECT_LT(worstBicubic, 1e-10);
+    EXPECT_GT(leastAtEp, 1e-6);
+    EXPECT_GT(leastUnsplit, 1e-6);  // the splits are needed
+    return n;
+}
+
+}  // namespace
+
 TEST(LimitElements, NextToBoundaryEpsTheListedSplitsMakeEverySquareBicubic) {
     for (int k : {3, 4, 6})
         for (double ratio : {1.0, 10.0})
@@ -145,55 +208,36 @@ TEST(LimitElements, NextToBoundaryEpsTheListedSplitsMakeEverySquareBicubic) {
                 const hnuss::test::Fan fan = hnuss::test::makeHalfFan(k, 0.3, ratio, 4, level == 2 ? 2 : 3);
                 const far::Mesh m = far::Mesh::fromDescriptor(fan.topology);
                 far::LimitStencilFactory factory(m);
-                const auto elements = far::limitElements(m, level);
-                std::vector<double> area(m.numFaces(), 0.0);
-                int flagged = 0, split = 0, fine = 0;
-                double worstBicubic = 0, leastAtEp = 1, leastUnsplit = 1;
-                for (const auto& e : elements) {
-                    area[e.face] += e.size * e.size;
-                    if (e.epCorners == 0) {
-                        worstBicubic = std::max(worstBicubic, bicubicResidual(factory, e, level));
-                        if (e.size < 1.0 / (1 << level) && e.u0 == std::floor(e.u0 * (1 << level)) / (1 << level) &&
-                            e.v0 == std::floor(e.v0 * (1 << level)) / (1 << level)) {
-                            // The first child of a listed split: its parent square is not bicubic.
-                            ++split;
-                            leastUnsplit = std::min(leastUnsplit, bicubicResidual(factory, square(e.face, e.u0, e.v0, 2 * e.size), level));
-                        }
-                        continue;
-                    }
-                    ++flagged;
-                    // Down three rings towards the EP corner, as the flags say to integrate.
-                    int c = 0;
-                    while (!(e.epCorners & (1 << c))) ++c;
-                    double u0 = e.u0, v0 = e.v0, size = e.size;
-                    for (int depth = 0; depth < 3; ++depth) {
-                        leastAtEp = std::min(leastAtEp, bicubicResidual(factory, square(e.face, u0, v0, size), level));
-                        const double h = size / 2;
-                        for (int j = 0; j < 4; ++j) {
-                            if (j == c) continue;
-                            const double u = u0 + kCu[j] * h, v = v0 + kCv[j] * h;
-                            if (e.fineChildren & (1 << j)) {
-                                ++fine;
-                                leastUnsplit = std::min(leastUnsplit, bicubicResidual(factory, square(e.face, u, v, h), level));
-                                for (int q = 0; q < 4; ++q)
-                                    worstBicubic = std::max(worstBicubic, bicubicResidual(factory, square(e.face, u + kCu[q] * h / 2, v + kCv[q] * h / 2, h / 2), level));
-                            } else {
-                                worstBicubic = std::max(worstBicubic, bicubicResidual(factory, square(e.face, u, v, h), level));
-                            }
-                        }
-                        u0 += kCu[c] * h;
-                        v0 += kCv[c] * h;
-                        size = h;
-                    }
-                }
-                for (int f = 0; f < m.numFaces(); ++f) EXPECT_NEAR(area[f], 1.0, 1e-15) << "face " << f;
-                EXPECT_EQ(flagged, k);  // one corner square per face at the EP
+                const SplitCounts n = checkListedSplits(m, factory, level);
+                EXPECT_EQ(n.flagged, k);  // one corner square per face at the EP
                 // Spokes 1 and k - 1: one continuing square on each side of each, listed split,
                 // and named by the corner squares at each of the three depths.
-                EXPECT_EQ(split, 4);
-                EXPECT_EQ(fine, 4 * 3);
-                EXPECT_LT(worstBicubic, 1e-10);
-                EXPECT_GT(leastAtEp, 1e-6);
-                EXPECT_GT(leastUnsplit, 1e-6);  // the splits are needed
+                EXPECT_EQ(n.split, 4);
+                EXPECT_EQ(n.fine, 4 * 3);
             }
+}
+
+// A corner of one face that edge-only smooths (docs/math.md §9): its corner square is flagged,
+// and the squares that continue it along both boundary edges are bicubic only on their children
+// (needed where the corner's two intervals differ, as at all four here: there the boundary curve
+// sees the other edge's interval beyond the corner, not the mirrored one).
+TEST(LimitElements, AtSmoothCornersTheListedSplitsMakeEverySquareBicubic) {
+    hnuss::test::Grid g = hnuss::test::makeGrid(4);
+    for (int k = 0; k < 4; ++k) {
+        g.topology.intervals.push_back({g.at(k, 0), g.at(k + 1, 0), 1.0 + 0.7 * k});
+        g.topology.intervals.push_back({g.at(0, k), g.at(0, k + 1), 2.5 - 0.4 * k});
+    }
+    const far::Mesh m = far::Mesh::fromDescriptor(g.topology);
+    far::RefineOptions options;
+    options.boundaryInterpolation = far::BoundaryInterpolation::EdgeOnly;
+    far::LimitStencilFactory factory(m, options);
+    for (int level : {0, 1, 2}) {
+        SCOPED_TRACE("level " + std::to_string(level));
+        const SplitCounts n = checkListedSplits(m, factory, level, options.boundaryInterpolation);
+        EXPECT_EQ(n.flagged, 4);
+        EXPECT_EQ(n.split, 4 * 2);
+        EXPECT_EQ(n.fine, 4 * 2 * 3);
+    }
+    // Edge-and-corner interpolates the corners: nothing flagged, nothing split.
+    EXPECT_EQ(far::limitElements(m, 1).size(), 16u * 4);
 }

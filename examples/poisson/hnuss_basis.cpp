@@ -57,7 +57,7 @@ public:
             controlPoints_[2 * v + 1] = points[3 * v + 1];
             boundaryDofs_[v] = mesh.isBoundaryVertex(v) ? 1 : 0;
         }
-        elements_ = far::limitElements(control, level);
+        elements_ = far::limitElements(control, level, factory_.refiner().options().boundaryInterpolation);
         // Boundary: the control faces' boundary edges, cut at the knots of the level (the sides
         // of the elements).
         const int pieces = 1 << level;
@@ -100,6 +100,8 @@ private:
 HnussBasisFamily::HnussBasisFamily(const far::ObjData& obj, far::RefineOptions options)
     : control_(far::Mesh::fromDescriptor(obj.topology)), positions_(obj.positions) {
     requirePlanar(obj);
+    // The file's boundary mode, as every hnuss command reads it (edge-only smooths its corners).
+    if (obj.boundaryInterpolation) options.boundaryInterpolation = *obj.boundaryInterpolation;
     factory_ = std::make_unique<far::LimitStencilFactory>(control_, options);
 }
 

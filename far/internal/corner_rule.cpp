@@ -61,7 +61,7 @@ std::vector<double> hybridSharpness(const std::vector<double>& base, const std::
     return out;
 }
 
-std::vector<double> applyCornerRule(SplitResult& split, const Mesh& parent, const std::vector<double>& sharpness,
+std::vector<double> applyCornerRule(SplitResult& split, const std::vector<double>& sharpness,
                                     const std::vector<char>& keep) {
     if (sharpness.empty()) return {};
     const StencilTable<double>& in = split.table;
@@ -84,7 +84,9 @@ std::vector<double> applyCornerRule(SplitResult& split, const Mesh& parent, cons
             any |= next[r] > 0.0;
         }
         const bool kept = origin.kind == ChildKind::Vertex && !keep.empty() && keep[origin.index];
-        if (s <= 0.0 || kept || isOneFaceCorner(parent, origin.index)) {  // smooth, crease-ruled, or a corner already
+        // A corner of one face: its split row is already P' = P except where edge-only smooths
+        // it, and there the tag holds it as at any vertex.
+        if (s <= 0.0 || kept) {  // smooth or crease-ruled
             out.indices.insert(out.indices.end(), in.indices.begin() + o, in.indices.begin() + o + n);
             out.weights.insert(out.weights.end(), in.weights.begin() + o, in.weights.begin() + o + n);
             out.sizes.push_back(n);

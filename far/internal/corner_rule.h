@@ -13,7 +13,9 @@
 // Not yet (refused, naming the vertex): sharpness at EPs, infinite sharpness at regular vertices
 // (the limit there is not a B-spline patch at any depth), vertices the hybrid step splits, and
 // meshes with non-quad faces. A corner of one face is interpolated in edge-and-corner and none at
-// every level already; in edge-only an infinite sharpness makes it such a corner again.
+// every level already (its split row is P' = P, which the rule leaves so); in edge-only the tag
+// holds its smooth corner as at any vertex, and an infinite sharpness makes it the interpolated
+// corner again (smooth_corner.h).
 #include <string>
 #include <vector>
 
@@ -41,7 +43,7 @@ std::vector<double> hybridSharpness(const std::vector<double>& base, const std::
 // Applies the rule to a split of `parent` whose vertices have `sharpness` (empty: none) and
 // returns the new level's sharpness (empty when none is left). Vertices flagged in `keep` (the
 // crease rule set their points, crease_rule.h) keep their rows; their sharpness still decrements.
-std::vector<double> applyCornerRule(SplitResult& split, const Mesh& parent, const std::vector<double>& sharpness,
+std::vector<double> applyCornerRule(SplitResult& split, const std::vector<double>& sharpness,
                                     const std::vector<char>& keep = {});
 
 }  // namespace hnuss::far

@@ -20,6 +20,7 @@
 #include "nurss_step.h"
 #include "split_classes.h"
 #include "patch_basis.h"
+#include "smooth_corner.h"
 
 namespace hnuss::far {
 
@@ -27,28 +28,19 @@ using namespace limit;
 
 namespace {
 
-// The vertices within `radius` steps of the zero face f (a step: to any other corner of a face
-// at the vertex, so the distance is the grid's max-norm), in an order fixed by the topology: f's
-// corners from the one after its boundary edge, then breadth first, each vertex's faces in
-// rotation order from the one it was reached through. Two levels with the same local structure
-// list corresponding vertices at the same positions.
-std::vector<int> ringAround(const Mesh& m, int f, int radius) {
-    const int n = m.faceSize(f);
-    int b = 0;
-    for (int k = 0; k < n; ++k)
-        if (m.heTwin(m.faceOffset(f) + k) < 0) b = k;
-    std::vector<int> order, from, dist(m.numVertices(), -1);
+// The vertices within `radius` steps of the seeds (a step: to any other corner of a face at the
+// vertex, so the distance is the grid's max-norm), in an order fixed by the topology: the seeds,
+// then breadth first, each vertex's faces in rotation order from the one it was reached through
+// (a seed's from `seedSlot`). Two levels with the same local structure list corresponding
+// vertices at the same positions.
+std::vector<int> ringFrom(const Mesh& m, const std::vector<int>& seeds, const std::vector<int>& seedSlot, int radius) {
+    std::vector<int> order = seeds, from = seedSlot, dist(m.numVertices(), -1);
     const auto slotOfFace = [&](int v, int face) {
         for (int q = 0; q < m.vertexFaceCount(v); ++q)
             if (m.vertexFace(v, q) == face) return q;
         return 0;
     };
-    for (int i = 0; i < n; ++i) {
-        const int v = m.faceVertex(f, (b + 1 + i) % n);
-        order.push_back(v);
-        from.push_back(slotOfFace(v, f));
-        dist[v] = 0;
-    }
+    for (int v : seeds) dist[v] = 0;
     for (size_t at = 0; at < order.size(); ++at) {
         const int u = order[at];
         if (dist[u] == radius) continue;
@@ -68,6 +60,24 @@ std::vector<int> ringAround(const Mesh& m, int f, int radius) {
         }
     }
     return order;
+}
+
+// The ring around zero face f: its corners from the one after its boundary edge, each seen from f.
+std::vector<int> ringAround(const Mesh& m, int f, int radius) {
+    const int n = m.faceSize(f);
+    int b = 0;
+    for (int k = 0; k < n; ++k)
+        if (m.heTwin(m.faceOffset(f) + k) < 0) b = k;
+    std::vector<int> seeds, slots;
+    for (int i = 0; i < n; ++i) {
+        const int v = m.faceVertex(f, (b + 1 + i) % n);
+        seeds.push_back(v);
+        int slot = 0;
+        for (int q = 0; q < m.vertexFaceCount(v); ++q)
+            if (m.vertexFace(v, q) == f) slot = q;
+        slots.push_back(slot);
+    }
+    return ringFrom(m, seeds, slots, radius);
 }
 
 // The boundary k-gon at `level` that zero face f of level K0 became (zero faces are kept).
@@ -139,19 +149,32 @@ bool LimitStencilFactory::Impl::buildSchemes(int K0) {
     bool anyBoundaryNgon = false;
     for (int f = 0; f < refiner.mesh(K0).numFaces() && !anyBoundaryNgon; ++f)
         anyBoundaryNgon = isBoundaryNgon(refiner.mesh(K0), f);
-    if (anyBoundaryNgon) refiner.refineTo(K0 + 3);
+    if (anyBoundaryNgon || hasSmoothCorners) refiner.refineTo(K0 + 3);
     schemes.clear();
     schemeOfCornerFace.clear();
     sectorOfCornerFace.clear();
     const Mesh& m = refiner.mesh(K0);
-    for (int f = 0; f < m.numFaces(); ++f) {
-        if (!isExtraordinaryZeroFace(m, f)) continue;
-        const int depthOfPicks = isBoundaryNgon(m, f) ? 2 : 1;
+    const BoundaryInterpolation mode = refiner.options().boundaryInterpolation;
+    const std::vector<double>& sharpK0 = refiner.vertexSharpness(K0);
+    for (int centre = 0; centre < m.numFaces() + m.numVertices(); ++centre) {
+        // A scheme around an extraordinary zero face, or around a corner that edge-only smooths
+        // (docs/math.md §9), whose one face's corner square is never a B-spline patch either.
+        const int f = centre < m.numFaces() ? centre : -1, vertex = f < 0 ? centre - m.numFaces() : -1;
+        if (f >= 0 && !isExtraordinaryZeroFace(m, f)) continue;
+        if (vertex >= 0 && !isSmoothCorner(m, vertex, mode, sharpK0)) continue;
+        if (vertex >= 0 && !sharpK0.empty() && sharpK0[vertex] > 0.0) return false;  // held by a corner tag still
+        const int depthOfPicks = (f < 0 || isBoundaryNgon(m, f)) ? 2 : 1;
         // An extraordinary zero n-gon (or a boundary EP's k-gon): its corners' sector faces, each
-        // with the corner at index 0.
-        const int n = m.faceSize(f);
-        std::vector<int> corner(n);
-        for (int i = 0; i < n; ++i) {
+        // with the corner at index 0. A smooth corner: its face, with the corner at index 0.
+        std::vector<int> corner;
+        if (f < 0) {
+            const int g = m.vertexFace(vertex, 0);
+            if (m.faceSize(g) != 4 || m.faceVertex(g, 0) != vertex) return false;
+            corner.push_back(g);
+        }
+        const int n = f >= 0 ? m.faceSize(f) : 1;
+        if (f >= 0) corner.resize(n);
+        for (int i = 0; i < n && f >= 0; ++i) {
             const int c = m.faceVertex(f, i);
             corner[i] = -1;
             for (int k = 0; k < m.vertexFaceCount(c); ++k) {
@@ -171,6 +194,7 @@ bool LimitStencilFactory::Impl::buildSchemes(int K0) {
         s.level = K0 + depthOfPicks;
         s.m = std::make_shared<LocalMatrix>();
         s.m->pickDepth = depthOfPicks;
+        s.m->halfDimension = f >= 0 ? 2 : 1;
         // Gather picks at level K (children of corner faces) and at K+1 (children of their corner
         // children); both must have the same structure.
         auto gatherLevel = [&](int level, const std::vector<int>& cornerFaces, std::vector<int>& points,
@@ -183,10 +207,15 @@ bool LimitStencilFactory::Impl::buildSchemes(int K0) {
             if (depthOfPicks == 2) {
                 // G is the ring of 5 steps around the k-gon (it holds every leaf patch's points,
                 // 5 steps out at most, and the points those read at the next level), in its
-                // canonical order, so that G at two levels corresponds.
-                const int ngon = ngonAtLevel(ml, m.faceVertex(f, 0));
-                if (ngon < 0) return false;
-                points = ringAround(ml, ngon, 5);
+                // canonical order, so that G at two levels corresponds. Around a smooth corner: the
+                // ring of 5 steps around the corner (vertex i keeps index i at every split).
+                if (f >= 0) {
+                    const int ngon = ngonAtLevel(ml, m.faceVertex(f, 0));
+                    if (ngon < 0) return false;
+                    points = ringAround(ml, ngon, 5);
+                } else {
+                    points = ringFrom(ml, {vertex}, {0}, 5);
+                }
                 for (size_t j = 0; j < points.size(); ++j) index.emplace(points[j], static_cast<int>(j));
             }
             for (int cf : cornerFaces) {
@@ -291,7 +320,8 @@ bool LimitStencilFactory::Impl::buildSchemes(int K0) {
             // A (near-)singular system shows as huge weights (limit-point weights are O(1)).
             if (!l.allFinite() || !(l.cwiseAbs().maxCoeff() < 1e6) || !(residual < 1e-9) ||
                 !(std::abs(l.sum() - 1.0) < 1e-9))
-                throw Error("zero face " + std::to_string(f) + " at level " + std::to_string(K0) +
+                throw Error((f >= 0 ? "zero face " + std::to_string(f) : "smooth corner " + std::to_string(vertex)) +
+                            " at level " + std::to_string(K0) +
                             ": eigenvalue 1 of the local subdivision matrix is not simple (Lemma 1)");
             // l is supported near the EP; both methods leave rounding noise (~1e-18) elsewhere,
             // which would give every derivative stencil entries on all of G's sources.
@@ -319,11 +349,20 @@ void LimitStencilFactory::Impl::ensureSchemes(int sourceLevel) {
     const Mesh& h = refiner.hybridMesh();
     bool anyNgon = false;
     for (int f = 0; f < h.numFaces() && !anyNgon; ++f) anyNgon = isExtraordinaryZeroFace(h, f);
-    if (!anyNgon) {
+    if (!anyNgon && !hasSmoothCorners) {
         k0 = -1;
         return;
     }
-    for (int K0 = first; K0 <= first + 4; ++K0)
+    // A smooth corner's matrix is stationary once its corner tag has run out (sharpness < 10
+    // drops by 1 per split from level base + 1's on).
+    int held = 0;
+    const Mesh& m0 = refiner.mesh(0);
+    if (hasSmoothCorners && m0.hasSharpVertices())
+        for (int v = 0; v < m0.numVertices(); ++v)
+            if (isSmoothCorner(m0, v, refiner.options().boundaryInterpolation, {}) && m0.vertexSharpness(v) < kInfiniteSharpness)
+                held = std::max(held, static_cast<int>(std::ceil(m0.vertexSharpness(v))));
+    const int start = std::max(first, base + 1 + held);
+    for (int K0 = start; K0 <= start + 4; ++K0)
         if (buildSchemes(K0)) return;
     throw Error("extraordinary points are too close to each other or to the boundary for exact "
                 "limit evaluation within 4 extra levels");
@@ -443,9 +482,11 @@ void LimitStencilFactory::Impl::evaluateAtScheme(int face, double u, double v, F
             Eigen::FullPivLU<Eigen::MatrixXd> right(shifted), left(shifted.transpose());
             right.setThreshold(1e-10);
             left.setThreshold(1e-10);
-            if (right.dimensionOfKernel() != 2 || left.dimensionOfKernel() != 2)
-                throw Error("the local subdivision matrix of an EP has no two-dimensional "
-                            "1/2-eigenspace (Lemma 1)");
+            if (right.dimensionOfKernel() != s.m->halfDimension || left.dimensionOfKernel() != s.m->halfDimension)
+                throw Error(s.m->halfDimension == 2 ? "the local subdivision matrix of an EP has no two-dimensional "
+                                                      "1/2-eigenspace (Lemma 1)"
+                                                    : "the local subdivision matrix of a smooth corner has no simple "
+                                                      "eigenvalue 1/2 (docs/math.md §9)");
             const Eigen::MatrixXd R = right.kernel(), L = left.kernel().transpose();
             s.m->projectorHalf = R * (L * R).inverse() * L;
         }

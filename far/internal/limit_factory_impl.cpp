@@ -24,6 +24,7 @@
 #include "local_submesh.h"
 #include "nurss_step.h"
 #include "patch_basis.h"
+#include "smooth_corner.h"
 
 namespace hnuss::far {
 
@@ -64,6 +65,9 @@ LimitStencilFactory::Impl::Impl(const Mesh& control, RefineOptions options, bool
                 }
     }
     controlHoles = limitHoles(m0, options.boundaryInterpolation);
+    for (int v = 0; v < m0.numVertices() && !hasSmoothCorners; ++v)
+        hasSmoothCorners = isSmoothCorner(m0, v, options.boundaryInterpolation, {}) &&
+                           m0.vertexSharpness(v) < kInfiniteSharpness;
     // A reloaded refined level (it holds zero polygons, nurss_step.h): its zero polygons, zero-width
     // strips and zero quads have no area, and a strip's end at a zero polygon is no corner the EP's
     // scheme knows: no location lies on them (the quads beside them cover the surface).
@@ -122,8 +126,15 @@ Sparse LimitStencilFactory::Impl::applyRows(const StencilTable<double>& t, const
 namespace {
 
 // Corner or crease tags not yet run out at vertex v: its point is not knot insertion at this split.
-bool touchesSharpness(const Mesh& m, int v, const std::vector<double>& vertices, const std::vector<double>& edges) {
-    if (!vertices.empty() && vertices[v] > 0.0) return true;
+// A corner of one face that the tag leaves the interpolated corner of the mirrored phantoms (every
+// mode but edge-only, and there sharpness 10) is knot insertion in that sense.
+bool touchesSharpness(const Mesh& m, int v, const std::vector<double>& vertices, const std::vector<double>& edges,
+                      BoundaryInterpolation mode) {
+    if (!vertices.empty() && vertices[v] > 0.0) {
+        const bool interpolatedCorner = m.isBoundaryVertex(v) && m.vertexFaceCount(v) == 1 &&
+                                        (mode != BoundaryInterpolation::EdgeOnly || vertices[v] >= kInfiniteSharpness);
+        if (!interpolatedCorner) return true;
+    }
     if (!edges.empty())
         for (int k = 0; k < m.valence(v); ++k)
             if (edges[m.vertexEdge(v, k)] > 0.0) return true;
@@ -141,7 +152,10 @@ const LimitStencilFactory::Impl::DirectPatch& LimitStencilFactory::Impl::directP
     const std::vector<double>& sharp = refiner.vertexSharpness(base);  // corner and crease tags: see cachedPatch
     const std::vector<double>& creases = refiner.edgeSharpness(base);
     for (int i = 0; i < 16 && direct; ++i) {
-        direct = grid.vertex[i] >= 0 && !touchesSharpness(refiner.mesh(base), grid.vertex[i], sharp, creases);
+        direct = grid.vertex[i] >= 0 &&
+                 !touchesSharpness(refiner.mesh(base), grid.vertex[i], sharp, creases, refiner.options().boundaryInterpolation) &&
+                 !(hasSmoothCorners && isSmoothCorner(refiner.mesh(base), grid.vertex[i],
+                                                      refiner.options().boundaryInterpolation, sharp));
         for (int j = 0; j < i && direct; ++j) direct = grid.vertex[j] != grid.vertex[i];
     }
     d.state = direct ? 1 : -1;
@@ -182,16 +196,21 @@ const LimitStencilFactory::Impl::CachedPatch& LimitStencilFactory::Impl::cachedP
             PatchGrid grid;
             gatherGrid(m, face, false, grid);
             for (int x : grid.vertex)
-                if (x >= 0 && touchesSharpness(m, x, sharp, creases)) c.regular = false;
+                if (x >= 0 && touchesSharpness(m, x, sharp, creases, refiner.options().boundaryInterpolation))
+                    c.regular = false;
         }
     }
     if (c.regular) {
         // Within a ring of a boundary EP's k-gon the knot structure is no tensor product (docs/math.md
-        // §8): a grid that holds a k-gon corner is not a B-spline patch; its children are.
+        // §8): a grid that holds a k-gon corner is not a B-spline patch; its children are. Nor is
+        // one that holds a smooth corner (§9): the boundary curve turns there.
         PatchGrid grid;
         gatherGrid(m, face, false, grid);
+        const BoundaryInterpolation mode = refiner.options().boundaryInterpolation;
+        const std::vector<double>& sharp = hybrid ? refiner.hybridVertexSharpness() : refiner.vertexSharpness(level);
         for (int x : grid.vertex)
-            if (x >= 0 && touchesBoundaryNgon(m, x)) c.regular = false;
+            if (x >= 0 && (touchesBoundaryNgon(m, x) || (hasSmoothCorners && isSmoothCorner(m, x, mode, sharp))))
+                c.regular = false;
     }
     if (c.regular)
         for (Sparse& pt : c.patch.points) pt = expand(std::move(pt), level, hybrid, sourceLevel);
@@ -209,6 +228,8 @@ void LimitStencilFactory::Impl::setUpLocalRefinement(const RefineOptions& option
     // Corner tags: the submesh would need the sharpness too; refine the whole mesh (simpler,
     // and such meshes are refined where sharp vertices are anyway).
     if (m.hasSharpVertices() || m.hasSharpEdges()) return;
+    // Smooth corners: the submesh is refined with edge-and-corner's rules (below).
+    if (hasSmoothCorners) return;
     // Without an irregular vertex only tiny meshes (not a grid around some face) have faces to
     // delegate, and refining them whole costs nothing.
     bool irregular = false;

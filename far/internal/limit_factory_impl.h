@@ -46,6 +46,7 @@ struct LimitStencilFactory::Impl {
         std::vector<std::array<limit::Sparse, 16>> picks;
         int pickDepth = 1;
         std::vector<std::array<double, 5>> pickU, pickV;
+        int halfDimension = 2;          // of the 1/2-eigenspace: 2 at EPs (Lemma 1), 1 at smooth corners
         Eigen::MatrixXd projectorHalf;  // spectral projector of A on its 1/2-eigenspace
         Eigen::RowVectorXd leftOne;     // left eigenvector of 1, summing to 1 (the limit point)
         bool sameAs(const LocalMatrix& o) const {
@@ -70,6 +71,7 @@ struct LimitStencilFactory::Impl {
         };
         std::map<int, Sources> sources;
     };
+    bool hasSmoothCorners = false;  // edge-only corners of one face (smooth_corner.h), at any level
     int k0 = -1;  // level of the corner faces handled by EpScheme
     std::map<int, int> schemeOfCornerFace;  // face at level k0 -> index into schemes
     std::map<int, int> sectorOfCornerFace;  // face at level k0 -> sector index

@@ -3,6 +3,7 @@
 #include <string>
 
 #include "../error.h"
+#include "smooth_corner.h"
 #include "zero_face_rule.h"
 
 namespace hnuss::far {
@@ -125,7 +126,7 @@ VertexClass classifyVertex(const SplitLevel& s, int v) {
     const int val = m.valence(v);
     if (s.ngonOf[v] >= 0) return VertexClass::ZeroFaceCorner;
     if (m.isBoundaryVertex(v)) {
-        if (val == 2) return VertexClass::BoundaryCorner;
+        if (val == 2) return !s.smoothCorner.empty() && s.smoothCorner[v] ? VertexClass::SmoothCorner : VertexClass::BoundaryCorner;
         if (val == 3) return VertexClass::BoundaryCurve;
         throw Error("boundary vertex " + std::to_string(v) + " has valence " + std::to_string(val) +
                     " after the first level");
@@ -146,10 +147,15 @@ bool isExtraordinaryZeroFace(const Mesh& m, int f) {
     return (classifyFace(m, f) == FaceClass::Zero && m.faceSize(f) != 4) || isBoundaryNgon(m, f);
 }
 
-SplitLevel classifyForSplit(const Mesh& m, const RefineOptions& options) {
-    SplitLevel s{m, options, {}, {}, {}, {}, {}, {}, {}};
+SplitLevel classifyForSplit(const Mesh& m, const RefineOptions& options, const std::vector<double>& sharpness) {
+    SplitLevel s{m, options, {}, {}, {}, {}, {}, {}, {}, {}};
     classifyFaces(s);
     findZeroFaceCorners(s);
+    if (options.boundaryInterpolation == BoundaryInterpolation::EdgeOnly) {
+        s.smoothCorner.assign(m.numVertices(), 0);
+        for (int v = 0; v < m.numVertices(); ++v)
+            s.smoothCorner[v] = isSmoothCorner(m, v, options.boundaryInterpolation, sharpness);
+    }
     s.vertices.resize(m.numVertices());
     for (int v = 0; v < m.numVertices(); ++v) s.vertices[v] = classifyVertex(s, v);
     s.edges.resize(m.numEdges());

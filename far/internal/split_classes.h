@@ -31,8 +31,9 @@ enum class VertexClass : unsigned char {
     BoundaryCorner,  // boundary valence 2: stays put (mirrored phantoms in both directions)
     BoundaryCurve,   // boundary valence 3: knot insertion along the boundary curve
     Interior,        // interior valence 4: tensor product of two knot insertions (Eq 3)
+    SmoothCorner,    // boundary valence 2 in edge-only: knot insertion along the boundary curve
 };
-constexpr int kVertexClasses = 4;
+constexpr int kVertexClasses = 5;
 
 // The rule an edge point follows; Unsplit edges (interval 0) get none.
 enum class EdgeClass : unsigned char { Unsplit, Boundary, Interior };
@@ -48,10 +49,18 @@ struct SplitLevel {
     // Interval beyond each end of each edge (Mesh::intervalBeyond), looked up once per level:
     // the rules ask ~20 times per new vertex.
     std::vector<double> beyondEnd;
+    std::vector<char> smoothCorner;  // per vertex: a corner edge-only smooths (smooth_corner.h)
 
     // The interval past vertex w along edge e's line (w an end of e).
     double beyond(int w, int e) const {
         return beyondEnd[2 * static_cast<size_t>(e) + (mesh.heVertex(mesh.edgeHalfEdge(e)) == w ? 0 : 1)];
+    }
+    // The same along the boundary curve (e a boundary edge): through a smooth corner the curve
+    // goes on along the corner's other edge; the surface's lines across it end there (mirror).
+    double curveBeyond(int w, int e) const {
+        if (smoothCorner.empty() || !smoothCorner[w]) return beyond(w, e);
+        const int first = mesh.vertexEdge(w, 0);
+        return mesh.edgeInterval(first == e ? mesh.vertexEdge(w, 1) : first);
     }
 };
 
@@ -62,8 +71,9 @@ bool isExtraordinaryZeroFace(const Mesh& m, int f);
 // The k-gon of a boundary EP.
 bool isBoundaryNgon(const Mesh& m, int f);
 
-// Classifies every face, vertex and edge of `m`; throws Error naming the first face or vertex
-// the split cannot handle.
-SplitLevel classifyForSplit(const Mesh& m, const RefineOptions& options);
+// Classifies every face, vertex and edge of `m` (whose vertices have `sharpness`, empty: none);
+// throws Error naming the first face or vertex the split cannot handle.
+SplitLevel classifyForSplit(const Mesh& m, const RefineOptions& options,
+                            const std::vector<double>& sharpness = {});
 
 }  // namespace hnuss::far

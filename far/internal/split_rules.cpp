@@ -29,10 +29,11 @@ void boundaryCorner(const SplitLevel&, int v, StencilBuilder& rows) { rows.add(v
 void boundaryCurve(const SplitLevel& s, int v, StencilBuilder& rows) {
     const Mesh& m = s.mesh;
     auto d = [&](int k) { return m.edgeInterval(m.vertexEdge(v, k)); };
-    auto beyond = [&](int k) { return s.beyond(m.vertexNeighbor(v, k), m.vertexEdge(v, k)); };
-    if (!vertexPointDefined(beyond(2), d(2), d(0), beyond(0))) multiplicity4("vertex " + std::to_string(v));
-    const auto w = vertexPointWeights(beyond(2), d(2), d(0), beyond(0));
-    rows.add(m.vertexNeighbor(v, 2), w[0]);
+    auto beyond = [&](int k) { return s.curveBeyond(m.vertexNeighbor(v, k), m.vertexEdge(v, k)); };
+    const int last = m.valence(v) - 1;  // the other boundary edge: slot 2, or 1 at a smooth corner
+    if (!vertexPointDefined(beyond(last), d(last), d(0), beyond(0))) multiplicity4("vertex " + std::to_string(v));
+    const auto w = vertexPointWeights(beyond(last), d(last), d(0), beyond(0));
+    rows.add(m.vertexNeighbor(v, last), w[0]);
     rows.add(v, w[1]);
     rows.add(m.vertexNeighbor(v, 0), w[2]);
 }
@@ -49,6 +50,7 @@ const SplitVertexRuleEntry kVertexRules[kVertexClasses] = {
     {VertexClass::BoundaryCorner, "boundary corner", boundaryCorner},
     {VertexClass::BoundaryCurve, "boundary curve", boundaryCurve},
     {VertexClass::Interior, "interior (tensor)", interior},
+    {VertexClass::SmoothCorner, "smooth corner (boundary curve)", boundaryCurve},
 };
 
 }  // namespace
@@ -63,10 +65,11 @@ void edgePointRule(const SplitLevel& s, int e, StencilBuilder& rows) {
     const Mesh& m = s.mesh;
     const int h = m.edgeHalfEdge(e);
     const int a = m.heVertex(h), b = m.heTip(h);
-    const double dA = s.beyond(a, e), dB = s.beyond(b, e);
+    const bool boundary = s.edges[e] == EdgeClass::Boundary;
+    const double dA = boundary ? s.curveBeyond(a, e) : s.beyond(a, e), dB = boundary ? s.curveBeyond(b, e) : s.beyond(b, e);
     if (!edgePointDefined(dA, m.edgeInterval(e), dB)) multiplicity4("edge " + std::to_string(e));
     const auto we = edgePointWeights(dA, m.edgeInterval(e), dB);  // a, b
-    if (s.edges[e] == EdgeClass::Boundary) {
+    if (boundary) {
         rows.add(a, we[0]);
         rows.add(b, we[1]);
         return;

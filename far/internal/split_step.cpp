@@ -25,10 +25,10 @@ void checkAgainstEstimate(const LevelCounts& expected, int64_t vertices, int64_t
 
 }  // namespace
 
-SplitResult splitStep(const Mesh& m, const RefineOptions& options) {
+SplitResult splitStep(const Mesh& m, const RefineOptions& options, const std::vector<double>& sharpness) {
     const int nv = m.numVertices();
     // Every face, vertex and edge classified once; rules are looked up by class below.
-    const SplitLevel level = classifyForSplit(m, options);
+    const SplitLevel level = classifyForSplit(m, options, sharpness);
     const std::vector<FaceClass>& split = level.faces;
     const LevelCounts expected = splitCounts(countsOf(m));
 

@@ -23,6 +23,8 @@ struct SplitResult {
     std::vector<int> childFaceOffsets; // children of parent face f: [offsets[f], offsets[f+1])
 };
 
-SplitResult splitStep(const Mesh& parent, const RefineOptions& options);
+// `sharpness`: the parent's vertex sharpness (empty: none); only whether a one-face corner is
+// infinitely sharp matters here (smooth_corner.h), the corner rule does the rest.
+SplitResult splitStep(const Mesh& parent, const RefineOptions& options, const std::vector<double>& sharpness = {});
 
 }  // namespace hnuss::far

@@ -93,6 +93,8 @@ text("boundary_mode_conflict.obj",
 text("boundary_mode_edge_and_corner.obj", join(grid(2, 2) + ["t interpolateboundary 1/0/0 1"]))
 text("boundary_mode_none_open.obj", join(grid(2, 2) + ["t interpolateboundary 1/0/0 0"]))
 text("boundary_mode_edge_only_corner.obj", join(grid(2, 2) + ["t interpolateboundary 1/0/0 2"]))
+text("boundary_mode_edge_only_triangles.obj",
+     join(["v 0 0 0", "v 1 0 0", "v 1 1 0", "v 0 1 0", "f 1 2 3", "f 1 3 4", "t interpolateboundary 1/0/0 2"]))
 
 # --- holes (t hole N/0/0 f...) -------------------------------------------------------------------
 text("hole_out_of_range.obj", join(grid(2, 2) + ["t hole 1/0/0 4"]))
