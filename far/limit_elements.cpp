@@ -3,6 +3,7 @@
 #include <string>
 
 #include "error.h"
+#include "internal/corner_rule.h"
 #include "internal/smooth_corner.h"
 #include "limit_holes.h"
 #include "refiner.h"
@@ -61,7 +62,7 @@ std::vector<char> facesToSplitAtLevelZero(const Mesh& m, BoundaryInterpolation m
 }  // namespace
 
 bool isExtraordinaryPoint(const Mesh& control, int v, BoundaryInterpolation mode) {
-    if (smoothCorner(control, v, mode)) return true;
+    if (smoothCorner(control, v, mode) || isInfiniteCorner(control, v, control.vertexSharpness(v))) return true;
     return control.isBoundaryVertex(v) ? isBoundaryEp(control, v) : control.valence(v) != 4;
 }
 

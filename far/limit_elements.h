@@ -24,6 +24,8 @@
 // and the corner square names its children along such spokes in `fineChildren`. A corner of one
 // face that edge-only smooths (docs/math.md §9) is flagged like an EP, and there the same holds
 // along both boundary edges: the squares that continue its corner square along them are split.
+// A cone point (an infinitely sharp corner tag at a regular vertex) is flagged too; only its
+// corner squares are not bicubic (measured, docs/math.md §10).
 // The zero-width strips and zero n-gons of the hybrid mesh have no parameter area and so no
 // elements. tests/test_limit_elements.cpp checks that the basis is polynomial on every square
 // that has no flagged corner (levels 0-2, non-uniform intervals too) and not on flagged ones.
@@ -58,7 +60,8 @@ std::vector<LimitElement> limitElements(const Mesh& control, int level,
                                         BoundaryInterpolation mode = BoundaryInterpolation::EdgeAndCorner);
 
 // Whether vertex v of a control mesh is an extraordinary point: interior with valence != 4, or on
-// the boundary with 3 faces or more, or (in edge-only) a corner of one face that it smooths.
+// the boundary with 3 faces or more, or (in edge-only) a corner of one face that it smooths, or
+// an infinitely sharp corner at a regular vertex (a cone point, docs/math.md §10).
 bool isExtraordinaryPoint(const Mesh& control, int v, BoundaryInterpolation mode = BoundaryInterpolation::EdgeAndCorner);
 
 }  // namespace hnuss::far

@@ -80,10 +80,6 @@ TEST(Corners, WhatHasNoRuleYetIsRefusedNamingTheVertex) {
     EXPECT_NE(refuse(1, 1.0).find("corner tag on vertex 1: the vertex lies on a parametric line"), std::string::npos)
         << refuse(1, 1.0);
     Grid g = grid(4);
-    g.topology.corners = {{g.at(2, 2), 10.0, 0}};
-    EXPECT_NE(errorOf([&] { far::Refiner r(far::Mesh::fromDescriptor(g.topology)); })
-                  .find("an infinitely sharp corner at a vertex of 4 faces is not supported yet"),
-              std::string::npos);
     // A corner of one face in edge-only mode: 10 makes it the corner it is in edge-and-corner
     // (finite sharpness there: tests/test_smooth_corners.cpp).
     far::RefineOptions edgeOnly;
@@ -199,4 +195,136 @@ TEST(Corners, RefinedMeshesReloadWithTheSameSurface) {
     far::LimitStencilFactory again(reloaded);
     const far::LimitPoints atVertices = far::applyLimitTable(original.createForVertices(1), g.positions, 3);
     EXPECT_LT(test::reloadedCornerDistance(reloaded, again, points, atVertices), 1e-12);
+}
+namespace {
+
+// The limit on every control face of `g` (lifted at vertex `lifted`) sampled 5 x 5, against
+// OpenSubdiv's with the same corner tags (uniform intervals).
+struct ConeComparison {
+    double position = 0, derivative = 0;  // largest differences, derivatives away from `cone`
+};
+ConeComparison compareWithCatmark(const Grid& g, const std::vector<double>& positions, int cone) {
+    test::CorpusMesh cm;
+    cm.name = "grid with a cone point";
+    cm.topology = g.topology;
+    cm.positions = positions;
+    const test::LimitSamples cc = shape::sampleCatmarkOnControlFaces(cm, 4);
+    const far::Mesh mesh = far::Mesh::fromDescriptor(g.topology);
+    far::LimitStencilFactory factory(mesh);
+    std::vector<far::LimitLocation> at;
+    std::vector<char> atCone;
+    const double cu[4] = {0, 1, 1, 0}, cv[4] = {0, 0, 1, 1};
+    for (int f = 0; f < mesh.numFaces(); ++f)
+        for (int j = 0; j <= 4; ++j)
+            for (int i = 0; i <= 4; ++i) {
+                at.push_back({f, i / 4.0, j / 4.0});
+                bool here = false;
+                for (int k = 0; k < 4; ++k) here |= mesh.faceVertex(f, k) == cone && cu[k] == i / 4.0 && cv[k] == j / 4.0;
+                atCone.push_back(here);
+            }
+    const far::LimitPoints ours = far::applyLimitTable(factory.create(at), positions, 3);
+    ConeComparison c;
+    for (size_t s = 0; s < at.size(); ++s)
+        for (int d = 0; d < 3; ++d) {
+            const size_t k = 3 * s + d;
+            c.position = std::max(c.position, std::abs(ours.position[k] - cc.points.position[k]));
+            if (atCone[s]) {
+                // No derivatives at the cone point: zero, and the point is the vertex itself.
+                EXPECT_EQ(ours.du[k], 0.0);
+                EXPECT_EQ(ours.dv[k], 0.0);
+                EXPECT_EQ(ours.position[k], positions[3 * cone + d]);
+                continue;
+            }
+            c.derivative = std::max({c.derivative, std::abs(ours.du[k] - cc.points.du[k]), std::abs(ours.dv[k] - cc.points.dv[k])});
+        }
+    return c;
+}
+
+// |du| + |dv| at distance r from the corner of a face at vertex v.
+double derivativeNear(far::LimitStencilFactory& factory, const far::Mesh& mesh, const std::vector<double>& positions,
+                      int v, double r) {
+    const double cu[4] = {0, 1, 1, 0}, cv[4] = {0, 0, 1, 1};
+    for (int f = 0; f < mesh.numFaces(); ++f)
+        for (int k = 0; k < 4; ++k)
+            if (mesh.faceVertex(f, k) == v) {
+                const double u = cu[k] + (cu[k] ? -r : r), w = cv[k] + (cv[k] ? -r : r);
+                const far::LimitPoints p = far::applyLimitTable(factory.create({{f, u, w}}), positions, 3);
+                return std::hypot(p.du[0], p.du[1], p.du[2]) + std::hypot(p.dv[0], p.dv[1], p.dv[2]);
+            }
+    return 0;
+}
+
+}  // namespace
+
+// An infinitely sharp corner at a regular vertex (inside, or two faces on the boundary) is a cone
+// point: interpolated, with no derivatives there (they grow without bound towards it:
+// docs/math.md §10). With uniform intervals the limit is OpenSubdiv's on every face.
+TEST(Corners, InfinitelySharpCornersAtRegularVerticesAreConePoints) {
+    for (bool boundary : {false, true}) {
+        SCOPED_TRACE(boundary ? "on the boundary" : "inside");
+        Grid g = grid(6);
+        const int v = boundary ? g.at(3, 0) : g.at(3, 3);
+        g.topology.corners = {{v, 10, 0}};
+        std::vector<double> positions = g.positions;
+        positions[3 * v + 2] += 0.8;
+        const ConeComparison c = compareWithCatmark(g, positions, v);
+        EXPECT_LT(c.position, 1e-12);
+        EXPECT_LT(c.derivative, 1e-10);
+        // Towards the point the derivatives grow: like r^-0.39 inside (the subdominant eigenvalue
+        // (3 + sqrt 5) / 8 > 1/2), like log(1/r) across the boundary (1/2 is defective there).
+        const far::Mesh mesh = far::Mesh::fromDescriptor(g.topology);
+        far::LimitStencilFactory factory(mesh);
+        const double near4 = derivativeNear(factory, mesh, positions, v, 1e-4),
+                     near8 = derivativeNear(factory, mesh, positions, v, 1e-8);
+        EXPECT_GT(near8, near4 * (boundary ? 1.3 : 20.0));
+    }
+}
+
+// With non-uniform intervals: the point is interpolated, neighbouring faces meet, and the
+// derivative stencils near it are the derivatives of the position stencils.
+TEST(Corners, ConePointsWithNonUniformIntervals) {
+    Grid g = grid(6);
+    g.topology.intervals = {{g.at(2, 0), g.at(3, 0), 2.5, 0}, {g.at(0, 3), g.at(0, 4), 0.4, 0}};
+    const int v = g.at(3, 3);
+    g.topology.corners = {{v, 10, 0}};
+    std::vector<double> positions = g.positions;
+    positions[3 * v + 2] += 0.8;
+    const far::Mesh mesh = far::Mesh::fromDescriptor(g.topology);
+    far::LimitStencilFactory factory(mesh);
+    double gap = 0, interpolated = 0, worst = 0;
+    const double cu[4] = {0, 1, 1, 0}, cv[4] = {0, 0, 1, 1};
+    for (int f = 0; f < mesh.numFaces(); ++f)
+        for (int k = 0; k < 4; ++k) {
+            if (mesh.faceVertex(f, k) != v) continue;
+            // Along the face's two edges at v, from both sides; and v itself.
+            const far::LimitPoints p = far::applyLimitTable(factory.create({{f, cu[k], cv[k]}}), positions, 3);
+            for (int d = 0; d < 3; ++d) interpolated = std::max(interpolated, std::abs(p.position[d] - positions[3 * v + d]));
+            for (int side : {0, 3}) {
+                const int h = mesh.faceOffset(f) + (k + side) % 4, t = mesh.heTwin(h);
+                const int other = mesh.heFace(t), a = mesh.heVertex(h), b = mesh.heTip(h);
+                for (double s : {1e-6, 0.01, 0.3}) {
+                    auto onFace = [&](int face, double along) {
+                        int ia = 0, ib = 0;
+                        for (int q = 0; q < 4; ++q) {
+                            if (mesh.faceVertex(face, q) == a) ia = q;
+                            if (mesh.faceVertex(face, q) == b) ib = q;
+                        }
+                        return far::LimitLocation{face, cu[ia] + along * (cu[ib] - cu[ia]), cv[ia] + along * (cv[ib] - cv[ia])};
+                    };
+                    const double along = a == v ? s : 1 - s;
+                    const far::LimitPoints q = far::applyLimitTable(factory.create({onFace(f, along), onFace(other, along)}), positions, 3);
+                    for (int d = 0; d < 3; ++d) gap = std::max(gap, std::abs(q.position[d] - q.position[3 + d]));
+                }
+            }
+            const double h = 1e-7, u = cu[k] + (cu[k] ? -0.01 : 0.01), w = cv[k] + (cv[k] ? -0.02 : 0.02);
+            const far::LimitPoints q = far::applyLimitTable(
+                factory.create({{f, u, w}, {f, u + h, w}, {f, u - h, w}, {f, u, w + h}, {f, u, w - h}}), positions, 3);
+            for (int d = 0; d < 3; ++d) {
+                worst = std::max(worst, std::abs(q.du[d] - (q.position[3 + d] - q.position[6 + d]) / (2 * h)));
+                worst = std::max(worst, std::abs(q.dv[d] - (q.position[9 + d] - q.position[12 + d]) / (2 * h)));
+            }
+        }
+    EXPECT_EQ(interpolated, 0.0);
+    EXPECT_LT(gap, 1e-12);
+    EXPECT_LT(worst, 1e-5);
 }

@@ -241,3 +241,22 @@ TEST(LimitElements, AtSmoothCornersTheListedSplitsMakeEverySquareBicubic) {
     // Edge-and-corner interpolates the corners: nothing flagged, nothing split.
     EXPECT_EQ(far::limitElements(m, 1).size(), 16u * 4);
 }
+
+// A cone point (an infinitely sharp corner at a regular vertex, docs/math.md §10), inside and on
+// the boundary: its corner squares are flagged, and every other square is bicubic without splits.
+TEST(LimitElements, AtConePointsOnlyTheCornerSquaresAreFlagged) {
+    for (bool boundary : {false, true}) {
+        hnuss::test::Grid g = hnuss::test::makeGrid(6);
+        g.topology.intervals = {{g.at(2, 0), g.at(3, 0), 2.5, 0}, {g.at(0, 3), g.at(0, 4), 0.4, 0}};
+        g.topology.corners = {{boundary ? g.at(3, 0) : g.at(3, 3), 10, 0}};
+        const far::Mesh m = far::Mesh::fromDescriptor(g.topology);
+        far::LimitStencilFactory factory(m);
+        for (int level : {0, 1}) {
+            SCOPED_TRACE(std::string(boundary ? "boundary" : "inside") + ", level " + std::to_string(level));
+            const SplitCounts n = checkListedSplits(m, factory, level);
+            EXPECT_EQ(n.flagged, boundary ? 2 : 4);
+            EXPECT_EQ(n.split, 0);
+            EXPECT_EQ(n.fine, 0);
+        }
+    }
+}

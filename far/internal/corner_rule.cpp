@@ -35,9 +35,6 @@ void checkCornerTags(const Mesh& m) {
         if (!regular)
             throw Error(at + ": sharpness at an extraordinary vertex (" + std::to_string(m.vertexFaceCount(v)) +
                         " faces" + (m.isBoundaryVertex(v) ? ", on the boundary" : "") + ") is not supported yet");
-        if (s >= kInfiniteSharpness)
-            throw Error(at + ": an infinitely sharp corner at a vertex of " + std::to_string(m.vertexFaceCount(v)) +
-                        " faces is not supported yet (sharpness below 10 is)");
     }
 }
 

@@ -10,9 +10,9 @@
 // is the first to use s: the hybrid step leaves a vertex that is on no EP's parametric line
 // where it is (checked: its hybrid row is the identity).
 //
-// Not yet (refused, naming the vertex): sharpness at EPs, infinite sharpness at regular vertices
-// (the limit there is not a B-spline patch at any depth), vertices the hybrid step splits, and
-// meshes with non-quad faces. A corner of one face is interpolated in edge-and-corner and none at
+// Not yet (refused, naming the vertex): sharpness at EPs, vertices the hybrid step splits, and
+// meshes with non-quad faces. Infinite sharpness at a regular vertex makes a cone point
+// (isInfiniteCorner). A corner of one face is interpolated in edge-and-corner and none at
 // every level already (its split row is P' = P, which the rule leaves so); in edge-only the tag
 // holds its smooth corner as at any vertex, and an infinite sharpness makes it the interpolated
 // corner again (smooth_corner.h).
@@ -28,6 +28,17 @@ namespace hnuss::far {
 
 // Throws Error naming the first tagged vertex whose sharpness hnuss cannot honour yet.
 void checkCornerTags(const Mesh& control);
+
+// An infinitely sharp corner at a regular vertex (valence 4 inside, two faces on the boundary) of a
+// level with `sharpness` (empty: none): a cone point, whose neighbourhood is no B-spline patch at
+// any depth; the limit factory gives it a local scheme (docs/math.md §10).
+inline bool isInfiniteCorner(const Mesh& m, int v, double sharpness) {
+    if (sharpness < kInfiniteSharpness) return false;
+    return m.isBoundaryVertex(v) ? m.vertexFaceCount(v) == 2 : m.valence(v) == 4;
+}
+inline bool isInfiniteCorner(const Mesh& m, int v, const std::vector<double>& sharpness) {
+    return !sharpness.empty() && isInfiniteCorner(m, v, sharpness[v]);
+}
 
 // A sharpness as messages print it ("2.5", "10").
 std::string sharpnessText(double s);

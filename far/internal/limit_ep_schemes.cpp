@@ -19,6 +19,7 @@
 #include "../error.h"
 #include "nurss_step.h"
 #include "split_classes.h"
+#include "corner_rule.h"
 #include "patch_basis.h"
 #include "smooth_corner.h"
 
@@ -149,7 +150,7 @@ bool LimitStencilFactory::Impl::buildSchemes(int K0) {
     bool anyBoundaryNgon = false;
     for (int f = 0; f < refiner.mesh(K0).numFaces() && !anyBoundaryNgon; ++f)
         anyBoundaryNgon = isBoundaryNgon(refiner.mesh(K0), f);
-    if (anyBoundaryNgon || hasSmoothCorners) refiner.refineTo(K0 + 3);
+    if (anyBoundaryNgon || hasSmoothCorners || hasInfiniteCorners) refiner.refineTo(K0 + 3);
     schemes.clear();
     schemeOfCornerFace.clear();
     sectorOfCornerFace.clear();
@@ -161,18 +162,20 @@ bool LimitStencilFactory::Impl::buildSchemes(int K0) {
         // (docs/math.md §9), whose one face's corner square is never a B-spline patch either.
         const int f = centre < m.numFaces() ? centre : -1, vertex = f < 0 ? centre - m.numFaces() : -1;
         if (f >= 0 && !isExtraordinaryZeroFace(m, f)) continue;
-        if (vertex >= 0 && !isSmoothCorner(m, vertex, mode, sharpK0)) continue;
-        if (vertex >= 0 && !sharpK0.empty() && sharpK0[vertex] > 0.0) return false;  // held by a corner tag still
+        const bool cone = vertex >= 0 && isInfiniteCorner(m, vertex, sharpK0);
+        if (vertex >= 0 && !cone && !isSmoothCorner(m, vertex, mode, sharpK0)) continue;
+        if (vertex >= 0 && !cone && !sharpK0.empty() && sharpK0[vertex] > 0.0) return false;  // held by a corner tag still
         const int depthOfPicks = (f < 0 || isBoundaryNgon(m, f)) ? 2 : 1;
         // An extraordinary zero n-gon (or a boundary EP's k-gon): its corners' sector faces, each
-        // with the corner at index 0. A smooth corner: its face, with the corner at index 0.
+        // with the corner at index 0. A smooth corner or a cone point: its faces in rotation
+        // order, with the vertex at index 0.
         std::vector<int> corner;
-        if (f < 0) {
-            const int g = m.vertexFace(vertex, 0);
+        for (int q = 0; vertex >= 0 && q < m.vertexFaceCount(vertex); ++q) {
+            const int g = m.vertexFace(vertex, q);
             if (m.faceSize(g) != 4 || m.faceVertex(g, 0) != vertex) return false;
             corner.push_back(g);
         }
-        const int n = f >= 0 ? m.faceSize(f) : 1;
+        const int n = f >= 0 ? m.faceSize(f) : static_cast<int>(corner.size());
         if (f >= 0) corner.resize(n);
         for (int i = 0; i < n && f >= 0; ++i) {
             const int c = m.faceVertex(f, i);
@@ -195,6 +198,7 @@ bool LimitStencilFactory::Impl::buildSchemes(int K0) {
         s.m = std::make_shared<LocalMatrix>();
         s.m->pickDepth = depthOfPicks;
         s.m->halfDimension = f >= 0 ? 2 : 1;
+        s.m->cone = cone;
         // Gather picks at level K (children of corner faces) and at K+1 (children of their corner
         // children); both must have the same structure.
         auto gatherLevel = [&](int level, const std::vector<int>& cornerFaces, std::vector<int>& points,
@@ -349,7 +353,7 @@ void LimitStencilFactory::Impl::ensureSchemes(int sourceLevel) {
     const Mesh& h = refiner.hybridMesh();
     bool anyNgon = false;
     for (int f = 0; f < h.numFaces() && !anyNgon; ++f) anyNgon = isExtraordinaryZeroFace(h, f);
-    if (!anyNgon && !hasSmoothCorners) {
+    if (!anyNgon && !hasSmoothCorners && !hasInfiniteCorners) {
         k0 = -1;
         return;
     }
@@ -471,6 +475,15 @@ void LimitStencilFactory::Impl::evaluateAtScheme(int face, double u, double v, F
         std::array<Eigen::RowVectorXd, kQuantities> r;
         Eigen::RowVectorXd a = Eigen::RowVectorXd::Zero(G), b = Eigen::RowVectorXd::Zero(G),
                            c = Eigen::RowVectorXd::Zero(G);
+        if (s.m->cone) {
+            // A cone point is the vertex itself, and has no derivatives: A's spectrum makes them
+            // grow without bound towards it (docs/math.md §10). They are 0 here, so that du x dv
+            // = 0 marks the point, as at a smooth corner.
+            r[kPos] = s.m->leftOne;
+            for (int k = kDu; k < kQuantities; ++k) r[k] = Eigen::RowVectorXd::Zero(G);
+            scatterRows(r, sourceLevel, s, row);
+            return;
+        }
         addPatch(1, 0.0, 1.0, kPos, 1.0, &a);
         addPatch(1, 0.0, 1.0, kDv, -2.0, &b);
         addPatch(3, 1.0, 0.0, kDu, -2.0, &c);

@@ -4,6 +4,7 @@
 #include "limit_factory_impl.h"
 
 #include "../limit_holes.h"
+#include "corner_rule.h"
 #include "hybrid_step.h"
 
 #include <Eigen/Dense>
@@ -65,9 +66,11 @@ LimitStencilFactory::Impl::Impl(const Mesh& control, RefineOptions options, bool
                 }
     }
     controlHoles = limitHoles(m0, options.boundaryInterpolation);
-    for (int v = 0; v < m0.numVertices() && !hasSmoothCorners; ++v)
-        hasSmoothCorners = isSmoothCorner(m0, v, options.boundaryInterpolation, {}) &&
-                           m0.vertexSharpness(v) < kInfiniteSharpness;
+    for (int v = 0; v < m0.numVertices(); ++v) {
+        hasSmoothCorners |= isSmoothCorner(m0, v, options.boundaryInterpolation, {}) &&
+                            m0.vertexSharpness(v) < kInfiniteSharpness;
+        hasInfiniteCorners |= isInfiniteCorner(m0, v, refiner.vertexSharpness(0));
+    }
     // A reloaded refined level (it holds zero polygons, nurss_step.h): its zero polygons, zero-width
     // strips and zero quads have no area, and a strip's end at a zero polygon is no corner the EP's
     // scheme knows: no location lies on them (the quads beside them cover the surface).

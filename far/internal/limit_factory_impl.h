@@ -47,6 +47,7 @@ struct LimitStencilFactory::Impl {
         int pickDepth = 1;
         std::vector<std::array<double, 5>> pickU, pickV;
         int halfDimension = 2;          // of the 1/2-eigenspace: 2 at EPs (Lemma 1), 1 at smooth corners
+        bool cone = false;              // an infinitely sharp corner: no derivatives at the point
         Eigen::MatrixXd projectorHalf;  // spectral projector of A on its 1/2-eigenspace
         Eigen::RowVectorXd leftOne;     // left eigenvector of 1, summing to 1 (the limit point)
         bool sameAs(const LocalMatrix& o) const {
@@ -71,7 +72,8 @@ struct LimitStencilFactory::Impl {
         };
         std::map<int, Sources> sources;
     };
-    bool hasSmoothCorners = false;  // edge-only corners of one face (smooth_corner.h), at any level
+    bool hasSmoothCorners = false;    // edge-only corners of one face (smooth_corner.h), at any level
+    bool hasInfiniteCorners = false;  // infinitely sharp corners at regular vertices (corner_rule.h)
     int k0 = -1;  // level of the corner faces handled by EpScheme
     std::map<int, int> schemeOfCornerFace;  // face at level k0 -> index into schemes
     std::map<int, int> sectorOfCornerFace;  // face at level k0 -> sector index
