@@ -297,10 +297,10 @@ TEST(BoundaryEp, TheLocalSchemeHasSubdominantEigenvalueOneHalf) {
 
 // The level-4 net of open fans of boundary valence 4-12 (k = 3-11 faces), flat and curved,
 // uniform and 12 sets of random intervals up to 10:1 each: every quad's normal (the cross product
-// of its diagonals) points up, except on one fan, k = 11 with seed 3 (sectors of 16 degrees,
-// adjacent spokes 6.9 and 1.6), which the first level folds at both heights: a known limit of the
-// first-level rule at boundary EPs (docs/math.md §8), counted here so that a change shows.
-TEST(BoundaryEp, RefinedNetsOfOpenFansFoldInOneKnownCase) {
+// of its diagonals) points up. With each inner wedge's own spokes' intervals (before the means,
+// docs/math.md §8) the fan k = 11 with seed 3 (sectors of 16 degrees, adjacent spokes 6.9 and
+// 1.6) folded at both heights.
+TEST(BoundaryEp, RefinedNetsOfOpenFansDoNotFold) {
     std::vector<std::string> folding;
     for (int k = 3; k <= 11; ++k)
         for (double h : {0.0, 0.3})
@@ -330,11 +330,7 @@ TEST(BoundaryEp, RefinedNetsOfOpenFansFoldInOneKnownCase) {
                 }
     std::string list;
     for (const std::string& f : folding) list += f + "\n";
-    ASSERT_EQ(folding.size(), 2u) << list;
-    EXPECT_EQ(folding[0].compare(0, 12, "k 11 h 0.000"), 0) << list;
-    EXPECT_NE(folding[0].find("seed 3:"), std::string::npos) << list;
-    EXPECT_EQ(folding[1].compare(0, 12, "k 11 h 0.300"), 0) << list;
-    EXPECT_NE(folding[1].find("seed 3:"), std::string::npos) << list;
+    EXPECT_TRUE(folding.empty()) << list;
 }
 
 // An open triangle mesh (a disk: 6 + 12 triangles around a valence-6 centre; its boundary vertices

@@ -153,12 +153,12 @@ TEST(NoFoldsFromTheRules, BundledCubeNonuniformAndClosedEp56) {
 
 TEST(NoFoldsFromTheRules, OpenFansAroundBoundaryEps) {
     // Boundary valence 3 (regular) to 12, flat and curved half caps, uniform and random intervals
-    // up to 10:1 (seeds 1-3): no flip and no sample facing down (docs/math.md §8). With 12 seeds
-    // hnuss_folds --family boundary finds flips on 4 of the 120 random interval sets (at both
-    // heights), docs/shape.md.
+    // up to 10:1: no flip and no sample facing down (docs/math.md §8). Seeds 1-3, and 4, 5, 11
+    // and 12, whose interval sets folded 8 fans before the inner wedges took the spokes' mean
+    // intervals (hnuss_folds --family boundary --seeds 30 finds none now, docs/shape.md).
     for (int n = 2; n <= 11; ++n)
         for (double h : {0.0, 0.5})
-            for (unsigned seed = 0; seed <= 3; ++seed) {
+            for (unsigned seed : {0u, 1u, 2u, 3u, 4u, 5u, 11u, 12u}) {
                 const test::CorpusMesh fan = test::makeBoundaryFan(n, 4, seed == 0 ? 1 : 10, h, seed);
                 const Folds f = foldsOf(fan, {});
                 EXPECT_EQ(f.flips, 0) << fan.name;

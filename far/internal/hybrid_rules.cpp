@@ -100,11 +100,24 @@ void crossing(const HybridLevel& h, int v, StencilBuilder& rows, std::vector<Fir
 // A boundary EP with k faces (slots 0 and k the boundary edges, face j between slots j and j+1):
 // wedge j is face j's corner (docs/math.md §8). The two wedges on the boundary are the copies of
 // a double knot inserted into the boundary curve (§1), so the boundary stays the B-spline of the
-// boundary polygon; the wedges inside are Section 3's P^{0,0}, a tensor product of double-knot
-// insertions along spokes j and j+1.
+// boundary polygon; the wedges inside are a tensor product of double-knot insertions along
+// spokes j and j+1, all with the inner spokes' mean interval and mean interval beyond.
 void boundaryExtraordinary(const HybridLevel& h, int v, StencilBuilder& rows, std::vector<FirstLevelFallback>&) {
     const Ring r(h.mesh, v);
     const int k = r.n - 1;
+    // No spoke lies opposite another at a boundary EP (the fan spans a half turn), so there is no
+    // interval across V to read. Each spoke's own intervals (p = d_{j+1} / (2 d_{j+1} + a_{j+1}))
+    // folded the limit on 10 of 620 random open fans (hnuss_folds --family boundary --seeds 30),
+    // Section 3's reading (d_{j-1}, d_{j+2}) on more; the means fold none, and equal the
+    // spokes' own wherever the inner spokes agree (uniform intervals among them).
+    double spoke = 0, beyond = 0;
+    for (int s = 1; s < k; ++s) {
+        spoke += r.d(s);
+        beyond += r.beyond(s);
+    }
+    spoke /= k - 1;
+    beyond /= k - 1;
+    const double inner = zeroInsertionWeight(spoke, spoke, beyond);
     for (int j = 0; j < k; ++j) {
         if (j == 0 || j == k - 1) {
             const int t = j == 0 ? 0 : k, o = k - t;  // along the boundary towards slot t
@@ -112,12 +125,7 @@ void boundaryExtraordinary(const HybridLevel& h, int v, StencilBuilder& rows, st
             rows.add(v, 1 - p);
             rows.add(r.nb(t), p);
         } else {
-            // No spoke lies opposite another at a boundary EP (the fan spans a half turn): each
-            // spoke's own interval stands in for the one beyond V, as the boundary's mirrored
-            // phantom does. Section 3's reading (d_{j-1}, d_{j+2}, as at an interior EP) folded 5
-            // of 108 random open fans at level 4, this 1 (tests/test_boundary_ep.cpp).
-            const double p = zeroInsertionWeight(r.d(j + 1), r.d(j + 1), r.beyond(j + 1));
-            const double q = zeroInsertionWeight(r.d(j), r.d(j), r.beyond(j));
+            const double p = inner, q = inner;
             rows.add(v, (1 - p) * (1 - q));
             rows.add(r.nb(j), (1 - p) * q);
             rows.add(r.nb(j + 1), p * (1 - q));
