@@ -21,8 +21,7 @@ enum class AlphaVariant { Corrected, Printed };
 // N = 0, 1, 2 as in OpenSubdiv's shapes: docs/conventions.md §1). EdgeAndCorner (hnuss's default):
 // the boundary is the B-spline curve of the boundary polygon and corners (one face) are
 // interpolated (docs/scheme.md "Open boundaries"). EdgeOnly: the same, except that corners are
-// smoothed: the boundary curve runs through them (docs/scheme.md "Smooth corners"; refused on
-// meshes with non-quad faces, naming the corner).
+// smoothed: the boundary curve runs through them (docs/scheme.md "Smooth corners").
 // None: every face with a boundary vertex is not part of the limit (a hole, limit_holes.h); the
 // other faces' surface does not depend on the boundary rules, and refinement uses
 // EdgeAndCorner's for the points it still makes there. On a closed mesh the three agree.

@@ -13,26 +13,9 @@
 
 namespace hnuss::far {
 
-void checkBoundaryInterpolation(const Mesh& m, BoundaryInterpolation mode) {
-    // None masks the faces at the boundary (limit_holes.h) and refines with EdgeAndCorner's rules;
-    // EdgeOnly smooths the corners of one face (internal/smooth_corner.h), on all-quad meshes.
-    if (mode != BoundaryInterpolation::EdgeOnly || !needsNurssStep(m)) return;
-    const std::string tag = std::string("interpolateboundary ") + boundaryInterpolationName(mode) + " (" +
-                            std::to_string(boundaryInterpolationTagValue(mode)) + ")";
-    for (int v = 0; v < m.numVertices(); ++v) {
-        if (!m.isBoundaryVertex(v)) continue;
-        if (m.vertexFaceCount(v) == 1 && m.vertexSharpness(v) < kInfiniteSharpness)
-            throw Error(tag + ": vertex " + std::to_string(v) +
-                        " is a corner (one face), which edge-only smooths; on a mesh with non-quad faces "
-                        "that is not supported yet (edge-and-corner, 1, interpolates it, and so does a "
-                        "corner tag of sharpness 10 on it)");
-    }
-}
-
 Refiner::Refiner(Mesh control, RefineOptions options) : options_(options) {
     // At construction, so that every user (limit stencils of regular faces included, which need
     // no refinement) sees the refusal.
-    checkBoundaryInterpolation(control, options_.boundaryInterpolation);
     checkCornerTags(control);
     checkCreaseTags(control);
     Level base;
@@ -157,7 +140,7 @@ void Refiner::refineTo(int level) {
             // Non-quad faces: level 1 is one NURSS step, HNUSS starts from its all-quad mesh.
             checkEstimate(mesh(0), 0, level, true);
             checkBudget(mesh(0));
-            levels_.push_back(makeLevel(nurssStep(mesh(0))));
+            levels_.push_back(makeLevel(nurssStep(mesh(0), options_.boundaryInterpolation)));
             continue;
         }
         refineHybrid();

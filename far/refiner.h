@@ -112,11 +112,6 @@ private:
     int hybridBaseLevel_ = 0;
 };
 
-// Throws Error naming the first vertex for which `mode` needs rules hnuss does not have yet (a
-// corner of one face for EdgeOnly on a mesh with non-quad faces; refine_options.h); on a closed
-// mesh every mode is accepted. Refiner's
-// constructor calls it.
-void checkBoundaryInterpolation(const Mesh& mesh, BoundaryInterpolation mode);
 
 // Convenience: refined positions (stride doubles per vertex) at `level`. Rational control points
 // (Remark 2): pass homogeneous (w x, w y, w z, w) with stride 4 and project afterwards.

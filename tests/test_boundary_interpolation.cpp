@@ -1,8 +1,8 @@
 // OpenSubdiv's boundary modes (RefineOptions::boundaryInterpolation, OBJ tag
 // `t interpolateboundary 1/0/0 N` with OpenSubdiv's numbers: 0 none, 1 edge and corner, 2 edge
 // only). Edge-and-corner everywhere; none as OpenSubdiv's mask of the faces at the boundary (and
-// hole tags, the same mask); edge-only where it means edge-and-corner (no corners), its smooth
-// corners in tests/test_smooth_corners.cpp, and a refusal naming the corner on non-quad meshes.
+// hole tags, the same mask); edge-only where it means edge-and-corner (no corners); its smooth
+// corners are in tests/test_smooth_corners.cpp.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -123,18 +123,6 @@ TEST(BoundaryInterpolation, ModesAgreeOnAClosedMesh) {
 
 TEST(BoundaryInterpolation, EdgeOnlyWithoutCornersIsEdgeAndCorner) {
     expectSameTables(far::Mesh::fromDescriptor(parse(openTube()).topology), BoundaryInterpolation::EdgeOnly);
-}
-
-TEST(BoundaryInterpolation, EdgeOnlyWithACornerOnANonQuadMeshIsRefusedNamingTheVertex) {
-    // Edge-only's corners on all-quad meshes: tests/test_smooth_corners.cpp.
-    const far::Mesh triangles =
-        far::Mesh::fromDescriptor(parse("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nf 1 3 4\n").topology);
-    const std::string edgeOnly = errorOf([&] { far::Refiner r(triangles, withMode(BoundaryInterpolation::EdgeOnly)); });
-    EXPECT_NE(edgeOnly.find("interpolateboundary edge-only (2): vertex 1 is a corner (one face)"), std::string::npos)
-        << edgeOnly;
-    EXPECT_NE(edgeOnly.find("non-quad faces"), std::string::npos) << edgeOnly;
-    EXPECT_NE(errorOf([&] { far::LimitStencilFactory f(triangles, withMode(BoundaryInterpolation::EdgeOnly)); }),
-              "<no error>");
 }
 
 far::ObjData dataObj(const std::string& name) {

@@ -284,3 +284,52 @@ TEST(SmoothCorners, RefinedLevelsReloadWithTheSameSurface) {
     EXPECT_LT(test::reloadedCornerDistance(reloaded, again, points, atVertices, &compared), 1e-12);
     EXPECT_EQ(compared, reloaded.numFaces());
 }
+
+// On a mesh with triangles the NURSS step runs the boundary curve through the smooth corners too
+// (far/internal/nurss_step.h): the boundary is the closed B-spline of the boundary polygon. A
+// triangle's location faces are its NURSS quads, (c_k, mid_k, F, mid_k-1): a boundary edge
+// c_k -> c_k+1 is u = 0..1 at v = 0 of quad k, then v = 1..0 at u = 0 of quad k + 1.
+TEST(SmoothCorners, TrianglesThroughTheNurssStep) {
+    // A quad and two triangles: the boundary polygon 0 1 2 3 4 (corners 0, 2, 4 of one face).
+    const std::string text =
+        "v 0 0 0\nv 1 0 0.1\nv 2 0.2 0\nv 1.1 1 0.3\nv 0 1.2 0\nv 1 0.5 0.2\n"
+        "f 1 2 6 5\nf 2 3 6\nf 3 4 6\nf 4 5 6\n";  // a triangle's edges share one interval: 1 here
+    far::ObjData obj = test::parseObjText(text);
+    const far::Mesh mesh = far::Mesh::fromDescriptor(obj.topology);
+    far::LimitStencilFactory factory(mesh, edgeOnly());
+    const std::vector<int> loop = {0, 1, 2, 3, 4};
+    const int m = 5, W = 3;
+    std::vector<double> pts, intervals;
+    for (int i = 0; i < m; ++i) {
+        pts.insert(pts.end(), obj.positions.begin() + 3 * loop[i], obj.positions.begin() + 3 * loop[i] + 3);
+        intervals.push_back(edgeInterval(mesh, loop[i], loop[(i + 1) % m]));
+    }
+    const bspline_ref::Curve curve = bspline_ref::unwrapClosed(pts, m, 3, intervals, W);
+    // Location faces: quad 0 is control face 0; triangles 1, 2, 3 give quads 1-3, 4-6, 7-9.
+    std::vector<far::LimitLocation> at;
+    std::vector<double> params;
+    auto add = [&](int edge, double t, far::LimitLocation l) {
+        const double k0 = curve.knots[edge + W + 1], k1 = curve.knots[edge + W + 2];
+        at.push_back(l);
+        params.push_back(k0 + t * (k1 - k0));
+    };
+    for (double t : {0.0, 0.3, 0.7}) {
+        add(0, t, {0, t, 0.0});      // 0 -> 1: the quad's first edge
+        add(4, t, {0, 0.0, 1 - t});  // 4 -> 0: the quad's last edge, reversed
+    }
+    // Triangle (1, 2, 5) is control face 1, quads 1..3 with corners 1, 2, 5: edge 1 -> 2.
+    // Triangle (2, 3, 5): quads 4..6, edge 2 -> 3. Triangle (3, 4, 5): quads 7..9, edge 3 -> 4.
+    for (int tri = 0; tri < 3; ++tri)
+        for (double t : {0.0, 0.2, 0.5, 0.8}) {
+            const int first = 1 + 3 * tri;
+            if (t < 0.5) add(1 + tri, t, {first, 2 * t, 0.0});
+            else add(1 + tri, t, {first + 1, 0.0, 2 - 2 * t});
+        }
+    const far::LimitPoints p = far::applyLimitTable(factory.create(at), obj.positions, 3);
+    double worst = 0;
+    for (size_t k = 0; k < at.size(); ++k) {
+        const std::vector<double> x = bspline_ref::evaluate(curve, params[k]);
+        for (int d = 0; d < 3; ++d) worst = std::max(worst, std::abs(p.position[3 * k + d] - x[d]));
+    }
+    EXPECT_LT(worst, 1e-12);
+}

@@ -288,11 +288,6 @@ far::RefineOptions meshOptions(const ParsedArgs& args, const std::string& path, 
     far::RefineOptions options = schemeOptions(args);
     if (m.obj.boundaryInterpolation && !boundaryFlagGiven(args))
         options.boundaryInterpolation = *m.obj.boundaryInterpolation;
-    try {
-        far::checkBoundaryInterpolation(m.mesh, options.boundaryInterpolation);
-    } catch (const far::Error& e) {
-        rethrowWithMesh(path, e);
-    }
     if (!foldGuardEnabled(args) || options.firstLevelRule != far::FirstLevelRule::Section42) return options;
     // Rational control points are refined in homogeneous coordinates: guard those.
     std::vector<double> points = m.obj.positions;

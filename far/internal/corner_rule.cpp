@@ -28,8 +28,8 @@ void checkCornerTags(const Mesh& m) {
         const std::string at = "corner tag on vertex " + std::to_string(v) + " (sharpness " + sharpnessText(s) + ")";
         if (needsNurssStep(m))
             throw Error(at + ": corner tags on a mesh with non-quad faces are not supported yet");
-        // Interpolated at every level (edge-and-corner, none), or made so in edge-only by sharpness
-        // 10 (checkBoundaryInterpolation refuses a lower one there).
+        // Interpolated at every level (edge-and-corner, none); in edge-only held for its levels,
+        // or interpolated by sharpness 10 (smooth_corner.h).
         if (isOneFaceCorner(m, v)) continue;
         const bool regular = m.isBoundaryVertex(v) ? m.vertexFaceCount(v) == 2 : m.valence(v) == 4;
         if (!regular)

@@ -7,6 +7,7 @@
 
 #include "../error.h"
 #include "knot_insertion.h"
+#include "smooth_corner.h"
 #include "stencil_builder.h"
 #include "tensor_rules.h"
 
@@ -71,11 +72,20 @@ bool needsNurssStep(const Mesh& mesh) {
     return false;
 }
 
-SplitResult nurssStep(const Mesh& m) {
+SplitResult nurssStep(const Mesh& m, BoundaryInterpolation mode) {
     validate(m);
     const int nv = m.numVertices(), ne = m.numEdges(), nf = m.numFaces();
 
     auto beyondN = [&m](int w, int e) { return beyond(m, w, e); };
+    // Along the boundary curve: through a corner that edge-only smooths the curve goes on along
+    // the corner's other edge (as SplitLevel::curveBeyond in the later levels).
+    std::vector<char> smooth(nv, 0);
+    for (int v = 0; v < nv; ++v) smooth[v] = isSmoothCorner(m, v, mode, {}) && m.vertexSharpness(v) < kInfiniteSharpness;
+    auto curveBeyond = [&](int w, int e) {
+        if (!smooth[w]) return beyond(m, w, e);
+        const int first = m.vertexEdge(w, 0);
+        return m.edgeInterval(first == e ? m.vertexEdge(w, 1) : first);
+    };
 
     // Face points.
     std::vector<Row> faceRows(nf);
@@ -119,14 +129,14 @@ SplitResult nurssStep(const Mesh& m) {
         const int n = m.valence(v);
         auto d = [&](int k) { return m.edgeInterval(m.vertexEdge(v, ((k % n) + n) % n)); };
         if (m.isBoundaryVertex(v)) {
-            if (n == 2) {
+            if (n == 2 && !smooth[v]) {
                 rows.add(v, 1.0);
             } else {
                 // The boundary curve's rule along the two boundary edges (slots 0 and n-1), for
                 // any number of faces: the boundary stays the B-spline of the boundary polygon.
                 const int l = n - 1, e0 = m.vertexEdge(v, 0), el = m.vertexEdge(v, l);
-                const auto w = vertexPointWeights(beyond(m, m.vertexNeighbor(v, l), el), d(l), d(0),
-                                                  beyond(m, m.vertexNeighbor(v, 0), e0));
+                const auto w = vertexPointWeights(curveBeyond(m.vertexNeighbor(v, l), el), d(l), d(0),
+                                                  curveBeyond(m.vertexNeighbor(v, 0), e0));
                 rows.add(m.vertexNeighbor(v, l), w[0]);
                 rows.add(v, w[1]);
                 rows.add(m.vertexNeighbor(v, 0), w[2]);
@@ -166,8 +176,9 @@ SplitResult nurssStep(const Mesh& m) {
         const int a = m.heVertex(h), b = m.heTip(h);
         const auto mw = midpoint(e, a, b);
         if (t < 0) {
-            rows.add(a, mw[0]);
-            rows.add(b, mw[1]);
+            const auto curve = edgePointWeights(curveBeyond(a, e), m.edgeInterval(e), curveBeyond(b, e));
+            rows.add(a, curve[0]);
+            rows.add(b, curve[1]);
         } else {
             const double dL = m.heInterval(m.hePrev(h)), dR = m.heInterval(m.heNext(t));
             const double s = 1.0 / (2.0 * (dL + dR));

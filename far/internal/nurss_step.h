@@ -14,6 +14,7 @@
 // face's intervals must be equal on alternate edges (all equal when n is odd), else Error.
 // Zero intervals are refused in a mesh that needs this step.
 #include "../mesh.h"
+#include "../refine_options.h"
 #include "split_step.h"
 
 namespace hnuss::far {
@@ -26,6 +27,8 @@ bool isZeroPolygon(const Mesh& mesh, int f);
 // True if any face is neither a quad nor a zero polygon.
 bool needsNurssStep(const Mesh& mesh);
 
-SplitResult nurssStep(const Mesh& mesh);
+// `mode`: EdgeOnly smooths the corners of one face (smooth_corner.h): the boundary curve's rules
+// run through them; every other mode keeps them where they are.
+SplitResult nurssStep(const Mesh& mesh, BoundaryInterpolation mode = BoundaryInterpolation::EdgeAndCorner);
 
 }  // namespace hnuss::far
