@@ -254,8 +254,11 @@ FoldGuardResult guardFirstLevel(const Mesh& control, const std::vector<double>& 
 
     std::vector<char> seed(base.numFaces(), 0);
     bool any = false;
+    // An EP of infinite corner sharpness has no first-level rule to blend: its wedges stay at it.
     for (int v = 0; v < base.numVertices(); ++v)
-        if (isExtraordinary(base, v)) {
+        if (base.vertexSharpness(v) >= kInfiniteSharpness) notApplicable[v] = 1;
+    for (int v = 0; v < base.numVertices(); ++v)
+        if (isExtraordinary(base, v) && !notApplicable[v]) {
             any = true;
             for (int j = 0; j < base.vertexFaceCount(v); ++j) seed[base.vertexFace(v, j)] = 1;
         }

@@ -328,3 +328,97 @@ TEST(Corners, ConePointsWithNonUniformIntervals) {
     EXPECT_LT(gap, 1e-12);
     EXPECT_LT(worst, 1e-5);
 }
+
+namespace {
+
+double angleBetween(const double* a, const double* b) {
+    const double d = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    return std::acos(std::max(-1.0, std::min(1.0, d / (std::hypot(a[0], a[1], a[2]) * std::hypot(b[0], b[1], b[2])))));
+}
+
+}  // namespace
+
+// An infinitely sharp corner at an EP, inside (valence 5, non-uniform intervals) and on the
+// boundary (a half fan of 4 faces): the first level puts every corner of its zero polygon at the
+// vertex, and the zero-face rule keeps them there, so every level holds the vertex and the limit
+// interpolates it; each face at it has its own normal there (a corner, not a smooth point), and
+// the derivatives vanish towards it (docs/math.md §10). Measured |du| + |dv| at r = 1e-2, 1e-4,
+// 1e-6: 0.049, 4.9e-4, 4.9e-6 inside; 0.69, 0.28, 0.12 on the boundary.
+TEST(Corners, InfinitelySharpExtraordinaryVerticesAreHeldCorners) {
+    for (bool boundary : {false, true}) {
+        SCOPED_TRACE(boundary ? "boundary EP" : "interior EP");
+        far::TopologyDescriptor t;
+        std::vector<double> positions;
+        if (boundary) {
+            const test::Fan fan = test::makeHalfFan(4, 0.0, 3.0, 2);
+            t = fan.topology;
+            positions = fan.positions;
+        } else {
+            const far::ObjData obj = far::readObj(std::string(HNUSS_SOURCE_DIR) + "/examples/data/square_val5_nonuniform.obj");
+            t = obj.topology;
+            positions = obj.positions;
+        }
+        const int v = 0;  // the EP in both
+        positions[3 * v + 2] += 0.5;
+        t.corners = {{v, 10, 0}};
+        const far::Mesh mesh = far::Mesh::fromDescriptor(t);
+        far::Refiner r(mesh);
+        r.refineTo(3);
+        // Every point of every level that descends from the EP alone is the EP.
+        for (int level = 1; level <= 3; ++level) {
+            const std::vector<double> x = far::refinePoints(r, level, positions, 3);
+            const far::Mesh& m = r.mesh(level);
+            int ngon = -1;
+            for (int f = 0; f < m.numFaces(); ++f)
+                if (m.edgeInterval(m.faceEdge(f, 0)) == 0.0 && m.edgeInterval(m.faceEdge(f, 1)) == 0.0 &&
+                    (m.faceSize(f) != 4 || boundary))
+                    ngon = f;
+            ASSERT_GE(ngon, 0);
+            for (int k = 0; k < m.faceSize(ngon); ++k)
+                for (int d = 0; d < 3; ++d)
+                    EXPECT_NEAR(x[3 * m.faceVertex(ngon, k) + d], positions[3 * v + d], 1e-14) << "level " << level;
+        }
+        far::LimitStencilFactory factory(mesh);
+        const double cu[4] = {0, 1, 1, 0}, cv[4] = {0, 0, 1, 1};
+        std::vector<std::vector<double>> normals;
+        double gap = 0;
+        for (int f = 0; f < mesh.numFaces(); ++f)
+            for (int k = 0; k < 4; ++k) {
+                if (mesh.faceVertex(f, k) != v) continue;
+                auto at = [&](double s) {
+                    return far::LimitLocation{f, cu[k] + (cu[k] ? -s : s), cv[k] + (cv[k] ? -s : s)};
+                };
+                const far::LimitPoints p = far::applyLimitTable(factory.create({at(0), at(1e-4), at(1e-6)}), positions, 3);
+                for (int d = 0; d < 3; ++d) {
+                    EXPECT_NEAR(p.position[d], positions[3 * v + d], 1e-14);  // interpolated
+                    EXPECT_NEAR(p.du[d], 0.0, 1e-12);
+                    EXPECT_NEAR(p.dv[d], 0.0, 1e-12);
+                    gap = std::max(gap, std::abs(p.position[6 + d] - positions[3 * v + d]));
+                }
+                // The derivatives vanish towards the point (like r inside; slowly on the boundary,
+                // where the scheme's next eigenvalue is just below 1/2); the normal converges
+                // within the face.
+                const double du4 = std::hypot(p.du[3], p.du[4], p.du[5]), du6 = std::hypot(p.du[6], p.du[7], p.du[8]);
+                EXPECT_LT(du6, du4);
+                if (!boundary) {
+                    EXPECT_LT(du6, 1e-4);
+                }
+                double n4[3], n6[3];
+                for (int q = 0; q < 2; ++q) {
+                    const double* a = &p.du[3 * (1 + q)];
+                    const double* b = &p.dv[3 * (1 + q)];
+                    double* n = q == 0 ? n4 : n6;
+                    n[0] = a[1] * b[2] - a[2] * b[1];
+                    n[1] = a[2] * b[0] - a[0] * b[2];
+                    n[2] = a[0] * b[1] - a[1] * b[0];
+                }
+                EXPECT_LT(angleBetween(n4, n6), 1e-2);
+                normals.push_back({n6[0], n6[1], n6[2]});
+            }
+        EXPECT_LT(gap, 1e-5);
+        double widest = 0;
+        for (const auto& a : normals)
+            for (const auto& b : normals) widest = std::max(widest, angleBetween(a.data(), b.data()));
+        EXPECT_GT(widest, 0.3);  // the faces meet at a corner
+    }
+}

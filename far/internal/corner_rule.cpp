@@ -32,7 +32,8 @@ void checkCornerTags(const Mesh& m) {
         // or interpolated by sharpness 10 (smooth_corner.h).
         if (isOneFaceCorner(m, v)) continue;
         const bool regular = m.isBoundaryVertex(v) ? m.vertexFaceCount(v) == 2 : m.valence(v) == 4;
-        if (!regular)
+        // An EP of infinite sharpness is a cone point, left as it is by the first level.
+        if (!regular && s < kInfiniteSharpness)
             throw Error(at + ": sharpness at an extraordinary vertex (" + std::to_string(m.vertexFaceCount(v)) +
                         " faces" + (m.isBoundaryVertex(v) ? ", on the boundary" : "") + ") is not supported yet");
     }
@@ -49,6 +50,9 @@ std::vector<double> hybridSharpness(const std::vector<double>& base, const std::
         if (base[p] <= 0.0) continue;
         const int64_t o = hybridTable.offsets[h];
         const bool identity = hybridTable.sizes[h] == 1 && hybridTable.indices[o] == p && hybridTable.weights[o] == 1.0;
+        // An EP of infinite sharpness: every wedge (zero polygon corner) is the vertex itself, and
+        // the zero-face rule, affine in the corners, keeps them there: no tag needed below.
+        if (identity && wedges[p] > 1 && base[p] >= kInfiniteSharpness) continue;
         if (wedges[p] != 1 || !identity)
             throw Error("corner tag on vertex " + std::to_string(p) +
                         ": the vertex lies on a parametric line from an extraordinary vertex, which the first "

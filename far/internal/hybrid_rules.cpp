@@ -37,9 +37,21 @@ void unchanged(const HybridLevel&, int v, StencilBuilder& rows, std::vector<Firs
 
 // The first-level rule (docs/math.md §6), Section 3's where it has no solution; blended with
 // Section 3's where the fold guard asks (RefineOptions::firstLevelBlends).
+// An EP of infinite corner sharpness (a cone point): every wedge is the vertex itself, which the
+// later levels' zero-face rule (affine in the corners) keeps (docs/math.md §10).
+bool pinnedEp(const HybridLevel& h, int v, int wedges, StencilBuilder& rows) {
+    if (h.mesh.vertexSharpness(v) < kInfiniteSharpness) return false;
+    for (int i = 0; i < wedges; ++i) {
+        rows.add(v, 1.0);
+        rows.finishRow();
+    }
+    return true;
+}
+
 void extraordinary(const HybridLevel& h, int v, StencilBuilder& rows, std::vector<FirstLevelFallback>& fallbacks) {
     const Ring r(h.mesh, v);
     const int n = r.n;
+    if (pinnedEp(h, v, n, rows)) return;
     std::vector<double> dd(n), aa(n);
     for (int k = 0; k < n; ++k) {
         dd[k] = r.d(k);
@@ -105,6 +117,7 @@ void crossing(const HybridLevel& h, int v, StencilBuilder& rows, std::vector<Fir
 void boundaryExtraordinary(const HybridLevel& h, int v, StencilBuilder& rows, std::vector<FirstLevelFallback>&) {
     const Ring r(h.mesh, v);
     const int k = r.n - 1;
+    if (pinnedEp(h, v, k, rows)) return;
     // No spoke lies opposite another at a boundary EP (the fan spans a half turn), so there is no
     // interval across V to read. Each spoke's own intervals (p = d_{j+1} / (2 d_{j+1} + a_{j+1}))
     // folded the limit on 10 of 620 random open fans (hnuss_folds --family boundary --seeds 30),
