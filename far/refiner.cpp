@@ -188,9 +188,14 @@ void Refiner::refineHybrid() {
     hybrid_->mesh = std::make_unique<Mesh>(std::move(h.mesh));
     hybrid_->fromPrevious = std::move(h.table);
     hybridParents_ = std::move(h.parents);
-    hybrid_->sharpness = hybridSharpness(levels_[hybridBaseLevel_].sharpness, hybridParents_, hybrid_->fromPrevious);
-    hybrid_->edgeSharpness = far::hybridEdgeSharpness(mesh(hybridBaseLevel_), levels_[hybridBaseLevel_].edgeSharpness,
-                                                      *hybrid_->mesh, hybridParents_);
+    if (h.slit) {  // slit along infinitely sharp creases: the slit mesh's sharpness (crease_slit.h)
+        hybrid_->sharpness = std::move(h.vertexSharpness);
+        hybrid_->edgeSharpness = std::move(h.edgeSharpness);
+    } else {
+        hybrid_->sharpness = hybridSharpness(levels_[hybridBaseLevel_].sharpness, hybridParents_, hybrid_->fromPrevious);
+        hybrid_->edgeSharpness = far::hybridEdgeSharpness(mesh(hybridBaseLevel_), levels_[hybridBaseLevel_].edgeSharpness,
+                                                          *hybrid_->mesh, hybridParents_);
+    }
     firstLevelFallbacks_ = std::move(h.fallbacks);
 }
 

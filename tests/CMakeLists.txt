@@ -66,7 +66,7 @@ foreach(_src IN LISTS _test_sources)
         add_dependencies(${_name} hnuss)
     endif()
     if(_name STREQUAL "test_boundary_ep" OR _name STREQUAL "test_corners" OR _name STREQUAL "test_creases" OR
-       _name STREQUAL "test_smooth_corners")
+       _name STREQUAL "test_smooth_corners" OR _name STREQUAL "test_infinite_creases")
         # OpenSubdiv's Catmull–Clark limit on the same control faces (examples/shape).
         target_sources(${_name} PRIVATE "${PROJECT_SOURCE_DIR}/examples/shape/catmark_samples.cpp")
     endif()

@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "../error.h"
+#include "crease_slit.h"
 #include "corner_rule.h"
 #include "knot_insertion.h"
 #include "nurss_step.h"
@@ -46,13 +47,15 @@ std::string edgeName(const Mesh& m, int e) {
 
 void checkCreaseTags(const Mesh& m) {
     if (!m.hasSharpEdges()) return;
+    if (!needsNurssStep(m) && hasInfiniteCreases(m)) slitInfiniteCreases(m);  // refuses what it cannot slit
     for (int e = 0; e < m.numEdges(); ++e) {
         const double s = m.edgeSharpness(e);
         if (s <= 0.0 || m.isBoundaryEdge(e)) continue;
         const std::string at = "crease tag on edge " + edgeName(m, e) + " (sharpness " + sharpnessText(s) + ")";
         if (needsNurssStep(m)) throw Error(at + ": crease tags on a mesh with non-quad faces are not supported yet");
-        if (s >= kInfiniteSharpness)
-            throw Error(at + ": infinitely sharp creases are not supported yet (sharpness below 10 is)");
+        // Infinitely sharp creases are slit into boundaries before the first level (crease_slit.h,
+        // which checks their vertices).
+        if (s >= kInfiniteSharpness) continue;
         if (m.edgeInterval(e) == 0.0) throw Error(at + ": a crease on an edge of interval 0 is not supported yet");
         for (int v : m.edgeVertices(e)) {
             const bool regular = m.isBoundaryVertex(v) ? m.vertexFaceCount(v) <= 2 : m.valence(v) == 4;

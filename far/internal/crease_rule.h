@@ -11,9 +11,10 @@
 // sees the mirrored phantom as at a boundary), so with uniform intervals they are Catmull–Clark's
 // (tests/test_creases.cpp against OpenSubdiv).
 //
-// Not yet (refused, naming the edge): infinitely sharp creases (the limit beside them is no
-// B-spline patch at any depth), creases at EPs or on an EP's parametric line, edges of interval 0,
-// meshes with non-quad faces. A crease tag on a boundary edge changes nothing (it is sharp already).
+// Infinitely sharp creases are slit into boundaries before the first level (crease_slit.h), and
+// these rules never see them. Not yet (refused, naming the edge): semi-sharp creases at EPs or on
+// an EP's parametric line, edges of interval 0, meshes with non-quad faces. A crease tag on a
+// boundary edge changes nothing (it is sharp already).
 #include <vector>
 
 #include "../mesh.h"

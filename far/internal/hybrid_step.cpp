@@ -3,6 +3,9 @@
 #include <string>
 
 #include "../error.h"
+#include "corner_rule.h"
+#include "crease_rule.h"
+#include "crease_slit.h"
 #include "hybrid_classes.h"
 #include "hybrid_rules.h"
 #include "split_classes.h"
@@ -16,11 +19,48 @@ bool isRefinedLevel(const Mesh& m) {
     return false;
 }
 
+namespace {
+
+// The hybrid step of the mesh slit along its infinitely sharp creases, its rows and parents taken
+// back to the control vertices (every copy is its vertex: a row of one source).
+HybridResult hybridStepOfSlit(const Mesh& m, const RefineOptions& options) {
+    const CreaseSlit slit = slitInfiniteCreases(m);
+    std::vector<int> firstCopy(m.numVertices(), -1);
+    for (int c = static_cast<int>(slit.parent.size()) - 1; c >= 0; --c) firstCopy[slit.parent[c]] = c;
+    RefineOptions inner = options;  // per-EP blends name control vertices; an EP is never slit
+    for (FirstLevelBlend& b : inner.firstLevelBlends)
+        if (b.vertex >= 0 && b.vertex < m.numVertices()) b.vertex = firstCopy[b.vertex];
+    HybridResult h = hybridStep(slit.mesh, inner);
+    HybridResult out;
+    out.slit = true;
+    out.vertexSharpness = hybridSharpness(slit.sharpness, h.parents, h.table);
+    out.edgeSharpness = hybridEdgeSharpness(slit.mesh, slit.edgeSharpness, h.mesh, h.parents);
+    StencilBuilder rows(m.numVertices(), static_cast<int>(h.parents.size()));
+    for (int r = 0; r < h.table.numStencils(); ++r) {
+        for (int k = 0; k < h.table.sizes[r]; ++k) {
+            const int64_t x = h.table.offsets[r] + k;
+            rows.add(slit.parent[h.table.indices[x]], h.table.weights[x]);
+        }
+        rows.finishRow();
+    }
+    out.table = rows.take();
+    for (int p : h.parents) out.parents.push_back(slit.parent[p]);
+    for (FirstLevelFallback f : h.fallbacks) {
+        f.vertex = slit.parent[f.vertex];
+        out.fallbacks.push_back(f);
+    }
+    out.mesh = std::move(h.mesh);
+    return out;
+}
+
+}  // namespace
+
 HybridResult hybridStep(const Mesh& m, const RefineOptions& options) {
+    if (hasInfiniteCreases(m) && !isRefinedLevel(m)) return hybridStepOfSlit(m, options);
     if (isRefinedLevel(m)) {
         // The first level was made already: the corners of its zero polygons are no EPs to
         // replace (a boundary k-gon's corner looks like one); the splits take it from here.
-        HybridResult same{m, identityTable(m.numVertices()), {}, {}};
+        HybridResult same{m, identityTable(m.numVertices()), {}, {}, false, {}, {}};
         same.parents.resize(m.numVertices());
         for (int v = 0; v < m.numVertices(); ++v) same.parents[v] = v;
         return same;
@@ -99,7 +139,7 @@ HybridResult hybridStep(const Mesh& m, const RefineOptions& options) {
 
     HybridResult result{Mesh::fromFacesAndIntervals(static_cast<int>(parents.size()), counts, indices,
                                                     intervals),
-                        rows.take(), std::move(parents), std::move(fallbacks)};
+                        rows.take(), std::move(parents), std::move(fallbacks), false, {}, {}};
     return result;
 }
 

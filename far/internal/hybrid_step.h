@@ -18,6 +18,10 @@ struct HybridResult {
     StencilTable<double> table;  // hybrid vertices from control vertices
     std::vector<int> parents;    // control vertex of each hybrid vertex
     std::vector<FirstLevelFallback> fallbacks;  // EPs where the selected rule fell back to Section 3
+    // Set where the control mesh was slit along infinitely sharp creases first (crease_slit.h):
+    // the hybrid vertices' and edges' sharpness then comes from the slit mesh, not the control's.
+    bool slit = false;
+    std::vector<double> vertexSharpness, edgeSharpness;
 };
 
 // Whether `m` is a refined level read back (it holds an extraordinary zero face, split_classes.h):

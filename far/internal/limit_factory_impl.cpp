@@ -71,6 +71,10 @@ LimitStencilFactory::Impl::Impl(const Mesh& control, RefineOptions options, bool
                             m0.vertexSharpness(v) < kInfiniteSharpness;
         hasInfiniteCorners |= isInfiniteCorner(m0, v, refiner.vertexSharpness(0));
     }
+    // The corners of infinitely sharp creases have their sharpness from the slit (crease_slit.h).
+    const Mesh& h0 = refiner.hybridMesh();
+    for (int v = 0; v < h0.numVertices() && !hasInfiniteCorners; ++v)
+        hasInfiniteCorners = isInfiniteCorner(h0, v, refiner.hybridVertexSharpness());
     // A reloaded refined level (it holds zero polygons, nurss_step.h): its zero polygons, zero-width
     // strips and zero quads have no area, and a strip's end at a zero polygon is no corner the EP's
     // scheme knows: no location lies on them (the quads beside them cover the surface).

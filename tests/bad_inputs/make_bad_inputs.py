@@ -114,6 +114,7 @@ text("corner_on_triangles.obj",
 text("crease_no_edge.obj", join(grid(2, 2) + ["t crease 2/1/0 0 4 1"]))
 text("crease_bad_counts.obj", join(grid(2, 2) + ["t crease 3/3/0 1 4 7 1 1 1"]))
 text("crease_infinite.obj", join(grid(2, 2) + ["t crease 3/1/0 1 4 7 10"]))
+text("crease_infinite_dart.obj", join(grid(2, 2) + ["t crease 2/1/0 1 4 10"]))
 text("crease_semisharp.obj", join(grid(2, 2) + ["t crease 3/1/0 1 4 7 2.5"]))
 
 # --- intervals ----------------------------------------------------------------------------

@@ -1,0 +1,235 @@
+// Infinitely sharp creases (far/internal/crease_slit.h, docs/scheme.md "Creases"): each side is an
+// open boundary. The crease curve against an open cubic B-spline of the crease polygon written
+// from the knot vector (tests/bspline_reference.h), C0 across it with a crease in the normals,
+// OpenSubdiv's Catmull–Clark with the same tags on uniform intervals (a straight crease, a
+// crossing and a T-junction), and refined levels read back.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "bspline_reference.h"
+#include "examples/shape/catmark_samples.h"
+#include "far/error.h"
+#include "far/limit_stencil_factory.h"
+#include "far/obj_io.h"
+#include "far/refiner.h"
+#include "far_test_support.h"
+#include "mesh_generators.h"
+
+using namespace hnuss;
+
+namespace {
+
+// A 6 x 6 grid folded along the column x = 3 (a roof), jittered, with crease tags of sharpness 10.
+test::Grid roof(bool uniform) {
+    test::Grid g = test::makeGrid(6);
+    for (int j = 0; j <= 6; ++j)
+        for (int i = 0; i <= 6; ++i) {
+            double* p = &g.positions[3 * g.at(i, j)];
+            p[2] = 0.6 * (3 - std::abs(i - 3)) + 0.05 * std::sin(1.7 * i + 2.3 * j);
+        }
+    if (!uniform)
+        g.topology.intervals = {{g.at(0, 0), g.at(0, 1), 2.5, 0}, {g.at(0, 2), g.at(0, 3), 0.5, 0},
+                                {g.at(0, 4), g.at(0, 5), 1.75, 0}, {g.at(2, 0), g.at(3, 0), 3.0, 0},
+                                {g.at(3, 0), g.at(4, 0), 0.7, 0}};
+    return g;
+}
+
+void addCrease(test::Grid& g, int i0, int j0, int i1, int j1) {
+    const int steps = std::max(std::abs(i1 - i0), std::abs(j1 - j0));
+    const int di = (i1 - i0) / steps, dj = (j1 - j0) / steps;
+    for (int s = 0; s < steps; ++s)
+        g.topology.creases.push_back({g.at(i0 + s * di, j0 + s * dj), g.at(i0 + (s + 1) * di, j0 + (s + 1) * dj), 10.0, 0});
+}
+
+far::LimitPoints sample(far::LimitStencilFactory& factory, const std::vector<double>& positions, int perSide) {
+    std::vector<far::LimitLocation> at;
+    for (int f = 0; f < factory.numFaces(); ++f)
+        for (int j = 0; j <= perSide; ++j)
+            for (int i = 0; i <= perSide; ++i) at.push_back({f, double(i) / perSide, double(j) / perSide});
+    return far::applyLimitTable(factory.create(at), positions, 3);
+}
+
+}  // namespace
+
+// With uniform intervals the limit is OpenSubdiv's with the same crease tags on every face: a
+// straight crease from boundary to boundary (its ends corners), two crossing (a corner of four
+// sectors), a T-junction (its stem's end a corner of a two-face side: a cone point).
+TEST(InfiniteCreases, UniformIntervalsGiveOpenSubdivsSurface) {
+    if (!shape::haveCatmark()) GTEST_SKIP() << "built without OpenSubdiv";
+    for (int layout = 0; layout < 3; ++layout) {
+        SCOPED_TRACE("layout " + std::to_string(layout));
+        test::Grid g = roof(true);
+        addCrease(g, 3, 0, 3, 6);
+        if (layout == 1) addCrease(g, 0, 3, 6, 3);
+        if (layout == 2) addCrease(g, 0, 2, 3, 2);
+        test::CorpusMesh cm;
+        cm.name = "roof";
+        cm.topology = g.topology;
+        cm.positions = g.positions;
+        const test::LimitSamples cc = shape::sampleCatmarkOnControlFaces(cm, 4);
+        far::LimitStencilFactory factory(far::Mesh::fromDescriptor(g.topology));
+        const far::LimitPoints ours = sample(factory, g.positions, 4);
+        ASSERT_EQ(ours.position.size(), cc.points.position.size());
+        double worst = 0, worstDu = 0;
+        for (size_t k = 0; k < ours.position.size(); ++k) {
+            worst = std::max(worst, std::abs(ours.position[k] - cc.points.position[k]));
+            // Derivatives at the T-junction's cone point do not exist (0 here, OpenSubdiv's
+            // approximation there): compared elsewhere.
+            if (ours.du[k] != 0.0 || ours.dv[k] != 0.0 || layout != 2)
+                worstDu = std::max({worstDu, std::abs(ours.du[k] - cc.points.du[k]), std::abs(ours.dv[k] - cc.points.dv[k])});
+        }
+        EXPECT_LT(worst, 1e-12);
+        EXPECT_LT(worstDu, 1e-10);
+        // Without the tags the roof is rounded off: the test can tell.
+        far::TopologyDescriptor plain = g.topology;
+        plain.creases.clear();
+        far::LimitStencilFactory smooth(far::Mesh::fromDescriptor(plain));
+        const far::LimitPoints round = sample(smooth, g.positions, 4);
+        double moved = 0;
+        for (size_t k = 0; k < round.position.size(); ++k) moved = std::max(moved, std::abs(round.position[k] - cc.points.position[k]));
+        EXPECT_GT(moved, 1e-2);
+    }
+}
+
+// Non-uniform intervals: the limit along the crease, from the faces on either side, is the open
+// cubic B-spline of the crease polygon with its intervals (mirrored phantoms at its two corner
+// ends, as at a boundary); the normals on the two sides differ (a crease, not a smooth surface).
+TEST(InfiniteCreases, TheCreaseIsTheBSplineOfItsPolygonFromBothSides) {
+    test::Grid g = roof(false);
+    addCrease(g, 3, 0, 3, 6);
+    const far::Mesh mesh = far::Mesh::fromDescriptor(g.topology);
+    std::vector<double> pts, intervals;
+    for (int j = 0; j <= 6; ++j) pts.insert(pts.end(), g.positions.begin() + 3 * g.at(3, j), g.positions.begin() + 3 * g.at(3, j) + 3);
+    for (int j = 0; j < 6; ++j)
+        for (int k = 0; k < mesh.valence(g.at(3, j)); ++k)
+            if (mesh.vertexNeighbor(g.at(3, j), k) == g.at(3, j + 1)) intervals.push_back(mesh.edgeInterval(mesh.vertexEdge(g.at(3, j), k)));
+    ASSERT_EQ(intervals.size(), 6u);
+    EXPECT_NE(intervals[0], intervals[2]);  // non-uniform along the crease
+    const bspline_ref::Curve curve = bspline_ref::extendOpen(pts, 7, 3, intervals);
+    far::LimitStencilFactory factory(mesh);
+    double worst = 0, gap = 0, least = 10;
+    for (int j = 0; j < 6; ++j)
+        for (double t : {0.0, 0.3, 0.5, 0.9}) {
+            // Face (2, j) has the crease as its edge u = 1; face (3, j) as its edge u = 0.
+            const int left = j * 6 + 2, right = j * 6 + 3;
+            const far::LimitPoints p = far::applyLimitTable(factory.create({{left, 1.0, t}, {right, 0.0, t}}), g.positions, 3);
+            // X_{j+1} is P_j (one phantom before it); the edge P_j P_{j+1} spans [K_{j+2}, K_{j+3}].
+            const double k0 = curve.knots[j + 2], k1 = curve.knots[j + 3];
+            const std::vector<double> x = bspline_ref::evaluate(curve, k0 + t * (k1 - k0));
+            for (int d = 0; d < 3; ++d) {
+                worst = std::max(worst, std::abs(p.position[d] - x[d]));
+                gap = std::max(gap, std::abs(p.position[d] - p.position[3 + d]));
+            }
+            // Normals: du x dv on each side.
+            double n[2][3];
+            for (int s = 0; s < 2; ++s) {
+                const double* a = &p.du[3 * s];
+                const double* b = &p.dv[3 * s];
+                n[s][0] = a[1] * b[2] - a[2] * b[1];
+                n[s][1] = a[2] * b[0] - a[0] * b[2];
+                n[s][2] = a[0] * b[1] - a[1] * b[0];
+            }
+            const double c = (n[0][0] * n[1][0] + n[0][1] * n[1][1] + n[0][2] * n[1][2]) /
+                             (std::hypot(n[0][0], n[0][1], n[0][2]) * std::hypot(n[1][0], n[1][1], n[1][2]));
+            if (t > 0.0 || j > 0) least = std::min(least, std::acos(std::max(-1.0, std::min(1.0, c))));
+        }
+    EXPECT_LT(worst, 1e-12);
+    EXPECT_LT(gap, 1e-12);
+    EXPECT_GT(least, 0.3);  // the roof's two slopes meet at an angle all along
+}
+
+// `hnuss refine` output of a level reads back as the same surface: the level is the slit mesh's,
+// each side of the crease an open boundary (its corners keep their tags).
+TEST(InfiniteCreases, RefinedLevelsReloadWithTheSameSurface) {
+    test::Grid g = roof(false);
+    addCrease(g, 3, 0, 3, 6);
+    addCrease(g, 0, 2, 3, 2);
+    const far::Mesh mesh = far::Mesh::fromDescriptor(g.topology);
+    far::LimitStencilFactory original(mesh);
+    const_cast<far::Refiner&>(original.refiner()).refineTo(2);
+    const far::Refiner& r = original.refiner();
+    const std::vector<double> points = far::refinePoints(r, 2, g.positions, 3);
+    std::ostringstream out;
+    far::writeObj(out, r.mesh(2), points, nullptr, far::BoundaryInterpolation::EdgeAndCorner, nullptr,
+                  &r.vertexSharpness(2), &r.edgeSharpness(2));
+    const far::ObjData back = test::parseObjText(out.str());
+    const far::Mesh reloaded = far::Mesh::fromDescriptor(back.topology);
+    far::LimitStencilFactory again(reloaded);
+    const far::LimitPoints atVertices = far::applyLimitTable(original.createForVertices(2), g.positions, 3);
+    int compared = 0;
+    EXPECT_LT(test::reloadedCornerDistance(reloaded, again, points, atVertices, &compared), 1e-12);
+    EXPECT_EQ(compared, reloaded.numFaces());
+}
+
+// Through an EP: a crease along two opposite spokes of a valence-6 EP splits it into two boundary
+// EPs of three faces (docs/math.md §8), and the crease curve through it is still the B-spline of
+// the crease polygon, from both sides.
+TEST(InfiniteCreases, ThroughAnExtraordinaryVertex) {
+    far::ObjData obj = far::readObj(std::string(HNUSS_SOURCE_DIR) + "/examples/data/square_val6.obj");
+    for (size_t v = 0; v < obj.positions.size() / 3; ++v)
+        obj.positions[3 * v + 2] = 0.4 * std::abs(obj.positions[3 * v]  - 0.5) + 0.1 * obj.positions[3 * v + 1];
+    const far::Mesh plain = far::Mesh::fromDescriptor(obj.topology);
+    ASSERT_EQ(plain.valence(0), 6);
+    // The crease polygon: from the boundary along spoke 3's line to the EP, on along spoke 0's.
+    std::vector<int> polygon;
+    for (int slot : {3, 0}) {
+        std::vector<int> line{0};
+        int e = plain.vertexEdge(0, slot), cur = 0;
+        while (e >= 0) {
+            const int w = plain.otherVertex(e, cur);
+            line.push_back(w);
+            e = plain.isBoundaryVertex(w) ? -1 : plain.continuationEdge(w, e);
+            cur = w;
+        }
+        if (slot == 3) polygon.assign(line.rbegin(), line.rend());
+        else polygon.insert(polygon.end(), line.begin() + 1, line.end());
+    }
+    ASSERT_GE(polygon.size(), 5u);
+    for (size_t i = 0; i + 1 < polygon.size(); ++i) obj.topology.creases.push_back({polygon[i], polygon[i + 1], 10.0, 0});
+    const far::Mesh mesh = far::Mesh::fromDescriptor(obj.topology);
+    far::LimitStencilFactory factory(mesh);
+    std::vector<double> pts, intervals;
+    for (int v : polygon) pts.insert(pts.end(), obj.positions.begin() + 3 * v, obj.positions.begin() + 3 * v + 3);
+    for (size_t i = 0; i + 1 < polygon.size(); ++i)
+        for (int k = 0; k < mesh.valence(polygon[i]); ++k)
+            if (mesh.vertexNeighbor(polygon[i], k) == polygon[i + 1]) intervals.push_back(mesh.edgeInterval(mesh.vertexEdge(polygon[i], k)));
+    const int m = static_cast<int>(polygon.size());
+    const bspline_ref::Curve curve = bspline_ref::extendOpen(pts, m, 3, intervals);
+    double worst = 0, gap = 0;
+    const double corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    for (int i = 0; i + 1 < m; ++i) {
+        const int a = polygon[i], b = polygon[i + 1];
+        // Both faces of the edge, each with the point a fraction t from a to b.
+        std::vector<int> faces;
+        for (int f = 0; f < mesh.numFaces(); ++f) {
+            int ia = -1, ib = -1;
+            for (int k = 0; k < 4; ++k) {
+                if (mesh.faceVertex(f, k) == a) ia = k;
+                if (mesh.faceVertex(f, k) == b) ib = k;
+            }
+            if (ia >= 0 && ib >= 0 && (ib - ia + 4) % 2 == 1) faces.push_back(f * 16 + ia * 4 + ib);
+        }
+        ASSERT_EQ(faces.size(), 2u);
+        for (double t : {0.0, 0.4, 0.75}) {
+            std::vector<far::LimitLocation> at;
+            for (int code : faces) {
+                const int f = code / 16, ia = (code / 4) % 4, ib = code % 4;
+                at.push_back({f, corner[ia][0] + t * (corner[ib][0] - corner[ia][0]), corner[ia][1] + t * (corner[ib][1] - corner[ia][1])});
+            }
+            const far::LimitPoints p = far::applyLimitTable(factory.create(at), obj.positions, 3);
+            const double k0 = curve.knots[i + 2], k1 = curve.knots[i + 3];
+            const std::vector<double> x = bspline_ref::evaluate(curve, k0 + t * (k1 - k0));
+            for (int d = 0; d < 3; ++d) {
+                worst = std::max(worst, std::abs(p.position[d] - x[d]));
+                gap = std::max(gap, std::abs(p.position[d] - p.position[3 + d]));
+            }
+        }
+    }
+    EXPECT_LT(worst, 1e-12);
+    EXPECT_LT(gap, 1e-12);
+}
