@@ -4,6 +4,7 @@
 
 #include "error.h"
 #include "internal/corner_rule.h"
+#include "internal/crease_slit.h"
 #include "internal/smooth_corner.h"
 #include "limit_holes.h"
 #include "refiner.h"
@@ -74,6 +75,13 @@ std::vector<LimitElement> limitElements(const Mesh& control, int level, Boundary
         if (control.faceSize(f) != 4)
             throw Error("limit elements: face " + std::to_string(f) + " has " +
                         std::to_string(control.faceSize(f)) + " corners (only all-quad control meshes)");
+    // Each side of an infinitely sharp crease is an open boundary (internal/crease_slit.h): its
+    // squares are bicubic where its vertices' copies are regular boundary vertices or
+    // interpolated corners; where a copy is a cone point or a boundary EP they are not flagged yet.
+    if (const int v = firstIrregularCreaseVertex(control); v >= 0)
+        throw Error("limit elements: vertex " + std::to_string(v) +
+                    " on an infinitely sharp crease is a corner or an extraordinary point of its sides, where "
+                    "the elements are not supported yet");
     const int perSide = 1 << level;
     const double size = 1.0 / perSide;
     const std::vector<char> splitFace = level == 0 ? facesToSplitAtLevelZero(control, mode) : std::vector<char>();

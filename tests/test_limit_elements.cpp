@@ -260,3 +260,27 @@ TEST(LimitElements, AtConePointsOnlyTheCornerSquaresAreFlagged) {
         }
     }
 }
+
+// An infinitely sharp crease is a boundary on each side (far/internal/crease_slit.h): across a
+// grid, boundary to boundary, every square is bicubic and none is flagged. A T-junction makes a
+// cone point on one side, which the elements do not flag yet: refused, naming the vertex.
+TEST(LimitElements, BesideAStraightInfiniteCreaseEverySquareIsBicubic) {
+    hnuss::test::Grid g = hnuss::test::makeGrid(4);
+    g.topology.intervals = {{g.at(0, 0), g.at(1, 0), 2.0, 0}, {g.at(0, 1), g.at(0, 2), 0.6, 0}};
+    for (int j = 0; j < 4; ++j) g.topology.creases.push_back({g.at(2, j), g.at(2, j + 1), 10.0, 0});
+    const far::Mesh m = far::Mesh::fromDescriptor(g.topology);
+    far::LimitStencilFactory factory(m);
+    for (int level : {0, 1}) {
+        SCOPED_TRACE("level " + std::to_string(level));
+        EXPECT_EQ(checkListedSplits(m, factory, level).flagged, 0);
+    }
+    g.topology.creases.push_back({g.at(0, 2), g.at(1, 2), 10.0, 0});
+    g.topology.creases.push_back({g.at(1, 2), g.at(2, 2), 10.0, 0});
+    try {
+        far::limitElements(far::Mesh::fromDescriptor(g.topology), 1);
+        ADD_FAILURE() << "a T-junction of infinite creases was not refused";
+    } catch (const far::Error& e) {
+        EXPECT_NE(std::string(e.what()).find("vertex " + std::to_string(g.at(2, 2)) + " on an infinitely sharp crease"),
+                  std::string::npos) << e.what();
+    }
+}

@@ -111,4 +111,19 @@ CreaseSlit slitInfiniteCreases(const Mesh& m) {
     return out;
 }
 
+int firstIrregularCreaseVertex(const Mesh& m) {
+    if (!hasInfiniteCreases(m)) return -1;
+    const CreaseSlit slit = slitInfiniteCreases(m);
+    for (int c = 0; c < slit.mesh.numVertices(); ++c) {
+        const int p = slit.parent[c];
+        const bool creased = slit.mesh.isBoundaryVertex(c) && !m.isBoundaryVertex(p);
+        const bool onCrease = creased || (m.isBoundaryVertex(p) && slit.mesh.vertexFaceCount(c) < m.vertexFaceCount(p));
+        if (!onCrease) continue;
+        const int faces = slit.mesh.vertexFaceCount(c);
+        const bool held = !slit.sharpness.empty() && slit.sharpness[c] >= kInfiniteSharpness;
+        if (faces >= 3 || (held && faces == 2)) return p;
+    }
+    return -1;
+}
+
 }  // namespace hnuss::far

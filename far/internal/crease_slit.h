@@ -28,4 +28,9 @@ struct CreaseSlit {
 // Throws Error naming the vertex where the slit is not supported yet.
 CreaseSlit slitInfiniteCreases(const Mesh& m);
 
+// The first vertex of `m` whose slit makes a copy that is no regular boundary vertex or
+// interpolated corner of one face (a cone point, a held or plain boundary EP), or -1: there
+// the limit basis is not polynomial on the squares at that copy.
+int firstIrregularCreaseVertex(const Mesh& m);
+
 }  // namespace hnuss::far
