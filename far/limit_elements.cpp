@@ -77,7 +77,8 @@ std::vector<LimitElement> limitElements(const Mesh& control, int level, Boundary
                         std::to_string(control.faceSize(f)) + " corners (only all-quad control meshes)");
     // Each side of an infinitely sharp crease is an open boundary (internal/crease_slit.h): its
     // squares are bicubic where its vertices' copies are regular boundary vertices or
-    // interpolated corners; where a copy is a cone point or a boundary EP they are not flagged yet.
+    // interpolated corners; where a copy is a cone point, a boundary EP or a smooth corner they are
+    // not flagged yet.
     if (const int v = firstIrregularCreaseVertex(control); v >= 0)
         throw Error("limit elements: vertex " + std::to_string(v) +
                     " on an infinitely sharp crease is a corner or an extraordinary point of its sides, where "

@@ -10,6 +10,7 @@
 #include "internal/hybrid_step.h"
 #include "internal/memory_estimate.h"
 #include "internal/nurss_step.h"
+#include "internal/smooth_corner.h"
 
 namespace hnuss::far {
 
@@ -23,6 +24,11 @@ Refiner::Refiner(Mesh control, RefineOptions options) : options_(options) {
         for (int v = 0; v < control.numVertices(); ++v) base.sharpness.push_back(control.vertexSharpness(v));
     if (control.hasSharpEdges())
         for (int e = 0; e < control.numEdges(); ++e) base.edgeSharpness.push_back(control.edgeSharpness(e));
+    for (int v = 0; v < control.numVertices(); ++v)
+        if (isSmoothCorner(control, v, options_.boundaryInterpolation, base.sharpness)) {
+            if (base.smoothCorners.empty()) base.smoothCorners.assign(control.numVertices(), 0);
+            base.smoothCorners[v] = 1;
+        }
     base.fromPrevious = identityTable(control.numVertices());
     base.mesh = std::make_unique<Mesh>(std::move(control));
     levels_.push_back(std::move(base));
@@ -38,6 +44,15 @@ Refiner::Level Refiner::makeLevel(SplitResult&& s) {
 }
 
 namespace {
+
+// A vertex point keeps its parent's flag (a corner of one face stays one: docs/scheme.md "Numbering").
+std::vector<char> childSmoothCorners(const std::vector<char>& parent, const std::vector<ChildOrigin>& origins) {
+    if (parent.empty()) return {};
+    std::vector<char> out(origins.size(), 0);
+    for (size_t c = 0; c < origins.size(); ++c)
+        if (origins[c].kind == ChildKind::Vertex) out[c] = parent[origins[c].index];
+    return out;
+}
 
 std::string budgetHint() {
     return "RefineOptions::memoryBudgetBytes, hnuss --memory-budget GIB";
@@ -140,7 +155,9 @@ void Refiner::refineTo(int level) {
             // Non-quad faces: level 1 is one NURSS step, HNUSS starts from its all-quad mesh.
             checkEstimate(mesh(0), 0, level, true);
             checkBudget(mesh(0));
-            levels_.push_back(makeLevel(nurssStep(mesh(0), options_.boundaryInterpolation)));
+            Level nurss = makeLevel(nurssStep(mesh(0), options_.boundaryInterpolation));
+            nurss.smoothCorners = childSmoothCorners(levels_[0].smoothCorners, nurss.origins);
+            levels_.push_back(std::move(nurss));
             continue;
         }
         refineHybrid();
@@ -149,11 +166,12 @@ void Refiner::refineTo(int level) {
         checkEstimate(parent, maxLevel(), level, false);
         checkBudget(parent);
         const Level& from = first ? *hybrid_ : levels_[maxLevel()];
-        SplitResult split = splitStep(parent, options_, from.sharpness);
+        SplitResult split = splitStep(parent, options_, from.sharpness, from.smoothCorners);
         const std::vector<char> creaseRuled = applyCreaseRule(split, parent, from.edgeSharpness, from.sharpness);
         std::vector<double> sharpness = applyCornerRule(split, from.sharpness, creaseRuled);
         Level next = makeLevel(std::move(split));
         next.sharpness = std::move(sharpness);
+        next.smoothCorners = childSmoothCorners(from.smoothCorners, next.origins);
         if (!from.edgeSharpness.empty()) {
             next.mesh = std::make_unique<Mesh>(Mesh::fromFaceList(next.faces));
             next.faces = FaceList();
@@ -196,7 +214,25 @@ void Refiner::refineHybrid() {
         hybrid_->edgeSharpness = far::hybridEdgeSharpness(mesh(hybridBaseLevel_), levels_[hybridBaseLevel_].edgeSharpness,
                                                           *hybrid_->mesh, hybridParents_);
     }
+    // A smooth corner is never split into wedges (no line reaches a vertex of one face).
+    const std::vector<char>& base = levels_[hybridBaseLevel_].smoothCorners;
+    hybrid_->smoothCorners = std::move(h.smoothCorners);
+    if (!base.empty()) {
+        hybrid_->smoothCorners.resize(hybridParents_.size(), 0);
+        for (size_t w = 0; w < hybridParents_.size(); ++w) hybrid_->smoothCorners[w] |= base[hybridParents_[w]];
+    }
     firstLevelFallbacks_ = std::move(h.fallbacks);
+}
+
+const std::vector<char>& Refiner::smoothCorners(int level) const {
+    if (level < 0 || level > maxLevel())
+        throw Error("level " + std::to_string(level) + " has not been refined (max " + std::to_string(maxLevel()) + ")");
+    return levels_[level].smoothCorners;
+}
+
+const std::vector<char>& Refiner::hybridSmoothCorners() const {
+    if (!hybrid_) throw Error("the hybrid level has not been made");
+    return hybrid_->smoothCorners;
 }
 
 const std::vector<double>& Refiner::vertexSharpness(int level) const {

@@ -75,6 +75,11 @@ public:
     // Edge sharpness of crease tags (internal/crease_rule.h), per edge of that level's mesh, or empty.
     const std::vector<double>& edgeSharpness(int level) const;
     const std::vector<double>& hybridEdgeSharpness() const;
+    // Corners of one face whose boundary curve runs on through them (internal/smooth_corner.h):
+    // those edge-only smooths, and the one-face sides of infinitely sharp creases that turn
+    // (internal/crease_slit.h). Per vertex, or empty when there is none.
+    const std::vector<char>& smoothCorners(int level) const;
+    const std::vector<char>& hybridSmoothCorners() const;
     // The level the hybrid step was applied to: 0, or 1 after a NURSS pre-step.
     int hybridBaseLevel() const { return hybridBaseLevel_; }
     // EPs at which the selected first-level rule could not be applied (RefineOptions::
@@ -99,6 +104,7 @@ private:
         std::vector<int> childFaceOffsets;  // in the parent mesh's faces (hybrid for the first split)
         std::vector<double> sharpness;      // per vertex, empty without sharp vertices
         std::vector<double> edgeSharpness;  // per edge, empty without sharp edges
+        std::vector<char> smoothCorners;    // per vertex, empty without smooth corners
     };
     static Level makeLevel(SplitResult&& s);
     void checkRefinable();

@@ -79,15 +79,12 @@ TEST(Creases, TagsParseWithOpenSubdivsCounts) {
 
 TEST(Creases, WhatHasNoRuleYetIsRefusedNamingTheEdge) {
     Grid g = test::makeGrid(4);
-    // An infinitely sharp crease that ends inside (a dart), and one that turns at a regular vertex.
+    // An infinitely sharp crease that ends inside (a dart).
     g.topology.creases = {{g.at(1, 2), g.at(2, 2), 10.0, 0}};
     std::string e = errorOf([&] { far::Refiner r(far::Mesh::fromDescriptor(g.topology)); });
     EXPECT_NE(e.find("crease tag on edge "), std::string::npos) << e;
     EXPECT_NE(e.find("(sharpness 10): its vertex " + std::to_string(g.at(1, 2)) + " ends the crease inside the surface (a dart)"),
               std::string::npos) << e;
-    g.topology.creases = {{g.at(0, 2), g.at(1, 2), 10.0, 0}, {g.at(1, 2), g.at(1, 3), 10.0, 0}, {g.at(1, 3), g.at(1, 4), 10.0, 0}};
-    e = errorOf([&] { far::Refiner r(far::Mesh::fromDescriptor(g.topology)); });
-    EXPECT_NE(e.find("its vertex " + std::to_string(g.at(1, 2)) + " turns the crease"), std::string::npos) << e;
     const far::ObjData square = far::readObj(std::string(HNUSS_SOURCE_DIR) + "/examples/data/square_val5.obj");
     far::TopologyDescriptor t = square.topology;
     t.creases = {{0, 1, 1.0, 0}};

@@ -233,3 +233,105 @@ TEST(InfiniteCreases, ThroughAnExtraordinaryVertex) {
     EXPECT_LT(worst, 1e-12);
     EXPECT_LT(gap, 1e-12);
 }
+
+// A crease that turns at a vertex that is no corner leaves a side of one face there: its copy is a
+// smooth corner (docs/math.md §9), through which the crease curve runs on. On OpenSubdiv's
+// catmark_cube_creases2 layout (a cube, two opposite squares of edges and two edges joining them)
+// every corner is either such a turn at a valence-3 vertex (sides of 1 and 2 faces) or a corner
+// of three crease edges, so no EP is left and with uniform intervals the surface is OpenSubdiv's.
+TEST(InfiniteCreases, TurningCreasesOnACubeAreOpenSubdivs) {
+    if (!shape::haveCatmark()) GTEST_SKIP() << "built without OpenSubdiv";
+    far::ObjData obj = far::readObj(std::string(HNUSS_SOURCE_DIR) + "/examples/data/cube.obj");
+    for (size_t k = 0; k < obj.positions.size(); ++k) obj.positions[k] += 0.1 * std::sin(3.0 * k);
+    const far::Mesh plain = far::Mesh::fromDescriptor(obj.topology);
+    // Face 0's four edges, the opposite face's four, and two edges joining them.
+    const int f0 = 0;
+    int opposite = -1;
+    for (int f = 0; f < plain.numFaces() && opposite < 0; ++f) {
+        bool shares = false;
+        for (int a = 0; a < 4; ++a)
+            for (int b = 0; b < 4; ++b) shares |= plain.faceVertex(f, a) == plain.faceVertex(f0, b);
+        if (!shares) opposite = f;
+    }
+    ASSERT_GE(opposite, 0);
+    for (int f : {f0, opposite})
+        for (int k = 0; k < 4; ++k)
+            obj.topology.creases.push_back({plain.faceVertex(f, k), plain.faceVertex(f, (k + 1) % 4), 10.0, 0});
+    int joined = 0;
+    for (int e = 0; e < plain.numEdges() && joined < 2; ++e) {
+        const auto ends = plain.edgeVertices(e);
+        bool in0 = false, inOpp = false;
+        for (int k = 0; k < 4; ++k) {
+            in0 |= plain.faceVertex(f0, k) == ends[0] || plain.faceVertex(f0, k) == ends[1];
+            inOpp |= plain.faceVertex(opposite, k) == ends[0] || plain.faceVertex(opposite, k) == ends[1];
+        }
+        // An edge from face 0 to the opposite face, the two joined ones not sharing a vertex.
+        if (in0 && inOpp && (joined == 0 || (ends[0] != obj.topology.creases.back().vertex0 &&
+                                              ends[0] != obj.topology.creases.back().vertex1 &&
+                                              ends[1] != obj.topology.creases.back().vertex0 &&
+                                              ends[1] != obj.topology.creases.back().vertex1))) {
+            obj.topology.creases.push_back({ends[0], ends[1], 10.0, 0});
+            ++joined;
+        }
+    }
+    ASSERT_EQ(joined, 2);
+    test::CorpusMesh cm;
+    cm.name = "creased cube";
+    cm.topology = obj.topology;
+    cm.positions = obj.positions;
+    const test::LimitSamples cc = shape::sampleCatmarkOnControlFaces(cm, 4);
+    far::LimitStencilFactory factory(far::Mesh::fromDescriptor(obj.topology));
+    const far::LimitPoints ours = sample(factory, obj.positions, 4);
+    double worst = 0;
+    for (size_t k = 0; k < ours.position.size(); ++k) worst = std::max(worst, std::abs(ours.position[k] - cc.points.position[k]));
+    EXPECT_LT(worst, 1e-12);
+}
+
+// With non-uniform intervals: an L-shaped crease turning at a valence-4 vertex (sides of one and
+// three faces: a smooth corner and a boundary EP) is still one B-spline of its polygon from both
+// sides.
+TEST(InfiniteCreases, ATurningCreaseIsTheBSplineOfItsPolygon) {
+    test::Grid g = roof(false);
+    addCrease(g, 3, 0, 3, 3);
+    addCrease(g, 3, 3, 6, 3);
+    const far::Mesh mesh = far::Mesh::fromDescriptor(g.topology);
+    std::vector<int> polygon;
+    for (int j = 0; j <= 3; ++j) polygon.push_back(g.at(3, j));
+    for (int i = 4; i <= 6; ++i) polygon.push_back(g.at(i, 3));
+    std::vector<double> pts, intervals;
+    for (int v : polygon) pts.insert(pts.end(), g.positions.begin() + 3 * v, g.positions.begin() + 3 * v + 3);
+    for (size_t i = 0; i + 1 < polygon.size(); ++i)
+        for (int k = 0; k < mesh.valence(polygon[i]); ++k)
+            if (mesh.vertexNeighbor(polygon[i], k) == polygon[i + 1]) intervals.push_back(mesh.edgeInterval(mesh.vertexEdge(polygon[i], k)));
+    const int m = static_cast<int>(polygon.size());
+    ASSERT_EQ(intervals.size(), 6u);
+    const bspline_ref::Curve curve = bspline_ref::extendOpen(pts, m, 3, intervals);
+    far::LimitStencilFactory factory(mesh);
+    const double corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    double worst = 0, gap = 0;
+    for (int i = 0; i + 1 < m; ++i) {
+        const int a = polygon[i], b = polygon[i + 1];
+        for (double t : {0.0, 0.3, 0.8}) {
+            std::vector<far::LimitLocation> at;
+            for (int f = 0; f < mesh.numFaces(); ++f) {
+                int ia = -1, ib = -1;
+                for (int k = 0; k < 4; ++k) {
+                    if (mesh.faceVertex(f, k) == a) ia = k;
+                    if (mesh.faceVertex(f, k) == b) ib = k;
+                }
+                if (ia >= 0 && ib >= 0 && (ib - ia + 4) % 2 == 1)
+                    at.push_back({f, corner[ia][0] + t * (corner[ib][0] - corner[ia][0]), corner[ia][1] + t * (corner[ib][1] - corner[ia][1])});
+            }
+            ASSERT_EQ(at.size(), 2u);
+            const far::LimitPoints p = far::applyLimitTable(factory.create(at), g.positions, 3);
+            const double k0 = curve.knots[i + 2], k1 = curve.knots[i + 3];
+            const std::vector<double> x = bspline_ref::evaluate(curve, k0 + t * (k1 - k0));
+            for (int d = 0; d < 3; ++d) {
+                worst = std::max(worst, std::abs(p.position[d] - x[d]));
+                gap = std::max(gap, std::abs(p.position[d] - p.position[3 + d]));
+            }
+        }
+    }
+    EXPECT_LT(worst, 1e-12);
+    EXPECT_LT(gap, 1e-12);
+}

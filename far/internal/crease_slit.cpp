@@ -54,17 +54,9 @@ CreaseSlit slitInfiniteCreases(const Mesh& m) {
             copies = boundary ? 1 + static_cast<int>(slots.size()) : static_cast<int>(slots.size());
             // Three sharp edges or more (boundary edges count), or a corner tag of 10, make a
             // corner (OpenSubdiv's rule): its copies are held. Through any other crease vertex the
-            // crease curve runs on, which a side of one face cannot follow (its copy would be a
-            // corner of one face, which the mirrored phantoms interpolate).
+            // crease curve runs on: a side of one face there is a smooth corner.
             const int sharpEdges = static_cast<int>(slots.size()) + (boundary ? 2 : 0);
             if (sharpEdges >= 3) s = kInfiniteSharpness;
-            if (s < kInfiniteSharpness)
-                for (int i = 0; i < copies; ++i) {
-                    const int next = slots[(i + 1) % copies], here = slots[i];
-                    if ((next - here + n) % n == 1)
-                        throw Error(at(m, v, e) + " turns the crease with one face on the inside; an infinitely "
-                                    "sharp crease that does so is not supported yet");
-                }
         }
         for (int j = 0; j < faces; ++j) {
             int sector = 0;
@@ -77,10 +69,15 @@ CreaseSlit slitInfiniteCreases(const Mesh& m) {
             }
             copyOfCorner[m.vertexCorner(v, j)] = first + sector;
         }
+        std::vector<int> sectorFaces(copies, 0);
+        for (int j = 0; j < faces; ++j) ++sectorFaces[copyOfCorner[m.vertexCorner(v, j)] - first];
         for (int c = 0; c < copies; ++c) {
             out.parent.push_back(v);
             sharpness.push_back(s);
             anySharp |= s > 0.0;
+            const bool smooth = !slots.empty() && s < kInfiniteSharpness && sectorFaces[c] == 1;
+            if (smooth && out.smoothCorner.empty()) out.smoothCorner.assign(out.parent.size() - 1, 0);
+            if (!out.smoothCorner.empty()) out.smoothCorner.push_back(smooth);
         }
     }
 
@@ -121,7 +118,8 @@ int firstIrregularCreaseVertex(const Mesh& m) {
         if (!onCrease) continue;
         const int faces = slit.mesh.vertexFaceCount(c);
         const bool held = !slit.sharpness.empty() && slit.sharpness[c] >= kInfiniteSharpness;
-        if (faces >= 3 || (held && faces == 2)) return p;
+        const bool smooth = !slit.smoothCorner.empty() && slit.smoothCorner[c];
+        if (faces >= 3 || (held && faces == 2) || smooth) return p;
     }
     return -1;
 }

@@ -23,14 +23,17 @@ struct CreaseSlit {
     std::vector<int> parent;      // vertex of `m` of each copy
     std::vector<double> sharpness;      // per copy (corners: 10), empty when none
     std::vector<double> edgeSharpness;  // per edge of `mesh` (finite creases), empty when none
+    // Per copy, or empty: a side of one face where the crease turns at a vertex that is no
+    // corner; the crease curve runs on through it (a smooth corner, smooth_corner.h).
+    std::vector<char> smoothCorner;
 };
 
 // Throws Error naming the vertex where the slit is not supported yet.
 CreaseSlit slitInfiniteCreases(const Mesh& m);
 
 // The first vertex of `m` whose slit makes a copy that is no regular boundary vertex or
-// interpolated corner of one face (a cone point, a held or plain boundary EP), or -1: there
-// the limit basis is not polynomial on the squares at that copy.
+// interpolated corner of one face (a cone point, a held or plain boundary EP, a smooth corner),
+// or -1: there the limit basis is not polynomial on the squares at that copy.
 int firstIrregularCreaseVertex(const Mesh& m);
 
 }  // namespace hnuss::far

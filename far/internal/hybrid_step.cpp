@@ -35,6 +35,10 @@ HybridResult hybridStepOfSlit(const Mesh& m, const RefineOptions& options) {
     out.slit = true;
     out.vertexSharpness = hybridSharpness(slit.sharpness, h.parents, h.table);
     out.edgeSharpness = hybridEdgeSharpness(slit.mesh, slit.edgeSharpness, h.mesh, h.parents);
+    if (!slit.smoothCorner.empty()) {
+        out.smoothCorners.assign(h.parents.size(), 0);
+        for (size_t w = 0; w < h.parents.size(); ++w) out.smoothCorners[w] = slit.smoothCorner[h.parents[w]];
+    }
     StencilBuilder rows(m.numVertices(), static_cast<int>(h.parents.size()));
     for (int r = 0; r < h.table.numStencils(); ++r) {
         for (int k = 0; k < h.table.sizes[r]; ++k) {
@@ -60,7 +64,7 @@ HybridResult hybridStep(const Mesh& m, const RefineOptions& options) {
     if (isRefinedLevel(m)) {
         // The first level was made already: the corners of its zero polygons are no EPs to
         // replace (a boundary k-gon's corner looks like one); the splits take it from here.
-        HybridResult same{m, identityTable(m.numVertices()), {}, {}, false, {}, {}};
+        HybridResult same{m, identityTable(m.numVertices()), {}, {}, false, {}, {}, {}};
         same.parents.resize(m.numVertices());
         for (int v = 0; v < m.numVertices(); ++v) same.parents[v] = v;
         return same;
@@ -139,7 +143,7 @@ HybridResult hybridStep(const Mesh& m, const RefineOptions& options) {
 
     HybridResult result{Mesh::fromFacesAndIntervals(static_cast<int>(parents.size()), counts, indices,
                                                     intervals),
-                        rows.take(), std::move(parents), std::move(fallbacks), false, {}, {}};
+                        rows.take(), std::move(parents), std::move(fallbacks), false, {}, {}, {}};
     return result;
 }
 

@@ -22,6 +22,7 @@ struct HybridResult {
     // the hybrid vertices' and edges' sharpness then comes from the slit mesh, not the control's.
     bool slit = false;
     std::vector<double> vertexSharpness, edgeSharpness;
+    std::vector<char> smoothCorners;  // per hybrid vertex: a one-face side of a turning crease
 };
 
 // Whether `m` is a refined level read back (it holds an extraordinary zero face, split_classes.h):

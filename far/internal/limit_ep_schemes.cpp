@@ -155,7 +155,6 @@ bool LimitStencilFactory::Impl::buildSchemes(int K0) {
     schemeOfCornerFace.clear();
     sectorOfCornerFace.clear();
     const Mesh& m = refiner.mesh(K0);
-    const BoundaryInterpolation mode = refiner.options().boundaryInterpolation;
     const std::vector<double>& sharpK0 = refiner.vertexSharpness(K0);
     for (int centre = 0; centre < m.numFaces() + m.numVertices(); ++centre) {
         // A scheme around an extraordinary zero face, or around a corner that edge-only smooths
@@ -163,7 +162,8 @@ bool LimitStencilFactory::Impl::buildSchemes(int K0) {
         const int f = centre < m.numFaces() ? centre : -1, vertex = f < 0 ? centre - m.numFaces() : -1;
         if (f >= 0 && !isExtraordinaryZeroFace(m, f)) continue;
         const bool cone = vertex >= 0 && isInfiniteCorner(m, vertex, sharpK0);
-        if (vertex >= 0 && !cone && !isSmoothCorner(m, vertex, mode, sharpK0)) continue;
+        const std::vector<char>& smoothK0 = refiner.smoothCorners(K0);
+        if (vertex >= 0 && !cone && !(!smoothK0.empty() && smoothK0[vertex])) continue;
         if (vertex >= 0 && !cone && !sharpK0.empty() && sharpK0[vertex] > 0.0) return false;  // held by a corner tag still
         const int depthOfPicks = (f < 0 || isBoundaryNgon(m, f)) ? 2 : 1;
         // An extraordinary zero n-gon (or a boundary EP's k-gon): its corners' sector faces, each

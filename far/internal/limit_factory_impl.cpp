@@ -66,11 +66,9 @@ LimitStencilFactory::Impl::Impl(const Mesh& control, RefineOptions options, bool
                 }
     }
     controlHoles = limitHoles(m0, options.boundaryInterpolation);
-    for (int v = 0; v < m0.numVertices(); ++v) {
-        hasSmoothCorners |= isSmoothCorner(m0, v, options.boundaryInterpolation, {}) &&
-                            m0.vertexSharpness(v) < kInfiniteSharpness;
-        hasInfiniteCorners |= isInfiniteCorner(m0, v, refiner.vertexSharpness(0));
-    }
+    for (int v = 0; v < m0.numVertices(); ++v) hasInfiniteCorners |= isInfiniteCorner(m0, v, refiner.vertexSharpness(0));
+    // Smooth corners: edge-only's, and the one-face sides of turning creases (crease_slit.h).
+    hasSmoothCorners = !refiner.smoothCorners(0).empty() || !refiner.hybridSmoothCorners().empty();
     // The corners of infinitely sharp creases have their sharpness from the slit (crease_slit.h).
     const Mesh& h0 = refiner.hybridMesh();
     for (int v = 0; v < h0.numVertices() && !hasInfiniteCorners; ++v)
@@ -132,6 +130,8 @@ Sparse LimitStencilFactory::Impl::applyRows(const StencilTable<double>& t, const
 
 namespace {
 
+bool isFlagged(const std::vector<char>& flags, int v) { return !flags.empty() && flags[v]; }
+
 // Corner or crease tags not yet run out at vertex v: its point is not knot insertion at this split.
 // A corner of one face that the tag leaves the interpolated corner of the mirrored phantoms (every
 // mode but edge-only, and there sharpness 10) is knot insertion in that sense.
@@ -161,8 +161,7 @@ const LimitStencilFactory::Impl::DirectPatch& LimitStencilFactory::Impl::directP
     for (int i = 0; i < 16 && direct; ++i) {
         direct = grid.vertex[i] >= 0 &&
                  !touchesSharpness(refiner.mesh(base), grid.vertex[i], sharp, creases, refiner.options().boundaryInterpolation) &&
-                 !(hasSmoothCorners && isSmoothCorner(refiner.mesh(base), grid.vertex[i],
-                                                      refiner.options().boundaryInterpolation, sharp));
+                 !isFlagged(refiner.smoothCorners(base), grid.vertex[i]);
         for (int j = 0; j < i && direct; ++j) direct = grid.vertex[j] != grid.vertex[i];
     }
     d.state = direct ? 1 : -1;
@@ -213,11 +212,9 @@ const LimitStencilFactory::Impl::CachedPatch& LimitStencilFactory::Impl::cachedP
         // one that holds a smooth corner (§9): the boundary curve turns there.
         PatchGrid grid;
         gatherGrid(m, face, false, grid);
-        const BoundaryInterpolation mode = refiner.options().boundaryInterpolation;
-        const std::vector<double>& sharp = hybrid ? refiner.hybridVertexSharpness() : refiner.vertexSharpness(level);
+        const std::vector<char>& smooth = hybrid ? refiner.hybridSmoothCorners() : refiner.smoothCorners(level);
         for (int x : grid.vertex)
-            if (x >= 0 && (touchesBoundaryNgon(m, x) || (hasSmoothCorners && isSmoothCorner(m, x, mode, sharp))))
-                c.regular = false;
+            if (x >= 0 && (touchesBoundaryNgon(m, x) || isFlagged(smooth, x))) c.regular = false;
     }
     if (c.regular)
         for (Sparse& pt : c.patch.points) pt = expand(std::move(pt), level, hybrid, sourceLevel);

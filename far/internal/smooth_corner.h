@@ -2,7 +2,9 @@
 // A corner of one face that OpenSubdiv's edge-only boundary mode smooths (docs/scheme.md "Smooth
 // corners"): the boundary curve runs through it as through any boundary vertex, so the curve's
 // rules there see the other boundary edge where edge-and-corner sees the mirrored phantom. A
-// corner tag of sharpness 10 or more makes it an interpolated corner again.
+// corner tag of sharpness 10 or more makes it an interpolated corner again. The one-face sides of
+// turning infinite creases are smooth corners too (crease_slit.h); Refiner::smoothCorners has
+// both, per level.
 #include <vector>
 
 #include "../mesh.h"

@@ -147,11 +147,14 @@ bool isExtraordinaryZeroFace(const Mesh& m, int f) {
     return (classifyFace(m, f) == FaceClass::Zero && m.faceSize(f) != 4) || isBoundaryNgon(m, f);
 }
 
-SplitLevel classifyForSplit(const Mesh& m, const RefineOptions& options, const std::vector<double>& sharpness) {
+SplitLevel classifyForSplit(const Mesh& m, const RefineOptions& options, const std::vector<double>& sharpness,
+                            const std::vector<char>* smoothCorners) {
     SplitLevel s{m, options, {}, {}, {}, {}, {}, {}, {}, {}};
     classifyFaces(s);
     findZeroFaceCorners(s);
-    if (options.boundaryInterpolation == BoundaryInterpolation::EdgeOnly) {
+    if (smoothCorners) {
+        s.smoothCorner = *smoothCorners;
+    } else if (options.boundaryInterpolation == BoundaryInterpolation::EdgeOnly) {
         s.smoothCorner.assign(m.numVertices(), 0);
         for (int v = 0; v < m.numVertices(); ++v)
             s.smoothCorner[v] = isSmoothCorner(m, v, options.boundaryInterpolation, sharpness);

@@ -73,7 +73,10 @@ bool isBoundaryNgon(const Mesh& m, int f);
 
 // Classifies every face, vertex and edge of `m` (whose vertices have `sharpness`, empty: none);
 // throws Error naming the first face or vertex the split cannot handle.
+// `smoothCorners` (Refiner::smoothCorners) replaces edge-only's corners taken from `options`
+// where given.
 SplitLevel classifyForSplit(const Mesh& m, const RefineOptions& options,
-                            const std::vector<double>& sharpness = {});
+                            const std::vector<double>& sharpness = {},
+                            const std::vector<char>* smoothCorners = nullptr);
 
 }  // namespace hnuss::far

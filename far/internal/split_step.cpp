@@ -25,10 +25,11 @@ void checkAgainstEstimate(const LevelCounts& expected, int64_t vertices, int64_t
 
 }  // namespace
 
-SplitResult splitStep(const Mesh& m, const RefineOptions& options, const std::vector<double>& sharpness) {
+SplitResult splitStep(const Mesh& m, const RefineOptions& options, const std::vector<double>& sharpness,
+                      const std::vector<char>& smoothCorners) {
     const int nv = m.numVertices();
     // Every face, vertex and edge classified once; rules are looked up by class below.
-    const SplitLevel level = classifyForSplit(m, options, sharpness);
+    const SplitLevel level = classifyForSplit(m, options, sharpness, &smoothCorners);
     const std::vector<FaceClass>& split = level.faces;
     const LevelCounts expected = splitCounts(countsOf(m));
 

@@ -25,6 +25,8 @@ struct SplitResult {
 
 // `sharpness`: the parent's vertex sharpness (empty: none); only whether a one-face corner is
 // infinitely sharp matters here (smooth_corner.h), the corner rule does the rest.
-SplitResult splitStep(const Mesh& parent, const RefineOptions& options, const std::vector<double>& sharpness = {});
+// `smoothCorners`: the parent's (Refiner::smoothCorners), or empty to take edge-only's from `options`.
+SplitResult splitStep(const Mesh& parent, const RefineOptions& options, const std::vector<double>& sharpness = {},
+                      const std::vector<char>& smoothCorners = {});
 
 }  // namespace hnuss::far
