@@ -32,9 +32,11 @@ bool isSpokeNextToBoundary(const Mesh& m, int v, int e) {
 // The children of face f's corner square at corner c that continue it along a boundary EP's first
 // or last interior spoke, or along both boundary edges of a smooth corner (docs/math.md §9; bits
 // by child = face corner).
-int fineChildrenAt(const Mesh& m, int f, int c, BoundaryInterpolation mode) {
+int fineChildrenAt(const Mesh& m, int f, int c, BoundaryInterpolation mode, const std::vector<SlitCorner>& slit) {
     const int v = m.faceVertex(f, c);
-    if (smoothCorner(m, v, mode)) return 1 << ((c + 1) % 4) | 1 << ((c + 3) % 4);
+    const SlitCorner kind = slit.empty() ? SlitCorner::Untouched : slit[m.faceOffset(f) + c];
+    if (smoothCorner(m, v, mode) || kind == SlitCorner::Smooth) return 1 << ((c + 1) % 4) | 1 << ((c + 3) % 4);
+    if (kind != SlitCorner::Untouched) return 0;  // a cone point, or a plain side
     if (!isBoundaryEp(m, v)) return 0;
     int bits = 0;
     if (isSpokeNextToBoundary(m, v, m.faceEdge(f, c))) bits |= 1 << ((c + 1) % 4);
@@ -44,11 +46,11 @@ int fineChildrenAt(const Mesh& m, int f, int c, BoundaryInterpolation mode) {
 
 // Level 0: the faces that continue a boundary EP's corner face along those spokes (across the
 // corner face's side at the spoke's far end).
-std::vector<char> facesToSplitAtLevelZero(const Mesh& m, BoundaryInterpolation mode) {
+std::vector<char> facesToSplitAtLevelZero(const Mesh& m, BoundaryInterpolation mode, const std::vector<SlitCorner>& slit) {
     std::vector<char> split(m.numFaces(), 0);
     for (int f = 0; f < m.numFaces(); ++f)
         for (int c = 0; c < 4; ++c) {
-            const int bits = fineChildrenAt(m, f, c, mode);
+            const int bits = fineChildrenAt(m, f, c, mode, slit);
             for (int j = 0; j < 4; ++j) {
                 if (!(bits & (1 << j))) continue;
                 // Child j = c + 1: the far side is f's side j -> j + 1; child j = c - 1: side j - 1 -> j.
@@ -75,17 +77,18 @@ std::vector<LimitElement> limitElements(const Mesh& control, int level, Boundary
         if (control.faceSize(f) != 4)
             throw Error("limit elements: face " + std::to_string(f) + " has " +
                         std::to_string(control.faceSize(f)) + " corners (only all-quad control meshes)");
-    // Each side of an infinitely sharp crease is an open boundary (internal/crease_slit.h): its
-    // squares are bicubic where its vertices' copies are regular boundary vertices or
-    // interpolated corners; where a copy is a cone point, a boundary EP or a smooth corner they are
-    // not flagged yet.
-    if (const int v = firstIrregularCreaseVertex(control); v >= 0)
-        throw Error("limit elements: vertex " + std::to_string(v) +
-                    " on an infinitely sharp crease is a corner or an extraordinary point of its sides, where "
-                    "the elements are not supported yet");
+    // Each side of an infinitely sharp crease is an open boundary (internal/crease_slit.h): a
+    // corner whose copy is a cone point or a smooth corner is flagged as those are; a boundary EP
+    // copy is not flagged yet.
+    const std::vector<SlitCorner> slit = slitCornerKinds(control);
+    for (size_t h = 0; h < slit.size(); ++h)
+        if (slit[h] == SlitCorner::Extraordinary)
+            throw Error("limit elements: vertex " + std::to_string(control.heVertex(static_cast<int>(h))) +
+                        " on an infinitely sharp crease is an extraordinary point of one of its sides, where the "
+                        "elements are not supported yet");
     const int perSide = 1 << level;
     const double size = 1.0 / perSide;
-    const std::vector<char> splitFace = level == 0 ? facesToSplitAtLevelZero(control, mode) : std::vector<char>();
+    const std::vector<char> splitFace = level == 0 ? facesToSplitAtLevelZero(control, mode, slit) : std::vector<char>();
     const std::vector<char> holes = limitHoles(control, mode);
     std::vector<LimitElement> out;
     for (int f = 0; f < control.numFaces(); ++f) {
@@ -94,11 +97,16 @@ std::vector<LimitElement> limitElements(const Mesh& control, int level, Boundary
             control.edgeInterval(control.faceEdge(f, 1)) == 0.0)
             continue;
         int faceEps = 0, fine[4] = {0, 0, 0, 0};
-        for (int j = 0; j < 4; ++j)
-            if (isExtraordinaryPoint(control, control.faceVertex(f, j), mode)) {
+        for (int j = 0; j < 4; ++j) {
+            // On a crease the corner is what its side's copy is; elsewhere what the vertex is.
+            const SlitCorner kind = slit.empty() ? SlitCorner::Untouched : slit[control.faceOffset(f) + j];
+            const bool flagged = kind == SlitCorner::Untouched ? isExtraordinaryPoint(control, control.faceVertex(f, j), mode)
+                                                               : kind == SlitCorner::Cone || kind == SlitCorner::Smooth;
+            if (flagged) {
                 faceEps |= 1 << j;
-                fine[j] = fineChildrenAt(control, f, j, mode);
+                fine[j] = fineChildrenAt(control, f, j, mode, slit);
             }
+        }
         // Level >= 1: the squares next to a corner square that must be split, within the face.
         std::vector<char> split(static_cast<size_t>(perSide) * perSide, level == 0 ? splitFace[f] : 0);
         if (level >= 1)

@@ -261,26 +261,79 @@ TEST(LimitElements, AtConePointsOnlyTheCornerSquaresAreFlagged) {
     }
 }
 
+namespace {
+
+// Crease tags of sharpness 10 along the line of spoke `slot` of vertex v, out to the boundary.
+void creaseAlongSpoke(const far::Mesh& m, int v, int slot, far::TopologyDescriptor& t) {
+    int e = m.vertexEdge(v, slot), cur = v;
+    while (e >= 0) {
+        const int w = m.otherVertex(e, cur);
+        t.creases.push_back({cur, w, 10.0, 0});
+        e = m.isBoundaryVertex(w) ? -1 : m.continuationEdge(w, e);
+        cur = w;
+    }
+}
+
+}  // namespace
+
 // An infinitely sharp crease is a boundary on each side (far/internal/crease_slit.h): across a
 // grid, boundary to boundary, every square is bicubic and none is flagged. A T-junction makes a
-// cone point on one side, which the elements do not flag yet: refused, naming the vertex.
-TEST(LimitElements, BesideAStraightInfiniteCreaseEverySquareIsBicubic) {
-    hnuss::test::Grid g = hnuss::test::makeGrid(4);
-    g.topology.intervals = {{g.at(0, 0), g.at(1, 0), 2.0, 0}, {g.at(0, 1), g.at(0, 2), 0.6, 0}};
-    for (int j = 0; j < 4; ++j) g.topology.creases.push_back({g.at(2, j), g.at(2, j + 1), 10.0, 0});
-    const far::Mesh m = far::Mesh::fromDescriptor(g.topology);
-    far::LimitStencilFactory factory(m);
-    for (int level : {0, 1}) {
-        SCOPED_TRACE("level " + std::to_string(level));
-        EXPECT_EQ(checkListedSplits(m, factory, level).flagged, 0);
+// cone point of its two-face side (flagged, like a cone point: only its corner squares are not
+// bicubic). A crease turning at a valence-3 EP (square_val3, along spokes 0 and 1) leaves a side
+// of one face, a smooth corner (flagged, with the squares along its two crease edges split, as at
+// a smooth corner), and one of two faces, regular. A turn at a valence-4 vertex makes a boundary EP
+// of its three-face side, which the elements do not flag yet: refused, naming the vertex.
+TEST(LimitElements, BesideInfiniteCreasesTheFlagsMakeEverySquareBicubic) {
+    struct Case {
+        const char* name;
+        int flagged, split, fine;
+    };
+    for (const Case c : {Case{"straight", 0, 0, 0}, Case{"T-junction", 2, 0, 0}, Case{"turn at a valence-3 EP", 1, 2, 2 * 3}}) {
+        const std::string name = c.name;
+        far::TopologyDescriptor t;
+        if (name == "turn at a valence-3 EP") {
+            t = far::readObj(dataPath("square_val3.obj")).topology;
+            const far::Mesh plain = far::Mesh::fromDescriptor(t);
+            ASSERT_EQ(plain.valence(0), 3);
+            // Different intervals on the two crease spokes' strips: the splits are needed.
+            t.intervals = {{0, plain.vertexNeighbor(0, 0), 2.5, 0}, {0, plain.vertexNeighbor(0, 1), 0.7, 0}};
+            creaseAlongSpoke(plain, 0, 0, t);
+            creaseAlongSpoke(plain, 0, 1, t);
+        } else {
+            hnuss::test::Grid g = hnuss::test::makeGrid(6);
+            g.topology.intervals = {{g.at(0, 0), g.at(1, 0), 2.0, 0}, {g.at(0, 1), g.at(0, 2), 0.6, 0},
+                                    {g.at(0, 3), g.at(0, 4), 1.7, 0}};
+            const far::Mesh plain = far::Mesh::fromDescriptor(g.topology);
+            t = g.topology;
+            const int mid = g.at(3, 3);
+            for (int slot = 0; slot < 4; ++slot)
+                if (plain.vertexNeighbor(mid, slot) == g.at(3, 4) || plain.vertexNeighbor(mid, slot) == g.at(3, 2))
+                    creaseAlongSpoke(plain, mid, slot, t);
+            if (name == "T-junction")
+                for (int slot = 0; slot < 4; ++slot)
+                    if (plain.vertexNeighbor(mid, slot) == g.at(2, 3)) creaseAlongSpoke(plain, mid, slot, t);
+        }
+        const far::Mesh m = far::Mesh::fromDescriptor(t);
+        far::LimitStencilFactory factory(m);
+        for (int level : {0, 1}) {
+            SCOPED_TRACE(name + ", level " + std::to_string(level));
+            const SplitCounts n = checkListedSplits(m, factory, level);
+            EXPECT_EQ(n.flagged, c.flagged);
+            EXPECT_EQ(n.split, c.split);
+            EXPECT_EQ(n.fine, c.fine);
+        }
     }
-    g.topology.creases.push_back({g.at(0, 2), g.at(1, 2), 10.0, 0});
-    g.topology.creases.push_back({g.at(1, 2), g.at(2, 2), 10.0, 0});
+    hnuss::test::Grid g = hnuss::test::makeGrid(6);
+    const far::Mesh plain = far::Mesh::fromDescriptor(g.topology);
+    for (int slot = 0; slot < 4; ++slot)
+        if (plain.vertexNeighbor(g.at(3, 3), slot) == g.at(3, 2) || plain.vertexNeighbor(g.at(3, 3), slot) == g.at(4, 3))
+            creaseAlongSpoke(plain, g.at(3, 3), slot, g.topology);
     try {
         far::limitElements(far::Mesh::fromDescriptor(g.topology), 1);
-        ADD_FAILURE() << "a T-junction of infinite creases was not refused";
+        ADD_FAILURE() << "a crease turning at a valence-4 vertex was not refused";
     } catch (const far::Error& e) {
-        EXPECT_NE(std::string(e.what()).find("vertex " + std::to_string(g.at(2, 2)) + " on an infinitely sharp crease"),
+        EXPECT_NE(std::string(e.what()).find("vertex " + std::to_string(g.at(3, 3)) +
+                                             " on an infinitely sharp crease is an extraordinary point"),
                   std::string::npos) << e.what();
     }
 }

@@ -36,7 +36,8 @@ CreaseSlit slitInfiniteCreases(const Mesh& m) {
     CreaseSlit out;
     std::vector<int> copyOfCorner(m.numHalfEdges(), -1);
     std::vector<double> sharpness;
-    bool anySharp = false;
+    std::vector<char> smoothCorner;
+    bool anySharp = false, anySmooth = false;
     for (int v = 0; v < m.numVertices(); ++v) {
         const int n = m.valence(v), faces = m.vertexFaceCount(v);
         const bool boundary = m.isBoundaryVertex(v);
@@ -76,8 +77,8 @@ CreaseSlit slitInfiniteCreases(const Mesh& m) {
             sharpness.push_back(s);
             anySharp |= s > 0.0;
             const bool smooth = !slots.empty() && s < kInfiniteSharpness && sectorFaces[c] == 1;
-            if (smooth && out.smoothCorner.empty()) out.smoothCorner.assign(out.parent.size() - 1, 0);
-            if (!out.smoothCorner.empty()) out.smoothCorner.push_back(smooth);
+            smoothCorner.push_back(smooth);
+            anySmooth |= smooth;
         }
     }
 
@@ -102,26 +103,30 @@ CreaseSlit slitInfiniteCreases(const Mesh& m) {
     for (int f = 0; f < m.numFaces(); ++f)
         if (m.isHole(f)) d.holeFaces.push_back(f);
     out.mesh = Mesh::fromDescriptor(d);
+    out.copyOfCorner = std::move(copyOfCorner);
     if (anySharp) out.sharpness = std::move(sharpness);
+    if (anySmooth) out.smoothCorner = std::move(smoothCorner);
     if (out.mesh.hasSharpEdges())
         for (int e = 0; e < out.mesh.numEdges(); ++e) out.edgeSharpness.push_back(out.mesh.edgeSharpness(e));
     return out;
 }
 
-int firstIrregularCreaseVertex(const Mesh& m) {
-    if (!hasInfiniteCreases(m)) return -1;
+std::vector<SlitCorner> slitCornerKinds(const Mesh& m) {
+    if (!hasInfiniteCreases(m)) return {};
     const CreaseSlit slit = slitInfiniteCreases(m);
-    for (int c = 0; c < slit.mesh.numVertices(); ++c) {
-        const int p = slit.parent[c];
-        const bool creased = slit.mesh.isBoundaryVertex(c) && !m.isBoundaryVertex(p);
-        const bool onCrease = creased || (m.isBoundaryVertex(p) && slit.mesh.vertexFaceCount(c) < m.vertexFaceCount(p));
-        if (!onCrease) continue;
+    std::vector<SlitCorner> kinds(m.numHalfEdges(), SlitCorner::Untouched);
+    for (int h = 0; h < m.numHalfEdges(); ++h) {
+        const int c = slit.copyOfCorner[h], p = slit.parent[c];
         const int faces = slit.mesh.vertexFaceCount(c);
+        const bool onCrease = slit.mesh.isBoundaryVertex(c) && (!m.isBoundaryVertex(p) || faces < m.vertexFaceCount(p));
+        if (!onCrease) continue;
+        kinds[h] = SlitCorner::Plain;
         const bool held = !slit.sharpness.empty() && slit.sharpness[c] >= kInfiniteSharpness;
-        const bool smooth = !slit.smoothCorner.empty() && slit.smoothCorner[c];
-        if (faces >= 3 || (held && faces == 2) || smooth) return p;
+        if (!slit.smoothCorner.empty() && slit.smoothCorner[c]) kinds[h] = SlitCorner::Smooth;
+        else if (faces >= 3) kinds[h] = SlitCorner::Extraordinary;
+        else if (held && faces == 2) kinds[h] = SlitCorner::Cone;
     }
-    return -1;
+    return kinds;
 }
 
 }  // namespace hnuss::far
