@@ -1,5 +1,6 @@
 #include "limit_elements.h"
 
+#include <optional>
 #include <string>
 
 #include "error.h"
@@ -18,9 +19,24 @@ constexpr int kCornerU[4] = {0, 1, 1, 0}, kCornerV[4] = {0, 0, 1, 1};
 
 bool isBoundaryEp(const Mesh& m, int v) { return m.isBoundaryVertex(v) && m.vertexFaceCount(v) >= 3; }
 
-bool smoothCorner(const Mesh& m, int v, BoundaryInterpolation mode) {
-    return isSmoothCorner(m, v, mode, {}) && m.vertexSharpness(v) < kInfiniteSharpness;
-}
+// The mesh the elements read their corners from: the control mesh, or where it has infinitely
+// sharp creases the mesh slit along them (internal/crease_slit.h: the same faces and corner
+// order, each side of a crease an open boundary), with its smooth corners (edge-only's, and the
+// one-face sides of turning creases).
+struct Corners {
+    const Mesh* mesh = nullptr;
+    BoundaryInterpolation mode = BoundaryInterpolation::EdgeAndCorner;
+    std::vector<char> smooth;  // per vertex of *mesh, or empty
+    bool isSmooth(int v) const {
+        return (!smooth.empty() && smooth[v]) ||
+               (isSmoothCorner(*mesh, v, mode, {}) && mesh->vertexSharpness(v) < kInfiniteSharpness);
+    }
+    bool isExtraordinary(int v) const {
+        const Mesh& m = *mesh;
+        if (isSmooth(v) || isInfiniteCorner(m, v, m.vertexSharpness(v))) return true;
+        return m.isBoundaryVertex(v) ? isBoundaryEp(m, v) : m.valence(v) != 4;
+    }
+};
 
 // Whether edge e at boundary EP v is its first or last interior spoke (slots 1 and valence - 2:
 // slots 0 and valence - 1 are the boundary edges, far/mesh.h).
@@ -31,13 +47,12 @@ bool isSpokeNextToBoundary(const Mesh& m, int v, int e) {
 
 // The children of face f's corner square at corner c that continue it along a boundary EP's first
 // or last interior spoke, or along both boundary edges of a smooth corner (docs/math.md §9; bits
-// by child = face corner).
-int fineChildrenAt(const Mesh& m, int f, int c, BoundaryInterpolation mode, const std::vector<SlitCorner>& slit) {
+// by child = face corner). A cone point needs none (§10).
+int fineChildrenAt(const Corners& k, int f, int c) {
+    const Mesh& m = *k.mesh;
     const int v = m.faceVertex(f, c);
-    const SlitCorner kind = slit.empty() ? SlitCorner::Untouched : slit[m.faceOffset(f) + c];
-    if (smoothCorner(m, v, mode) || kind == SlitCorner::Smooth) return 1 << ((c + 1) % 4) | 1 << ((c + 3) % 4);
-    if (kind != SlitCorner::Untouched) return 0;  // a cone point, or a plain side
-    if (!isBoundaryEp(m, v)) return 0;
+    if (k.isSmooth(v)) return 1 << ((c + 1) % 4) | 1 << ((c + 3) % 4);
+    if (!isBoundaryEp(m, v) || isInfiniteCorner(m, v, m.vertexSharpness(v))) return 0;
     int bits = 0;
     if (isSpokeNextToBoundary(m, v, m.faceEdge(f, c))) bits |= 1 << ((c + 1) % 4);
     if (isSpokeNextToBoundary(m, v, m.faceEdge(f, (c + 3) % 4))) bits |= 1 << ((c + 3) % 4);
@@ -46,11 +61,12 @@ int fineChildrenAt(const Mesh& m, int f, int c, BoundaryInterpolation mode, cons
 
 // Level 0: the faces that continue a boundary EP's corner face along those spokes (across the
 // corner face's side at the spoke's far end).
-std::vector<char> facesToSplitAtLevelZero(const Mesh& m, BoundaryInterpolation mode, const std::vector<SlitCorner>& slit) {
+std::vector<char> facesToSplitAtLevelZero(const Corners& k) {
+    const Mesh& m = *k.mesh;
     std::vector<char> split(m.numFaces(), 0);
     for (int f = 0; f < m.numFaces(); ++f)
         for (int c = 0; c < 4; ++c) {
-            const int bits = fineChildrenAt(m, f, c, mode, slit);
+            const int bits = fineChildrenAt(k, f, c);
             for (int j = 0; j < 4; ++j) {
                 if (!(bits & (1 << j))) continue;
                 // Child j = c + 1: the far side is f's side j -> j + 1; child j = c - 1: side j - 1 -> j.
@@ -65,8 +81,10 @@ std::vector<char> facesToSplitAtLevelZero(const Mesh& m, BoundaryInterpolation m
 }  // namespace
 
 bool isExtraordinaryPoint(const Mesh& control, int v, BoundaryInterpolation mode) {
-    if (smoothCorner(control, v, mode) || isInfiniteCorner(control, v, control.vertexSharpness(v))) return true;
-    return control.isBoundaryVertex(v) ? isBoundaryEp(control, v) : control.valence(v) != 4;
+    Corners k;
+    k.mesh = &control;
+    k.mode = mode;
+    return k.isExtraordinary(v);
 }
 
 std::vector<LimitElement> limitElements(const Mesh& control, int level, BoundaryInterpolation mode) {
@@ -77,18 +95,23 @@ std::vector<LimitElement> limitElements(const Mesh& control, int level, Boundary
         if (control.faceSize(f) != 4)
             throw Error("limit elements: face " + std::to_string(f) + " has " +
                         std::to_string(control.faceSize(f)) + " corners (only all-quad control meshes)");
-    // Each side of an infinitely sharp crease is an open boundary (internal/crease_slit.h): a
-    // corner whose copy is a cone point or a smooth corner is flagged as those are; a boundary EP
-    // copy is not flagged yet.
-    const std::vector<SlitCorner> slit = slitCornerKinds(control);
-    for (size_t h = 0; h < slit.size(); ++h)
-        if (slit[h] == SlitCorner::Extraordinary)
-            throw Error("limit elements: vertex " + std::to_string(control.heVertex(static_cast<int>(h))) +
-                        " on an infinitely sharp crease is an extraordinary point of one of its sides, where the "
+    // Each side of an infinitely sharp crease is an open boundary (internal/crease_slit.h): the
+    // corners are read from the slit mesh. A boundary EP held by an infinite corner (a pinned one,
+    // docs/math.md §10) has not been measured: refused.
+    std::optional<CreaseSlit> slit;
+    if (hasInfiniteCreases(control)) slit = slitInfiniteCreases(control);
+    Corners corners;
+    corners.mesh = slit ? &slit->mesh : &control;
+    corners.mode = mode;
+    if (slit) corners.smooth = slit->smoothCorner;
+    for (int v = 0; v < corners.mesh->numVertices(); ++v)
+        if (isBoundaryEp(*corners.mesh, v) && corners.mesh->vertexSharpness(v) >= kInfiniteSharpness)
+            throw Error("limit elements: vertex " + std::to_string(slit ? slit->parent[v] : v) +
+                        " is a boundary EP (of a crease's side or of the mesh) held by an infinite corner, where the "
                         "elements are not supported yet");
     const int perSide = 1 << level;
     const double size = 1.0 / perSide;
-    const std::vector<char> splitFace = level == 0 ? facesToSplitAtLevelZero(control, mode, slit) : std::vector<char>();
+    const std::vector<char> splitFace = level == 0 ? facesToSplitAtLevelZero(corners) : std::vector<char>();
     const std::vector<char> holes = limitHoles(control, mode);
     std::vector<LimitElement> out;
     for (int f = 0; f < control.numFaces(); ++f) {
@@ -97,16 +120,11 @@ std::vector<LimitElement> limitElements(const Mesh& control, int level, Boundary
             control.edgeInterval(control.faceEdge(f, 1)) == 0.0)
             continue;
         int faceEps = 0, fine[4] = {0, 0, 0, 0};
-        for (int j = 0; j < 4; ++j) {
-            // On a crease the corner is what its side's copy is; elsewhere what the vertex is.
-            const SlitCorner kind = slit.empty() ? SlitCorner::Untouched : slit[control.faceOffset(f) + j];
-            const bool flagged = kind == SlitCorner::Untouched ? isExtraordinaryPoint(control, control.faceVertex(f, j), mode)
-                                                               : kind == SlitCorner::Cone || kind == SlitCorner::Smooth;
-            if (flagged) {
+        for (int j = 0; j < 4; ++j)
+            if (corners.isExtraordinary(corners.mesh->faceVertex(f, j))) {
                 faceEps |= 1 << j;
-                fine[j] = fineChildrenAt(control, f, j, mode, slit);
+                fine[j] = fineChildrenAt(corners, f, j);
             }
-        }
         // Level >= 1: the squares next to a corner square that must be split, within the face.
         std::vector<char> split(static_cast<size_t>(perSide) * perSide, level == 0 ? splitFace[f] : 0);
         if (level >= 1)

@@ -26,8 +26,9 @@
 // along both boundary edges: the squares that continue its corner square along them are split.
 // A cone point (an infinitely sharp corner tag at a regular vertex) is flagged too; only its
 // corner squares are not bicubic (measured, docs/math.md §10). Beside an infinitely sharp crease
-// (a boundary on each side) the face corners whose side is a cone point or a smooth corner are
-// flagged as those are; a side that is a boundary EP is refused (not measured yet).
+// (a boundary on each side) the corners are read from the mesh slit along it, so each face corner
+// is flagged as its side is. A boundary EP held by an infinite corner tag is refused (not
+// measured yet).
 // The zero-width strips and zero n-gons of the hybrid mesh have no parameter area and so no
 // elements. tests/test_limit_elements.cpp checks that the basis is polynomial on every square
 // that has no flagged corner (levels 0-2, non-uniform intervals too) and not on flagged ones.

@@ -282,7 +282,8 @@ void creaseAlongSpoke(const far::Mesh& m, int v, int slot, far::TopologyDescript
 // bicubic). A crease turning at a valence-3 EP (square_val3, along spokes 0 and 1) leaves a side
 // of one face, a smooth corner (flagged, with the squares along its two crease edges split, as at
 // a smooth corner), and one of two faces, regular. A turn at a valence-4 vertex makes a boundary EP
-// of its three-face side, which the elements do not flag yet: refused, naming the vertex.
+// of its three-face side, flagged with its splits as any boundary EP's, and so does a crease
+// through an EP. A boundary EP held by a corner tag of 10 is refused (not measured).
 TEST(LimitElements, BesideInfiniteCreasesTheFlagsMakeEverySquareBicubic) {
     struct Case {
         const char* name;
@@ -323,17 +324,54 @@ TEST(LimitElements, BesideInfiniteCreasesTheFlagsMakeEverySquareBicubic) {
             EXPECT_EQ(n.fine, c.fine);
         }
     }
-    hnuss::test::Grid g = hnuss::test::makeGrid(6);
-    const far::Mesh plain = far::Mesh::fromDescriptor(g.topology);
-    for (int slot = 0; slot < 4; ++slot)
-        if (plain.vertexNeighbor(g.at(3, 3), slot) == g.at(3, 2) || plain.vertexNeighbor(g.at(3, 3), slot) == g.at(4, 3))
-            creaseAlongSpoke(plain, g.at(3, 3), slot, g.topology);
-    try {
-        far::limitElements(far::Mesh::fromDescriptor(g.topology), 1);
-        ADD_FAILURE() << "a crease turning at a valence-4 vertex was not refused";
-    } catch (const far::Error& e) {
-        EXPECT_NE(std::string(e.what()).find("vertex " + std::to_string(g.at(3, 3)) +
-                                             " on an infinitely sharp crease is an extraordinary point"),
-                  std::string::npos) << e.what();
+    // A turn at a valence-4 vertex: a smooth corner inside, a boundary EP of three faces outside.
+    {
+        hnuss::test::Grid g = hnuss::test::makeGrid(6);
+        // The two crease edges at the turn on strips of different intervals (2.2 and 0.6).
+        g.topology.intervals = {{g.at(3, 0), g.at(4, 0), 2.2, 0}, {g.at(0, 2), g.at(0, 3), 0.6, 0}};
+        const far::Mesh plain = far::Mesh::fromDescriptor(g.topology);
+        for (int slot = 0; slot < 4; ++slot)
+            if (plain.vertexNeighbor(g.at(3, 3), slot) == g.at(3, 2) || plain.vertexNeighbor(g.at(3, 3), slot) == g.at(4, 3))
+                creaseAlongSpoke(plain, g.at(3, 3), slot, g.topology);
+        const far::Mesh m = far::Mesh::fromDescriptor(g.topology);
+        far::LimitStencilFactory factory(m);
+        for (int level : {0, 1}) {
+            SCOPED_TRACE("turn at a valence-4 vertex, level " + std::to_string(level));
+            // The smooth corner: 1 flagged, its 2 crease edges' squares split; the boundary EP of
+            // 3 faces: 3 flagged, one square on each side of its spokes 1 and 2 split (4).
+            const SplitCounts n = checkListedSplits(m, factory, level);
+            EXPECT_EQ(n.flagged, 4);
+            EXPECT_EQ(n.split, 6);
+            EXPECT_EQ(n.fine, 6 * 3);
+        }
+    }
+    // Through a valence-6 EP along two opposite spokes: two boundary EPs of 3 faces.
+    {
+        far::TopologyDescriptor t = far::readObj(dataPath("square_val6_nonuniform.obj")).topology;
+        const far::Mesh plain = far::Mesh::fromDescriptor(t);
+        ASSERT_EQ(plain.valence(0), 6);
+        creaseAlongSpoke(plain, 0, 0, t);
+        creaseAlongSpoke(plain, 0, 3, t);
+        const far::Mesh m = far::Mesh::fromDescriptor(t);
+        far::LimitStencilFactory factory(m);
+        for (int level : {0, 1}) {
+            SCOPED_TRACE("through a valence-6 EP, level " + std::to_string(level));
+            const SplitCounts n = checkListedSplits(m, factory, level);
+            EXPECT_EQ(n.flagged, 6);
+            EXPECT_EQ(n.split, 8);
+            EXPECT_EQ(n.fine, 8 * 3);
+        }
+    }
+    // A held boundary EP (a corner tag of 10 on a boundary vertex of three faces): refused.
+    {
+        const hnuss::test::Fan fan = hnuss::test::makeHalfFan(3, 0.0, 1.0, 1);
+        far::TopologyDescriptor t = fan.topology;
+        t.corners = {{0, 10, 0}};
+        try {
+            far::limitElements(far::Mesh::fromDescriptor(t), 1);
+            ADD_FAILURE() << "a held boundary EP was not refused";
+        } catch (const far::Error& e) {
+            EXPECT_NE(std::string(e.what()).find("vertex 0 is a boundary EP"), std::string::npos) << e.what();
+        }
     }
 }

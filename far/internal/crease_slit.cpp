@@ -103,30 +103,11 @@ CreaseSlit slitInfiniteCreases(const Mesh& m) {
     for (int f = 0; f < m.numFaces(); ++f)
         if (m.isHole(f)) d.holeFaces.push_back(f);
     out.mesh = Mesh::fromDescriptor(d);
-    out.copyOfCorner = std::move(copyOfCorner);
     if (anySharp) out.sharpness = std::move(sharpness);
     if (anySmooth) out.smoothCorner = std::move(smoothCorner);
     if (out.mesh.hasSharpEdges())
         for (int e = 0; e < out.mesh.numEdges(); ++e) out.edgeSharpness.push_back(out.mesh.edgeSharpness(e));
     return out;
-}
-
-std::vector<SlitCorner> slitCornerKinds(const Mesh& m) {
-    if (!hasInfiniteCreases(m)) return {};
-    const CreaseSlit slit = slitInfiniteCreases(m);
-    std::vector<SlitCorner> kinds(m.numHalfEdges(), SlitCorner::Untouched);
-    for (int h = 0; h < m.numHalfEdges(); ++h) {
-        const int c = slit.copyOfCorner[h], p = slit.parent[c];
-        const int faces = slit.mesh.vertexFaceCount(c);
-        const bool onCrease = slit.mesh.isBoundaryVertex(c) && (!m.isBoundaryVertex(p) || faces < m.vertexFaceCount(p));
-        if (!onCrease) continue;
-        kinds[h] = SlitCorner::Plain;
-        const bool held = !slit.sharpness.empty() && slit.sharpness[c] >= kInfiniteSharpness;
-        if (!slit.smoothCorner.empty() && slit.smoothCorner[c]) kinds[h] = SlitCorner::Smooth;
-        else if (faces >= 3) kinds[h] = SlitCorner::Extraordinary;
-        else if (held && faces == 2) kinds[h] = SlitCorner::Cone;
-    }
-    return kinds;
 }
 
 }  // namespace hnuss::far

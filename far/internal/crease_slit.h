@@ -21,7 +21,6 @@ bool hasInfiniteCreases(const Mesh& m);
 struct CreaseSlit {
     Mesh mesh;                    // the same faces, crease vertices split into copies
     std::vector<int> parent;      // vertex of `m` of each copy
-    std::vector<int> copyOfCorner;  // per half-edge of `m`: the copy at its face corner
     std::vector<double> sharpness;      // per copy (corners: 10), empty when none
     std::vector<double> edgeSharpness;  // per edge of `mesh` (finite creases), empty when none
     // Per copy, or empty: a side of one face where the crease turns at a vertex that is no
@@ -31,12 +30,5 @@ struct CreaseSlit {
 
 // Throws Error naming the vertex where the slit is not supported yet.
 CreaseSlit slitInfiniteCreases(const Mesh& m);
-
-// What the copy at each face corner of `m` (per half-edge leaving the corner) is after the slit,
-// for the elements of the limit basis (limit_elements.h): not on a crease (the vertex is what it
-// is in `m`), a plain boundary vertex or interpolated corner (bicubic around it), a cone point, a
-// smooth corner, or a boundary EP (held or not). Empty when `m` has no infinite crease.
-enum class SlitCorner : char { Untouched, Plain, Cone, Smooth, Extraordinary };
-std::vector<SlitCorner> slitCornerKinds(const Mesh& m);
 
 }  // namespace hnuss::far
