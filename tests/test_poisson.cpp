@@ -333,3 +333,30 @@ TEST_P(PoissonHighValence, ClampedHnussRatesExceedCatmullClarksOnTheNaturalBound
 }
 
 INSTANTIATE_TEST_SUITE_P(Valence, PoissonHighValence, ::testing::Values(6, 7, 8));
+
+// Smooth corners (edge-only): the linear solution is exact there too (far/limit_elements.h flags
+// the corners and splits the squares along their edges). Infinitely sharp creases are refused:
+// the refined levels' vertices along one are one per side, and this example has one unknown per
+// vertex.
+TEST(PoissonPatchTest, LinearSolutionIsExactWithSmoothCornersAndCreasesAreRefused) {
+    hnuss::test::Grid g = hnuss::test::makeGrid(4);
+    for (size_t k = 2; k < g.positions.size(); k += 3) g.positions[k] = 0.0;
+    g.topology.intervals = {{g.at(0, 0), g.at(1, 0), 2.0, 0}, {g.at(0, 1), g.at(0, 2), 0.6, 0}};
+    far::ObjData obj;
+    obj.topology = g.topology;
+    obj.positions = g.positions;
+    obj.boundaryInterpolation = far::BoundaryInterpolation::EdgeOnly;
+    poisson::HnussBasisFamily family(obj);
+    for (int level : {0, 1, 2}) {
+        const poisson::LevelResult r = poisson::solvePoisson(*family.atLevel(level), solutions({"linear"}), {});
+        EXPECT_LT(r.errors[0].l2, 1e-10) << "level " << level;
+        EXPECT_LT(r.errors[0].h1, 1e-8) << "level " << level;
+    }
+    obj.topology.creases = {{g.at(2, 0), g.at(2, 1), 10.0, 0}};
+    try {
+        poisson::HnussBasisFamily creased(obj);
+        ADD_FAILURE() << "an infinitely sharp crease was not refused";
+    } catch (const far::Error& e) {
+        EXPECT_NE(std::string(e.what()).find("infinitely sharp crease (edge"), std::string::npos) << e.what();
+    }
+}

@@ -100,6 +100,14 @@ private:
 HnussBasisFamily::HnussBasisFamily(const far::ObjData& obj, far::RefineOptions options)
     : control_(far::Mesh::fromDescriptor(obj.topology)), positions_(obj.positions) {
     requirePlanar(obj);
+    // An infinitely sharp crease splits the refined levels' vertices along it into one per side
+    // (far/internal/crease_slit.h): as DOFs of level k >= 1 they would make a space that is not
+    // continuous across the crease. One DOF per point there is not done yet.
+    for (const far::CreaseTag& c : obj.topology.creases)
+        if (c.sharpness >= far::kInfiniteSharpness)
+            throw far::Error("poisson: the mesh has an infinitely sharp crease (edge " + std::to_string(c.vertex0) +
+                             "-" + std::to_string(c.vertex1) + "); its refined levels have one vertex per side of "
+                             "it, which this example does not tie into one unknown yet");
     // The file's boundary mode, as every hnuss command reads it (edge-only smooths its corners).
     if (obj.boundaryInterpolation) options.boundaryInterpolation = *obj.boundaryInterpolation;
     factory_ = std::make_unique<far::LimitStencilFactory>(control_, options);
