@@ -10,9 +10,10 @@
 // is the first to use s: the hybrid step leaves a vertex that is on no EP's parametric line
 // where it is (checked: its hybrid row is the identity).
 //
-// Not yet (refused, naming the vertex): sharpness at EPs, vertices the hybrid step splits, and
-// meshes with non-quad faces. Infinite sharpness at a regular vertex makes a cone point
-// (isInfiniteCorner). A corner of one face is interpolated in edge-and-corner and none at
+// Infinite sharpness at a regular vertex makes a cone point (isInfiniteCorner); at an EP the first
+// level puts its zero polygon at the vertex (hybrid_rules.cpp), which holds it. Not yet (refused,
+// naming the vertex): finite sharpness at EPs, vertices the hybrid step splits, and meshes with
+// non-quad faces. A corner of one face is interpolated in edge-and-corner and none at
 // every level already (its split row is P' = P, which the rule leaves so); in edge-only the tag
 // holds its smooth corner as at any vertex, and an infinite sharpness makes it the interpolated
 // corner again (smooth_corner.h).
