@@ -235,10 +235,11 @@ TEST(InfiniteCreases, ThroughAnExtraordinaryVertex) {
 }
 
 // A crease that turns at a vertex that is no corner leaves a side of one face there: its copy is a
-// smooth corner (docs/math.md §9), through which the crease curve runs on. On OpenSubdiv's
-// catmark_cube_creases2 layout (a cube, two opposite squares of edges and two edges joining them)
-// every corner is either such a turn at a valence-3 vertex (sides of 1 and 2 faces) or a corner
-// of three crease edges, so no EP is left and with uniform intervals the surface is OpenSubdiv's.
+// smooth corner (docs/math.md §9), through which the crease curve runs on. On a cube creased like
+// OpenSubdiv's catmark_cube_creases2 (two opposite squares of edges and two edges joining them;
+// the shape itself adds a semi-sharp crease at an EP) every corner is either such a turn at a
+// valence-3 vertex (sides of 1 and 2 faces) or a corner of three crease edges, so no EP is left
+// and with uniform intervals the surface is OpenSubdiv's.
 TEST(InfiniteCreases, TurningCreasesOnACubeAreOpenSubdivs) {
     if (!shape::haveCatmark()) GTEST_SKIP() << "built without OpenSubdiv";
     far::ObjData obj = far::readObj(std::string(HNUSS_SOURCE_DIR) + "/examples/data/cube.obj");
