@@ -1,7 +1,8 @@
 #pragma once
 // Small helpers of the far tests: an OBJ text parsed as the file "test.obj", the message of the
-// far::Error a call throws ("<no error>" if it throws none), and the distance of a reloaded
-// refined level's limit from the original's.
+// far::Error a call throws ("<no error>" if it throws none), the locations of a point on an edge
+// from the faces beside it, and the distance of a reloaded refined level's limit from the
+// original's.
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -11,6 +12,7 @@
 
 #include "far/error.h"
 #include "far/limit_stencil_factory.h"
+#include "far/mesh.h"
 #include "far/obj_io.h"
 
 namespace hnuss::test {
@@ -28,6 +30,24 @@ std::string errorOf(F&& f) {
         return e.what();
     }
     return "<no error>";
+}
+
+// The point a fraction t of the way from vertex a to vertex b, as a location on every quad of `m`
+// that has a and b as neighbouring corners (one on the boundary, two inside).
+inline std::vector<far::LimitLocation> locationsOnEdge(const far::Mesh& m, int a, int b, double t) {
+    const double corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    std::vector<far::LimitLocation> out;
+    for (int f = 0; f < m.numFaces(); ++f) {
+        if (m.faceSize(f) != 4) continue;
+        int ia = -1, ib = -1;
+        for (int k = 0; k < 4; ++k) {
+            if (m.faceVertex(f, k) == a) ia = k;
+            if (m.faceVertex(f, k) == b) ib = k;
+        }
+        if (ia < 0 || ib < 0 || (ib - ia + 4) % 2 != 1) continue;
+        out.push_back({f, corner[ia][0] + t * (corner[ib][0] - corner[ia][0]), corner[ia][1] + t * (corner[ib][1] - corner[ia][1])});
+    }
+    return out;
 }
 
 // A refined level written out and read back (`reloaded`, evaluated by `again` with control points

@@ -300,19 +300,12 @@ TEST(Corners, ConePointsWithNonUniformIntervals) {
             const far::LimitPoints p = far::applyLimitTable(factory.create({{f, cu[k], cv[k]}}), positions, 3);
             for (int d = 0; d < 3; ++d) interpolated = std::max(interpolated, std::abs(p.position[d] - positions[3 * v + d]));
             for (int side : {0, 3}) {
-                const int h = mesh.faceOffset(f) + (k + side) % 4, t = mesh.heTwin(h);
-                const int other = mesh.heFace(t), a = mesh.heVertex(h), b = mesh.heTip(h);
+                const int h = mesh.faceOffset(f) + (k + side) % 4;
+                const int a = mesh.heVertex(h), b = mesh.heTip(h);
                 for (double s : {1e-6, 0.01, 0.3}) {
-                    auto onFace = [&](int face, double along) {
-                        int ia = 0, ib = 0;
-                        for (int q = 0; q < 4; ++q) {
-                            if (mesh.faceVertex(face, q) == a) ia = q;
-                            if (mesh.faceVertex(face, q) == b) ib = q;
-                        }
-                        return far::LimitLocation{face, cu[ia] + along * (cu[ib] - cu[ia]), cv[ia] + along * (cv[ib] - cv[ia])};
-                    };
-                    const double along = a == v ? s : 1 - s;
-                    const far::LimitPoints q = far::applyLimitTable(factory.create({onFace(f, along), onFace(other, along)}), positions, 3);
+                    const std::vector<far::LimitLocation> both = test::locationsOnEdge(mesh, a, b, a == v ? s : 1 - s);
+                    ASSERT_EQ(both.size(), 2u);
+                    const far::LimitPoints q = far::applyLimitTable(factory.create(both), positions, 3);
                     for (int d = 0; d < 3; ++d) gap = std::max(gap, std::abs(q.position[d] - q.position[3 + d]));
                 }
             }

@@ -201,26 +201,12 @@ TEST(InfiniteCreases, ThroughAnExtraordinaryVertex) {
     const int m = static_cast<int>(polygon.size());
     const bspline_ref::Curve curve = bspline_ref::extendOpen(pts, m, 3, intervals);
     double worst = 0, gap = 0;
-    const double corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
     for (int i = 0; i + 1 < m; ++i) {
         const int a = polygon[i], b = polygon[i + 1];
-        // Both faces of the edge, each with the point a fraction t from a to b.
-        std::vector<int> faces;
-        for (int f = 0; f < mesh.numFaces(); ++f) {
-            int ia = -1, ib = -1;
-            for (int k = 0; k < 4; ++k) {
-                if (mesh.faceVertex(f, k) == a) ia = k;
-                if (mesh.faceVertex(f, k) == b) ib = k;
-            }
-            if (ia >= 0 && ib >= 0 && (ib - ia + 4) % 2 == 1) faces.push_back(f * 16 + ia * 4 + ib);
-        }
-        ASSERT_EQ(faces.size(), 2u);
         for (double t : {0.0, 0.4, 0.75}) {
-            std::vector<far::LimitLocation> at;
-            for (int code : faces) {
-                const int f = code / 16, ia = (code / 4) % 4, ib = code % 4;
-                at.push_back({f, corner[ia][0] + t * (corner[ib][0] - corner[ia][0]), corner[ia][1] + t * (corner[ib][1] - corner[ia][1])});
-            }
+            // Both faces of the edge, each with the point a fraction t from a to b.
+            const std::vector<far::LimitLocation> at = test::locationsOnEdge(mesh, a, b, t);
+            ASSERT_EQ(at.size(), 2u);
             const far::LimitPoints p = far::applyLimitTable(factory.create(at), obj.positions, 3);
             const double k0 = curve.knots[i + 2], k1 = curve.knots[i + 3];
             const std::vector<double> x = bspline_ref::evaluate(curve, k0 + t * (k1 - k0));
@@ -308,21 +294,11 @@ TEST(InfiniteCreases, ATurningCreaseIsTheBSplineOfItsPolygon) {
     ASSERT_EQ(intervals.size(), 6u);
     const bspline_ref::Curve curve = bspline_ref::extendOpen(pts, m, 3, intervals);
     far::LimitStencilFactory factory(mesh);
-    const double corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
     double worst = 0, gap = 0;
     for (int i = 0; i + 1 < m; ++i) {
         const int a = polygon[i], b = polygon[i + 1];
         for (double t : {0.0, 0.3, 0.8}) {
-            std::vector<far::LimitLocation> at;
-            for (int f = 0; f < mesh.numFaces(); ++f) {
-                int ia = -1, ib = -1;
-                for (int k = 0; k < 4; ++k) {
-                    if (mesh.faceVertex(f, k) == a) ia = k;
-                    if (mesh.faceVertex(f, k) == b) ib = k;
-                }
-                if (ia >= 0 && ib >= 0 && (ib - ia + 4) % 2 == 1)
-                    at.push_back({f, corner[ia][0] + t * (corner[ib][0] - corner[ia][0]), corner[ia][1] + t * (corner[ib][1] - corner[ia][1])});
-            }
+            const std::vector<far::LimitLocation> at = test::locationsOnEdge(mesh, a, b, t);
             ASSERT_EQ(at.size(), 2u);
             const far::LimitPoints p = far::applyLimitTable(factory.create(at), g.positions, 3);
             const double k0 = curve.knots[i + 2], k1 = curve.knots[i + 3];

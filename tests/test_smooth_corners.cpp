@@ -62,18 +62,12 @@ std::vector<int> boundaryLoop(const test::Grid& g) {
 
 // Face and local (u, v) of the point a fraction t along the boundary edge a -> b.
 far::LimitLocation onEdge(const far::Mesh& m, int a, int b, double t) {
-    const double corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
-    for (int f = 0; f < m.numFaces(); ++f) {
-        int ia = -1, ib = -1;
-        for (int k = 0; k < 4; ++k) {
-            if (m.faceVertex(f, k) == a) ia = k;
-            if (m.faceVertex(f, k) == b) ib = k;
-        }
-        if (ia >= 0 && ib >= 0)
-            return {f, corner[ia][0] + t * (corner[ib][0] - corner[ia][0]), corner[ia][1] + t * (corner[ib][1] - corner[ia][1])};
+    const std::vector<far::LimitLocation> at = test::locationsOnEdge(m, a, b, t);
+    if (at.empty()) {
+        ADD_FAILURE() << "no face holds edge " << a << "-" << b;
+        return {0, 0, 0};
     }
-    ADD_FAILURE() << "no face holds edge " << a << "-" << b;
-    return {0, 0, 0};
+    return at[0];
 }
 
 double edgeInterval(const far::Mesh& m, int a, int b) {
@@ -150,18 +144,10 @@ TEST(SmoothCorners, LimitIsWatertightAndItsDerivativesAreItsOwn) {
             if (t < 0) continue;
             const int a = mesh.heVertex(h), b = mesh.heTip(h);
             for (double s : {0.0, 0.3, 0.7, 1.0}) {
-                const far::LimitLocation here = onEdge(mesh, a, b, s);
-                // The same point from the twin's face.
-                const double corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
-                const int g2 = mesh.heFace(t);
-                int ia = -1, ib = -1;
-                for (int q = 0; q < 4; ++q) {
-                    if (mesh.faceVertex(g2, q) == a) ia = q;
-                    if (mesh.faceVertex(g2, q) == b) ib = q;
-                }
-                const far::LimitLocation there{g2, corner[ia][0] + s * (corner[ib][0] - corner[ia][0]),
-                                               corner[ia][1] + s * (corner[ib][1] - corner[ia][1])};
-                const far::LimitPoints p = eval({here, there});
+                // The same point from the two faces of the edge.
+                const std::vector<far::LimitLocation> both = test::locationsOnEdge(mesh, a, b, s);
+                ASSERT_EQ(both.size(), 2u);
+                const far::LimitPoints p = eval(both);
                 for (int d = 0; d < 3; ++d) gap = std::max(gap, std::abs(p.position[d] - p.position[3 + d]));
             }
         }
