@@ -378,6 +378,24 @@ Mesh Mesh::fromDescriptor(const TopologyDescriptor& desc, double defaultInterval
     return mesh;
 }
 
+Mesh Mesh::withSharpness(std::vector<double> vertices, std::vector<double> edges) && {
+    if (!vertices.empty() && vertices.size() != static_cast<size_t>(numVertices()))
+        throw Error("withSharpness: " + std::to_string(vertices.size()) + " vertex sharpness values for " +
+                    std::to_string(numVertices()) + " vertices");
+    if (!edges.empty() && edges.size() != static_cast<size_t>(numEdges()))
+        throw Error("withSharpness: " + std::to_string(edges.size()) + " edge sharpness values for " +
+                    std::to_string(numEdges()) + " edges");
+    // Empty means none, as fromDescriptor leaves it (hasSharpVertices / hasSharpEdges).
+    auto anyPositive = [](const std::vector<double>& s) {
+        for (double x : s)
+            if (x > 0.0) return true;
+        return false;
+    };
+    vertexSharpness_ = anyPositive(vertices) ? std::move(vertices) : std::vector<double>();
+    edgeSharpness_ = anyPositive(edges) ? std::move(edges) : std::vector<double>();
+    return std::move(*this);
+}
+
 Mesh Mesh::fromFaceList(const FaceList& faces) {
     if (!faces.cornerIntervals.empty())
         return fromFacesAndIntervals(faces.numVertices, faces.counts, faces.indices,

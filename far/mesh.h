@@ -37,6 +37,11 @@ public:
 
     static Mesh fromFaceList(const FaceList& faces);
 
+    // This mesh with the sharpness a refinement step left (per vertex, per edge; empty for none),
+    // so that the next step reads it as it reads the tags of a file. Throws Error on a size that
+    // does not match the mesh.
+    Mesh withSharpness(std::vector<double> vertices, std::vector<double> edges) &&;
+
     int numVertices() const { return numVertices_; }
     int numFaces() const { return static_cast<int>(faceOffsets_.size()) - 1; }
     int numEdges() const { return static_cast<int>(edgeHalfEdge_.size()); }
@@ -66,10 +71,10 @@ public:
     // Faces tagged as holes (TopologyDescriptor::holeFaces; only fromDescriptor sets them).
     bool isHole(int f) const { return !faceIsHole_.empty() && faceIsHole_[f] != 0; }
     bool hasHoles() const { return !faceIsHole_.empty(); }
-    // Vertex sharpness of corner tags (TopologyDescriptor::corners; only fromDescriptor sets it).
+    // Vertex sharpness of corner tags (TopologyDescriptor::corners, or withSharpness).
     double vertexSharpness(int v) const { return vertexSharpness_.empty() ? 0.0 : vertexSharpness_[v]; }
     bool hasSharpVertices() const { return !vertexSharpness_.empty(); }
-    // Edge sharpness of crease tags (TopologyDescriptor::creases; only fromDescriptor sets it).
+    // Edge sharpness of crease tags (TopologyDescriptor::creases, or withSharpness).
     double edgeSharpness(int e) const { return edgeSharpness_.empty() ? 0.0 : edgeSharpness_[e]; }
     bool hasSharpEdges() const { return !edgeSharpness_.empty(); }
     const std::vector<double>& edgeIntervals() const { return edgeInterval_; }

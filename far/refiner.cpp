@@ -29,6 +29,9 @@ Refiner::Refiner(Mesh control, RefineOptions options) : options_(options) {
             if (base.smoothCorners.empty()) base.smoothCorners.assign(control.numVertices(), 0);
             base.smoothCorners[v] = 1;
         }
+    // Known from the start, so that a level 1 made by the NURSS step alone is not taken for the
+    // hybrid step's (limit_holes.h numbers faces by it).
+    hybridBaseLevel_ = needsNurssStep(control) ? 1 : 0;
     base.fromPrevious = identityTable(control.numVertices());
     base.mesh = std::make_unique<Mesh>(std::move(control));
     levels_.push_back(std::move(base));
@@ -155,9 +158,7 @@ void Refiner::refineTo(int level) {
             // Non-quad faces: level 1 is one NURSS step, HNUSS starts from its all-quad mesh.
             checkEstimate(mesh(0), 0, level, true);
             checkBudget(mesh(0));
-            Level nurss = makeLevel(nurssStep(mesh(0), options_.boundaryInterpolation));
-            nurss.smoothCorners = childSmoothCorners(levels_[0].smoothCorners, nurss.origins);
-            levels_.push_back(std::move(nurss));
+            levels_.push_back(nurssLevel());
             continue;
         }
         refineHybrid();
@@ -183,6 +184,39 @@ void Refiner::refineTo(int level) {
     }
 }
 
+Refiner::Level Refiner::nurssLevel() {
+    const Level& from = levels_[0];
+    SplitResult split = nurssStep(mesh(0), options_.boundaryInterpolation);
+    // Tags: the NURSS step is a split like any other for them (their rules read the crease polygon
+    // and the vertex alone), and HNUSS starts from level 1 with what is left.
+    const std::vector<char> creaseRuled = applyCreaseRule(split, mesh(0), from.edgeSharpness, from.sharpness);
+    std::vector<double> sharpness = applyCornerRule(split, from.sharpness, creaseRuled);
+    Level next = makeLevel(std::move(split));
+    next.smoothCorners = childSmoothCorners(from.smoothCorners, next.origins);
+    if (from.sharpness.empty() && from.edgeSharpness.empty()) return next;
+    Mesh child = Mesh::fromFaceList(next.faces);
+    next.faces = FaceList();
+    next.edgeSharpness = childEdgeSharpness(mesh(0), from.edgeSharpness, child, next.origins);
+    next.sharpness = std::move(sharpness);
+    // The hybrid step reads the tags from its mesh, as from a file's (the slit, the checks).
+    next.mesh = std::make_unique<Mesh>(std::move(child).withSharpness(next.sharpness, next.edgeSharpness));
+    try {
+        checkCornerTags(*next.mesh);
+        checkCreaseTags(*next.mesh);
+    } catch (const Error& e) {
+        throw Error(std::string(e.what()) + nurssNumbering());
+    }
+    return next;
+}
+
+std::string Refiner::nurssNumbering() const {
+    const Mesh& m = mesh(0);
+    return " (at level 1, after the NURSS step of a mesh with non-quad faces: vertices 0-" +
+           std::to_string(m.numVertices() - 1) + " are the control's, then one per control edge from " +
+           std::to_string(m.numVertices()) + ", then one per face from " +
+           std::to_string(m.numVertices() + m.numEdges()) + ")";
+}
+
 void Refiner::checkRefinementTo(int level) {
     checkLevelInRange(level);
     if (maxLevel() >= level) return;
@@ -200,27 +234,39 @@ void Refiner::refineHybrid() {
     if (hybrid_) return;
     checkRefinable();
     if (maxLevel() == 0 && needsNurssStep(mesh(0))) refineTo(1);  // the NURSS level only
-    hybridBaseLevel_ = maxLevel();
-    HybridResult h = hybridStep(mesh(maxLevel()), options_);
-    hybrid_ = std::make_unique<Level>();
-    hybrid_->mesh = std::make_unique<Mesh>(std::move(h.mesh));
-    hybrid_->fromPrevious = std::move(h.table);
-    hybridParents_ = std::move(h.parents);
+    try {
+        makeHybrid();
+    } catch (const Error& e) {
+        // The tags' refusals at level 1 of a mesh with non-quad faces name that level's vertices.
+        const Mesh& from = mesh(hybridBaseLevel_);
+        if (hybridBaseLevel_ == 0 || (!from.hasSharpEdges() && !from.hasSharpVertices())) throw;
+        throw Error(std::string(e.what()) + nurssNumbering());
+    }
+}
+
+void Refiner::makeHybrid() {
+    // Built aside and kept only whole: a refusal (the tags' checks below) leaves no half level.
+    HybridResult h = hybridStep(mesh(hybridBaseLevel_), options_);
+    auto made = std::make_unique<Level>();
+    made->mesh = std::make_unique<Mesh>(std::move(h.mesh));
+    made->fromPrevious = std::move(h.table);
     if (h.slit) {  // slit along infinitely sharp creases: the slit mesh's sharpness (crease_slit.h)
-        hybrid_->sharpness = std::move(h.vertexSharpness);
-        hybrid_->edgeSharpness = std::move(h.edgeSharpness);
+        made->sharpness = std::move(h.vertexSharpness);
+        made->edgeSharpness = std::move(h.edgeSharpness);
     } else {
-        hybrid_->sharpness = hybridSharpness(levels_[hybridBaseLevel_].sharpness, hybridParents_, hybrid_->fromPrevious);
-        hybrid_->edgeSharpness = far::hybridEdgeSharpness(mesh(hybridBaseLevel_), levels_[hybridBaseLevel_].edgeSharpness,
-                                                          *hybrid_->mesh, hybridParents_);
+        made->sharpness = hybridSharpness(levels_[hybridBaseLevel_].sharpness, h.parents, made->fromPrevious);
+        made->edgeSharpness = far::hybridEdgeSharpness(mesh(hybridBaseLevel_), levels_[hybridBaseLevel_].edgeSharpness,
+                                                       *made->mesh, h.parents);
     }
     // A smooth corner is never split into wedges (no line reaches a vertex of one face).
     const std::vector<char>& base = levels_[hybridBaseLevel_].smoothCorners;
-    hybrid_->smoothCorners = std::move(h.smoothCorners);
+    made->smoothCorners = std::move(h.smoothCorners);
     if (!base.empty()) {
-        hybrid_->smoothCorners.resize(hybridParents_.size(), 0);
-        for (size_t w = 0; w < hybridParents_.size(); ++w) hybrid_->smoothCorners[w] |= base[hybridParents_[w]];
+        made->smoothCorners.resize(h.parents.size(), 0);
+        for (size_t w = 0; w < h.parents.size(); ++w) made->smoothCorners[w] |= base[h.parents[w]];
     }
+    hybrid_ = std::move(made);
+    hybridParents_ = std::move(h.parents);
     firstLevelFallbacks_ = std::move(h.fallbacks);
 }
 

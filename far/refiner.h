@@ -4,11 +4,13 @@
 // the first split; level k >= 2 is one more split of level k-1 (Section 3, Fig. 4). A mesh without
 // EPs is unchanged by the hybrid step, so its level k is k rounds of midpoint knot insertion.
 // A control mesh with non-quad faces first gets one NURSS step (nurss_step.h) as level 1; the
-// hybrid step then applies to level 1 and is followed by the split that makes level 2.
+// hybrid step then applies to level 1 and is followed by the split that makes level 2. Corner
+// and crease tags act in the NURSS step as in a split; level 1 carries what is left.
 //
 // Every rule produces weights only; refined points are those weights applied to the previous
 // level, so the per-level stencil tables are the refinement (one place for every rule).
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "child_origin.h"
@@ -80,7 +82,7 @@ public:
     // (internal/crease_slit.h). Per vertex, or empty when there is none.
     const std::vector<char>& smoothCorners(int level) const;
     const std::vector<char>& hybridSmoothCorners() const;
-    // The level the hybrid step was applied to: 0, or 1 after a NURSS pre-step.
+    // The level the hybrid step is applied to: 0, or 1 after a NURSS pre-step (known before it is).
     int hybridBaseLevel() const { return hybridBaseLevel_; }
     // EPs at which the selected first-level rule could not be applied (RefineOptions::
     // firstLevelRule = Section42 only) and the Section 3 rule was used, with the reason; vertices
@@ -107,6 +109,9 @@ private:
         std::vector<char> smoothCorners;    // per vertex, empty without smooth corners
     };
     static Level makeLevel(SplitResult&& s);
+    Level nurssLevel();             // level 1 of a mesh with non-quad faces, tags applied
+    std::string nurssNumbering() const;  // how level 1's vertices are numbered, for messages
+    void makeHybrid();              // the hybrid level from level hybridBaseLevel_
     void checkRefinable();
     void checkEstimate(const Mesh& parent, int parentLevel, int level, bool nurss) const;
     bool refinableChecked_ = false;

@@ -251,6 +251,17 @@ TEST_F(Cli, RefineCubeLevel1Has54Vertices) {
     EXPECT_EQ(jsonValue(jsonObject(j.out, "eps"), "count"), 0) << j.out;
 }
 
+// Level 1 of a mesh with non-quad faces is the NURSS step alone (no hybrid step yet): the face
+// count is one quad per corner, and its next level is the original's level 2.
+TEST_F(Cli, RefineNonQuadLevel1IsTheNurssStep) {
+    const std::string one = tmp("nonquad1.obj"), two = tmp("nonquad2.obj"), again = tmp("nonquad1to2.obj");
+    Result r = expectSuccess("refine " + sh(dataMesh("nonquad.obj")) + " --level 1 -o " + sh(one));
+    EXPECT_TRUE(contains(r.out, "24 faces")) << r.out;  // 4 quads x 4 + pentagon 5 + triangle 3
+    expectSuccess("refine " + sh(dataMesh("nonquad.obj")) + " --level 2 -o " + sh(two));
+    expectSuccess("refine " + sh(one) + " --level 1 -o " + sh(again));
+    EXPECT_EQ(objVertices(readFile(again)), objVertices(readFile(two)));
+}
+
 TEST_F(Cli, RefinedTorusReloadsWithHalvedIntervals) {
     Result c = expectSuccess("info " + sh(dataMesh("torus_nonuniform.obj")) + " --json");
     const std::string out = tmp("torus2.obj");

@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <map>
 #include <string>
 
 #include "far/error.h"
@@ -14,11 +13,7 @@
 #include "far/obj_io.h"
 #include "far/refiner.h"
 
-#ifdef HNUSS_HAVE_OPENSUBDIV
-#include <opensubdiv/far/primvarRefiner.h>
-#include <opensubdiv/far/topologyDescriptor.h>
-#include <opensubdiv/far/topologyRefinerFactory.h>
-#endif
+#include "opensubdiv_level1.h"
 
 using namespace hnuss;
 
@@ -47,59 +42,6 @@ far::ObjData pentagonalPrism() {
     return o;
 }
 
-#ifdef HNUSS_HAVE_OPENSUBDIV
-struct OsdPoint {
-    double p[3] = {0, 0, 0};
-    void Clear(void* = nullptr) { p[0] = p[1] = p[2] = 0; }
-    void AddWithWeight(const OsdPoint& s, float w) {
-        for (int i = 0; i < 3; ++i) p[i] += w * s.p[i];
-    }
-};
-
-// One Catmull–Clark level by OpenSubdiv (corners interpolated, like hnuss's boundary rule),
-// reordered to hnuss's numbering: vertex points, edge points, face points.
-std::vector<double> openSubdivLevel1(const far::ObjData& o, const far::Mesh& mesh) {
-    using namespace OpenSubdiv;
-    Far::TopologyDescriptor desc;
-    desc.numVertices = o.topology.numVertices;
-    desc.numFaces = static_cast<int>(o.topology.faceVertexCounts.size());
-    desc.numVertsPerFace = o.topology.faceVertexCounts.data();
-    desc.vertIndicesPerFace = o.topology.faceVertexIndices.data();
-    Sdc::Options sdc;
-    sdc.SetVtxBoundaryInterpolation(Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER);
-    using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
-    std::unique_ptr<Far::TopologyRefiner> refiner(
-        Factory::Create(desc, Factory::Options(Sdc::SCHEME_CATMARK, sdc)));
-    Far::TopologyRefiner::UniformOptions uniform(1);
-    uniform.orderVerticesFromFacesFirst = true;  // face, edge, then vertex children
-    refiner->RefineUniform(uniform);
-    const auto& l0 = refiner->GetLevel(0);
-    std::vector<OsdPoint> src(desc.numVertices), dst(refiner->GetLevel(1).GetNumVertices());
-    for (int v = 0; v < desc.numVertices; ++v)
-        for (int i = 0; i < 3; ++i) src[v].p[i] = o.positions[3 * v + i];
-    OsdPoint* srcPtr = src.data();
-    OsdPoint* dstPtr = dst.data();
-    Far::PrimvarRefiner(*refiner).Interpolate(1, srcPtr, dstPtr);
-    // OpenSubdiv's level 1: face children, then edge children, then vertex children.
-    const int nf = l0.GetNumFaces(), ne = l0.GetNumEdges(), nv = l0.GetNumVertices();
-    std::map<std::pair<int, int>, int> ourEdge;
-    for (int e = 0; e < mesh.numEdges(); ++e) {
-        auto ab = mesh.edgeVertices(e);
-        ourEdge[{std::min(ab[0], ab[1]), std::max(ab[0], ab[1])}] = e;
-    }
-    std::vector<double> out(static_cast<size_t>(nv + ne + nf) * 3);
-    auto put = [&](int ours, const OsdPoint& p) {
-        for (int i = 0; i < 3; ++i) out[3 * ours + i] = p.p[i];
-    };
-    for (int v = 0; v < nv; ++v) put(v, dst[nf + ne + v]);
-    for (int e = 0; e < ne; ++e) {
-        auto ev = l0.GetEdgeVertices(e);
-        put(nv + ourEdge.at({std::min(ev[0], ev[1]), std::max(ev[0], ev[1])}), dst[nf + e]);
-    }
-    for (int f = 0; f < nf; ++f) put(nv + ne + f, dst[f]);
-    return out;
-}
-#endif
 
 }  // namespace
 
@@ -113,7 +55,7 @@ TEST(Nurss, UniformIntervalsEqualOpenSubdivCatmullClark) {
         far::Refiner r(mesh);
         r.refineTo(1);
         const auto ours = far::refinePoints(r, 1, o.positions, 3);
-        const auto ref = openSubdivLevel1(o, mesh);
+        const auto ref = test::openSubdivLevel1(o, mesh);
         ASSERT_EQ(ours.size(), ref.size());
         double diff = 0;
         // OpenSubdiv accumulates with float weights: compare at float precision.

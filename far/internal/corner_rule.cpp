@@ -22,20 +22,25 @@ std::string sharpnessText(double s) {
 
 void checkCornerTags(const Mesh& m) {
     if (!m.hasSharpVertices()) return;
+    // A mesh with non-quad faces: the NURSS step applies the tag once (Refiner), and HNUSS starts
+    // from level 1 with what is left at the vertex point, which has the vertex's valence.
+    const bool nurss = needsNurssStep(m);
     for (int v = 0; v < m.numVertices(); ++v) {
         const double s = m.vertexSharpness(v);
-        if (s <= 0.0) continue;
+        const double left = nurss ? childSharpness(s) : s;
+        if (left <= 0.0) continue;
         const std::string at = "corner tag on vertex " + std::to_string(v) + " (sharpness " + sharpnessText(s) + ")";
-        if (needsNurssStep(m))
-            throw Error(at + ": corner tags on a mesh with non-quad faces are not supported yet");
         // Interpolated at every level (edge-and-corner, none); in edge-only held for its levels,
         // or interpolated by sharpness 10 (smooth_corner.h).
         if (isOneFaceCorner(m, v)) continue;
         const bool regular = m.isBoundaryVertex(v) ? m.vertexFaceCount(v) == 2 : m.valence(v) == 4;
         // An EP of infinite sharpness is a cone point, left as it is by the first level.
-        if (!regular && s < kInfiniteSharpness)
+        if (!regular && left < kInfiniteSharpness)
             throw Error(at + ": sharpness at an extraordinary vertex (" + std::to_string(m.vertexFaceCount(v)) +
-                        " faces" + (m.isBoundaryVertex(v) ? ", on the boundary" : "") + ") is not supported yet");
+                        " faces" + (m.isBoundaryVertex(v) ? ", on the boundary" : "") + ") is not supported yet" +
+                        (nurss ? " (the NURSS step of this mesh with non-quad faces leaves " + sharpnessText(left) +
+                                     " for the first HNUSS level)"
+                               : std::string()));
     }
 }
 

@@ -12,8 +12,9 @@
 //
 // Infinite sharpness at a regular vertex makes a cone point (isInfiniteCorner); at an EP the first
 // level puts its zero polygon at the vertex (hybrid_rules.cpp), which holds it. Not yet (refused,
-// naming the vertex): finite sharpness at EPs, vertices the hybrid step splits, and meshes with
-// non-quad faces. A corner of one face is interpolated in edge-and-corner and none at
+// naming the vertex): finite sharpness at EPs, vertices the hybrid step splits. On a mesh with
+// non-quad faces the NURSS step applies the tag first (Refiner) and the rest of it is checked for
+// level 1. A corner of one face is interpolated in edge-and-corner and none at
 // every level already (its split row is P' = P, which the rule leaves so); in edge-only the tag
 // holds its smooth corner as at any vertex, and an infinite sharpness makes it the interpolated
 // corner again (smooth_corner.h).

@@ -47,21 +47,30 @@ std::string edgeName(const Mesh& m, int e) {
 
 void checkCreaseTags(const Mesh& m) {
     if (!m.hasSharpEdges()) return;
-    if (!needsNurssStep(m) && hasInfiniteCreases(m)) slitInfiniteCreases(m);  // refuses what it cannot slit
+    // Where the slit is not supported (a dart) the vertex is one at level 1 too: the NURSS step keeps
+    // every vertex's edges.
+    if (hasInfiniteCreases(m)) slitInfiniteCreases(m);  // refuses what it cannot slit
+    // A mesh with non-quad faces: the NURSS step applies the tag once (Refiner), and HNUSS starts
+    // from level 1 with what is left on the two halves of the edge, whose ends are the edge's
+    // vertex points (each of its vertex's valence) and its edge point (regular).
+    const bool nurss = needsNurssStep(m);
     for (int e = 0; e < m.numEdges(); ++e) {
         const double s = m.edgeSharpness(e);
         if (s <= 0.0 || m.isBoundaryEdge(e)) continue;
         const std::string at = "crease tag on edge " + edgeName(m, e) + " (sharpness " + sharpnessText(s) + ")";
-        if (needsNurssStep(m)) throw Error(at + ": crease tags on a mesh with non-quad faces are not supported yet");
+        const double left = nurss ? childSharpness(s) : s;
         // Infinitely sharp creases are slit into boundaries before the first level (crease_slit.h,
         // which checks their vertices).
-        if (s >= kInfiniteSharpness) continue;
+        if (left <= 0.0 || left >= kInfiniteSharpness) continue;
         if (m.edgeInterval(e) == 0.0) throw Error(at + ": a crease on an edge of interval 0 is not supported yet");
         for (int v : m.edgeVertices(e)) {
             const bool regular = m.isBoundaryVertex(v) ? m.vertexFaceCount(v) <= 2 : m.valence(v) == 4;
             if (!regular)
-                throw Error(at + ": its end vertex " + std::to_string(v) +
-                            " is extraordinary; creases at extraordinary vertices are not supported yet");
+                throw Error(at + ": its end vertex " + std::to_string(v) + " is extraordinary" +
+                            (nurss ? " and the NURSS step of this mesh with non-quad faces leaves sharpness " +
+                                         sharpnessText(left) + " for the first HNUSS level"
+                                   : std::string()) +
+                            "; creases at extraordinary vertices are not supported yet");
         }
     }
 }

@@ -12,9 +12,11 @@
 // (tests/test_creases.cpp against OpenSubdiv).
 //
 // Infinitely sharp creases are slit into boundaries before the first level (crease_slit.h), and
-// these rules never see them. Not yet (refused, naming the edge): semi-sharp creases at EPs or on
-// an EP's parametric line, edges of interval 0, meshes with non-quad faces. A crease tag on a
-// boundary edge changes nothing (it is sharp already).
+// these rules never see them, except in the NURSS step of a mesh with non-quad faces, which
+// applies every tag once (Refiner) before level 1 is slit. Not yet (refused, naming the edge):
+// semi-sharp creases at EPs or on an EP's parametric line (for a mesh with non-quad faces: what
+// the NURSS step leaves), edges of interval 0. A crease tag on a boundary edge changes nothing
+// (it is sharp already).
 #include <vector>
 
 #include "../mesh.h"

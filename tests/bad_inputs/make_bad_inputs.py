@@ -107,8 +107,11 @@ text("corner_bad_counts.obj", join(grid(2, 2) + ["t corner 1/2/0 4 1 2"]))
 text("corner_out_of_range.obj", join(grid(2, 2) + ["t corner 1/1/0 9 1"]))
 text("corner_infinite_inside.obj", join(grid(2, 2) + ["t corner 1/1/0 4 10"]))
 text("corner_semisharp.obj", join(grid(2, 2) + ["t corner 1/1/0 4 1.5"]))
-text("corner_on_triangles.obj",
-     join(["v 0 0 0", "v 1 0 0", "v 1 1 0", "v 0 1 0", "f 1 2 3", "f 1 3 4", "t corner 1/1/0 0 2"]))
+# Triangles: the NURSS step uses one level of the tag; what is left at an EP (vertex 0: three faces
+# on the boundary) has no rule yet.
+fan3 = ["v 0 0 0", "v 1 0 0", "v 1 1 0", "v 0.5 1.2 0", "v 0 1 0", "f 1 2 3", "f 1 3 4", "f 1 4 5"]
+text("corner_on_triangles.obj", join(fan3 + ["t corner 1/1/0 0 2"]))
+text("crease_on_triangles.obj", join(fan3 + ["t crease 2/1/0 0 2 3"]))
 
 # --- creases (t crease N/1/0 v... s) ---------------------------------------------------------------
 text("crease_no_edge.obj", join(grid(2, 2) + ["t crease 2/1/0 0 4 1"]))
