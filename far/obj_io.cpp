@@ -179,6 +179,11 @@ private:
     obj::TagReader tags_;
     int64_t numVertices_ = 0;
     bool haveWeights_ = false;
+    int64_t numTexCoords_ = 0;
+    int textured_ = 0;  // 0: no face corner yet; 1: corners carry texture indices; -1: they do not
+    int texturedLine_ = 0;
+    std::vector<int> uvIndices_;  // per face corner, 0-based, while textured_ > 0
+    bool warnedNormals_ = false, warnedTexW_ = false;
     // First face index that named a vertex not yet defined (reported at the end, when we know
     // whether the vertex exists later in the file or not at all).
     int pendingLine_ = 0;
@@ -282,8 +287,7 @@ private:
     int64_t parseInt(std::string_view t, const char* where) const { return obj::parseInt(t, where, *this); }
 
     static bool ignored(std::string_view kw) {
-        return kw == "vt" || kw == "vn" || kw == "g" || kw == "o" || kw == "s" || kw == "usemtl" ||
-               kw == "mtllib";
+        return kw == "g" || kw == "o" || kw == "s" || kw == "usemtl" || kw == "mtllib";
     }
 
     void statement(std::string_view s) {
@@ -291,7 +295,7 @@ private:
         if (tokens_.empty()) return;
         std::string_view kw = tokens_[0];
         if (!complete) {
-            if (ignored(kw)) return;
+            if (ignored(kw) || kw == "vn") return;
             if (kw == "f")
                 fail("face has more than " + std::to_string(kMaxFaceCorners) + " vertices");
             fail("statement " + quote(kw) + " has more than " + std::to_string(kMaxTokens) +
@@ -303,6 +307,10 @@ private:
             face();
         else if (kw == "t")
             tag();
+        else if (kw == "vt")
+            texCoord();
+        else if (kw == "vn")
+            warnOnce(warnedNormals_, "'vn' normals ignored: hnuss gives the limit surface's own (du x dv)");
         else if (ignored(kw))
             return;
         else
@@ -335,8 +343,39 @@ private:
         ++numVertices_;
     }
 
-    // Vertex part of "a", "a/b", "a//c" or "a/b/c"; the others are checked for form and ignored.
-    int64_t faceCorner(std::string_view t) const {
+    void warnOnce(bool& done, const std::string& what) {
+        if (done) return;
+        done = true;
+        data_.warnings.push_back(name_ + ":" + std::to_string(line_) + ": " + what);
+    }
+
+    // "vt u [v [w]]": u and v kept (v = 0 if absent, as the OBJ format says), w dropped.
+    void texCoord() {
+        const size_t n = tokens_.size() - 1;
+        if (n < 1 || n > 3) fail("texture coordinate has " + std::to_string(n) + " values (expected u [v [w]])");
+        if (numTexCoords_ >= kMaxCount) fail("more than " + std::to_string(kMaxCount) + " texture coordinates");
+        data_.uvs.push_back(parseReal(tokens_[1], "texture coordinate"));
+        data_.uvs.push_back(n >= 2 ? parseReal(tokens_[2], "texture coordinate") : 0.0);
+        if (n == 3 && parseReal(tokens_[3], "texture coordinate") != 0.0)
+            warnOnce(warnedTexW_, "texture coordinates' third component (w) ignored: hnuss keeps u and v");
+        ++numTexCoords_;
+    }
+
+    // Texture part of a face corner (0 if none) as a 0-based index into the vt lines so far.
+    int textureIndex(std::string_view corner, int64_t b) const {
+        int64_t x = b > 0 ? b - 1 : numTexCoords_ + b;
+        if (b == 0) fail("face texture index 0 is invalid in " + quote(corner) + " (OBJ indices start at 1)");
+        if (x < 0 || x >= numTexCoords_)
+            fail("face texture index " + std::to_string(b) + " in " + quote(corner) + " out of range (" +
+                 std::to_string(numTexCoords_) + " texture coordinates defined before this line; vt lines must "
+                 "precede the faces that use them)");
+        return static_cast<int>(x);
+    }
+
+    // Vertex part of "a", "a/b", "a//c" or "a/b/c" (its texture part in *texture, 0 if none); the
+    // normal part is checked for form and ignored.
+    int64_t faceCorner(std::string_view t, int64_t* texture) const {
+        *texture = 0;
         size_t s1 = t.find('/');
         std::string_view a = t.substr(0, s1);
         if (a.empty()) fail("malformed face corner " + quote(t) + " (no vertex index)");
@@ -351,7 +390,8 @@ private:
                           : !c.empty() && c.find('/') == std::string_view::npos;  // a//c, a/b/c
             if (!ok)
                 fail("malformed face corner " + quote(t) + " (expected a, a/b, a//c or a/b/c)");
-            if (!b.empty()) parseInt(b, "face texture index");
+            if (!b.empty()) *texture = parseInt(b, "face texture index");
+            if (!b.empty() && *texture == 0) fail("face texture index 0 is invalid in " + quote(t) + " (OBJ indices start at 1)");
             if (!c.empty()) parseInt(c, "face normal index");
         }
         return parseInt(a, "face");
@@ -368,7 +408,18 @@ private:
         if (static_cast<int64_t>(topo.faceVertexCounts.size()) >= kMaxCount)
             fail("more than " + std::to_string(kMaxCount) + " faces");
         for (int64_t k = 1; k <= n; ++k) {
-            int64_t i = faceCorner(tokens_[static_cast<size_t>(k)]);
+            int64_t texture = 0;
+            int64_t i = faceCorner(tokens_[static_cast<size_t>(k)], &texture);
+            // Every corner has a texture index, or none: the first corner of the file decides.
+            if (textured_ == 0) {
+                textured_ = texture != 0 ? 1 : -1;
+                texturedLine_ = line_;
+            }
+            if ((texture != 0) != (textured_ > 0))
+                fail("face corner " + quote(tokens_[static_cast<size_t>(k)]) + (texture != 0 ? " has" : " has no") +
+                     " texture index, but the first face corner (line " + std::to_string(texturedLine_) + ")" +
+                     (texture != 0 ? " has none" : " has one") + ": every corner needs one, or none");
+            if (texture != 0) uvIndices_.push_back(textureIndex(tokens_[static_cast<size_t>(k)], texture));
             int64_t v;
             if (i > 0) {
                 v = i - 1;
@@ -407,6 +458,17 @@ private:
                                      vertexCount(numVertices_) + " (tag indices are 0-based)");
         }
         if (pendingLine_ != 0) failPending(true);
+        if (textured_ > 0) {
+            FaceVaryingChannel uv;
+            uv.name = "uv";
+            uv.numValues = static_cast<int>(numTexCoords_);
+            uv.valueIndices = std::move(uvIndices_);
+            topo.faceVarying.push_back(std::move(uv));
+        } else if (numTexCoords_ > 0) {
+            data_.warnings.push_back(name_ + ": " + std::to_string(numTexCoords_) +
+                                     " texture coordinates (vt) ignored: no face corner uses them");
+            data_.uvs.clear();
+        }
     }
 };
 

@@ -17,7 +17,18 @@ using obj::kHeaderPrefix;
 void writeObj(std::ostream& out, const Mesh& mesh, const std::vector<double>& positions,
               const std::vector<double>* weights, std::optional<BoundaryInterpolation> boundary,
               const std::vector<char>* holes, const std::vector<double>* sharpness,
-              const std::vector<double>* edgeSharpness) {
+              const std::vector<double>* edgeSharpness, const ObjTexture* texture) {
+    if (texture) {
+        if (texture->corners.size() != static_cast<size_t>(mesh.numHalfEdges()) || texture->uvs.size() % 2 != 0)
+            throw Error("writeObj: " + std::to_string(texture->corners.size()) + " texture corners for " +
+                        std::to_string(mesh.numHalfEdges()) + " face corners, " + std::to_string(texture->uvs.size()) +
+                        " texture numbers (2 per value)");
+        for (int x : texture->corners)
+            if (x < 0 || static_cast<size_t>(x) >= texture->uvs.size() / 2)
+                throw Error("writeObj: texture index " + std::to_string(x) + " out of range");
+        for (double x : texture->uvs)
+            if (!std::isfinite(x)) throw Error("writeObj: a texture coordinate is not finite");
+    }
     if (edgeSharpness && !edgeSharpness->empty() && edgeSharpness->size() != static_cast<size_t>(mesh.numEdges()))
         throw Error("writeObj: " + std::to_string(edgeSharpness->size()) + " edge sharpness values for " +
                     std::to_string(mesh.numEdges()) + " edges");
@@ -71,10 +82,17 @@ void writeObj(std::ostream& out, const Mesh& mesh, const std::vector<double>& po
         buf.append(tmp, static_cast<size_t>(len));
         flush(false);
     }
+    for (size_t i = 0; texture && i < texture->uvs.size(); i += 2) {
+        const int len = std::snprintf(tmp, sizeof tmp, "vt %.17g %.17g\n", texture->uvs[i], texture->uvs[i + 1]);
+        buf.append(tmp, static_cast<size_t>(len));
+        flush(false);
+    }
     for (int f = 0; f < mesh.numFaces(); ++f) {
         buf += 'f';
         for (int k = 0; k < mesh.faceSize(f); ++k) {
-            int len = std::snprintf(tmp, sizeof tmp, " %d", mesh.faceVertex(f, k) + 1);
+            int len = texture ? std::snprintf(tmp, sizeof tmp, " %d/%d", mesh.faceVertex(f, k) + 1,
+                                              texture->corners[mesh.faceOffset(f) + k] + 1)
+                              : std::snprintf(tmp, sizeof tmp, " %d", mesh.faceVertex(f, k) + 1);
             buf.append(tmp, static_cast<size_t>(len));
             flush(false);
         }

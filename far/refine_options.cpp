@@ -21,4 +21,16 @@ const char* boundaryInterpolationName(BoundaryInterpolation b) {
     return "edge-and-corner";
 }
 
+const char* faceVaryingInterpolationName(FaceVaryingInterpolation f) {
+    switch (f) {
+        case FaceVaryingInterpolation::LinearNone: return "none";
+        case FaceVaryingInterpolation::LinearCornersOnly: return "corners-only";
+        case FaceVaryingInterpolation::LinearCornersPlus1: return "corners-plus1";
+        case FaceVaryingInterpolation::LinearCornersPlus2: return "corners-plus2";
+        case FaceVaryingInterpolation::LinearBoundaries: return "boundaries";
+        case FaceVaryingInterpolation::LinearAll: return "all";
+    }
+    return "all";
+}
+
 }  // namespace hnuss::far

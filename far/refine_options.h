@@ -31,6 +31,18 @@ enum class BoundaryInterpolation { None, EdgeOnly, EdgeAndCorner };
 int boundaryInterpolationTagValue(BoundaryInterpolation b);
 const char* boundaryInterpolationName(BoundaryInterpolation b);
 
+// How face-varying channels (face_varying.h) are interpolated, with OpenSubdiv's names, meaning and
+// default (Sdc::Options::FVarLinearInterpolation; default FVAR_LINEAR_ALL). LinearAll: bilinear
+// on every face (the channel's value at (u, v) is the bilinear blend of the face's corner values).
+// LinearNone: the scheme itself on the channel's own topology, seams being its boundaries, their
+// corners smoothed (edge-only). LinearCornersOnly: the same with the channel's corners of one
+// face interpolated (edge-and-corner). The others (corners plus one, plus two, boundaries) are
+// refused for now, naming the option.
+enum class FaceVaryingInterpolation { LinearNone, LinearCornersOnly, LinearCornersPlus1, LinearCornersPlus2, LinearBoundaries, LinearAll };
+// Its name on hnuss's command lines: "none", "corners-only", "corners-plus1", "corners-plus2",
+// "boundaries", "all".
+const char* faceVaryingInterpolationName(FaceVaryingInterpolation f);
+
 // A per-EP mixture of the selected first-level rule with Section 3's: the EP's points are
 // weight * (selected rule) + (1 - weight) * (Section 3). Made by guardFirstLevel (fold_guard.h)
 // where the selected rule would fold the surface around that EP.
@@ -44,6 +56,7 @@ struct RefineOptions {
     FirstLevelRule firstLevelRule = FirstLevelRule::Section42;
     AlphaVariant alpha = AlphaVariant::Corrected;
     BoundaryInterpolation boundaryInterpolation = BoundaryInterpolation::EdgeAndCorner;
+    FaceVaryingInterpolation faceVarying = FaceVaryingInterpolation::LinearAll;
     // A level with more vertices than this is refused before it is allocated (about 230 bytes
     // per vertex of tables and topology were measured on a 256x256 grid at level 3).
     long long maxVertices = 50'000'000;

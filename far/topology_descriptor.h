@@ -36,6 +36,16 @@ struct CreaseTag {
     int sourceLine = 0;
 };
 
+// Data that differs per face corner (texture coordinates with seams; OpenSubdiv's
+// Far::TopologyDescriptor::FVarChannel): one value index per face corner, in faceVertexIndices
+// order, into a table of numValues values that the caller keeps (any width). Where the corners at
+// a vertex carry different values the channel has a seam (far/face_varying.h).
+struct FaceVaryingChannel {
+    std::string name;               // for messages ("uv" for an OBJ's vt)
+    int numValues = 0;
+    std::vector<int> valueIndices;  // one per face corner, 0-based
+};
+
 struct TopologyDescriptor {
     int numVertices = 0;
     std::vector<int> faceVertexCounts;   // one entry per face
@@ -49,6 +59,7 @@ struct TopologyDescriptor {
     std::vector<CreaseTag> creases;      // an edge tagged twice keeps the last value
     std::vector<int> faceSourceLines;    // optional, one per face: OBJ line, for messages
     std::vector<int> vertexSourceLines;  // optional, one per vertex: OBJ line, for messages
+    std::vector<FaceVaryingChannel> faceVarying;  // channels, each refined on its own (face_varying.h)
     std::string sourceName;              // optional: file name used in messages
 };
 

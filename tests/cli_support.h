@@ -136,6 +136,17 @@ protected:
         checkFailure(run(args), status, names);
     }
 
+    // Success with one warning line on stderr that names all of `words` (nothing else there).
+    Result expectSuccessWithWarning(const std::string& args, const std::vector<std::string>& words) {
+        SCOPED_TRACE("hnuss " + args);
+        Result r = run(args);
+        EXPECT_EQ(r.status, 0) << "stderr: " << r.err;
+        EXPECT_EQ(r.err.rfind("hnuss: warning: ", 0), 0u) << r.err;
+        EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "more than one line: " << r.err;
+        for (const auto& w : words) EXPECT_TRUE(contains(r.err, w)) << "'" << w << "' not in: " << r.err;
+        return r;
+    }
+
     Result expectSuccess(const std::string& args) {
         SCOPED_TRACE("hnuss " + args);
         Result r = run(args);

@@ -262,6 +262,53 @@ TEST_F(Cli, RefineNonQuadLevel1IsTheNurssStep) {
     EXPECT_EQ(objVertices(readFile(again)), objVertices(readFile(two)));
 }
 
+// Texture coordinates (far/face_varying.h): info names the channel and its seams; limit writes the
+// channel's limit per vertex ("linear all": bilinear, so vertex (i, j) of face k is its atlas
+// square's point (i/K, j/K)); refine writes the level's values ("f v/vt") and they reload.
+TEST_F(Cli, TextureCoordinatesGoThroughInfoLimitAndRefine) {
+    Result j = expectSuccess("info " + sh(dataMesh("cube_uv.obj")) + " --json");
+    const std::string fv = j.out.substr(j.out.find("\"faceVarying\""));
+    EXPECT_EQ(jsonValue(fv, "values"), 24) << j.out;
+    EXPECT_EQ(jsonValue(fv, "seamEdges"), 12) << j.out;
+    EXPECT_TRUE(contains(expectSuccess("info " + sh(dataMesh("cube_uv.obj"))).out, "uv: 24 values, 12 seam edges"));
+    const std::string lim = tmp("cube_uv_limit.obj");
+    expectSuccess("limit " + sh(dataMesh("cube_uv.obj")) + " --tess 2 -o " + sh(lim));
+    const std::string text = readFile(lim);
+    const std::vector<std::vector<double>> vt = objNumbers(text, "vt");
+    ASSERT_EQ(vt.size(), 6u * 9u);
+    double worst = 0;
+    for (int face = 0; face < 6; ++face)
+        for (int jj = 0; jj <= 2; ++jj)
+            for (int i = 0; i <= 2; ++i) {
+                const std::vector<double>& uv = vt[face * 9 + jj * 3 + i];
+                worst = std::max({worst, std::abs(uv[0] - (face % 3 + i / 2.0) / 3.0), std::abs(uv[1] - (face / 3 + jj / 2.0) / 2.0)});
+            }
+    EXPECT_LT(worst, 1e-12);  // the file's thirds have 12 digits
+    EXPECT_TRUE(contains(text, "f 1/1/1 2/2/2 5/5/5 4/4/4")) << text.substr(0, 200);
+    const std::string one = tmp("cube_uv1.obj");
+    expectSuccess("refine " + sh(dataMesh("cube_uv.obj")) + " --level 1 -o " + sh(one));
+    const std::string refined = readFile(one);
+    EXPECT_EQ(objNumbers(refined, "vt").size(), 6u * 9u);  // each face's square: 3 x 3 values
+    Result again = expectSuccess("info " + sh(one) + " --json");
+    EXPECT_EQ(jsonValue(again.out.substr(again.out.find("\"faceVarying\"")), "values"), 54) << again.out;
+    // eval --channel: the channel's limit; face 5's square is column 2, row 1 of the atlas.
+    const std::string locs = tmp("uv_locs.txt"), values = tmp("uv_values.txt");
+    writeFile(locs, "5 0.5 0.25\n");
+    expectSuccess("eval " + sh(dataMesh("cube_uv.obj")) + " --at " + sh(locs) + " --channel uv --derivs -o " + sh(values));
+    const std::vector<std::vector<double>> st = numberLines(readFile(values));
+    ASSERT_EQ(st.size(), 1u);
+    ASSERT_EQ(st[0].size(), 6u);
+    EXPECT_NEAR(st[0][0], (2 + 0.5) / 3, 1e-12);
+    EXPECT_NEAR(st[0][1], (1 + 0.25) / 2, 1e-12);
+    EXPECT_NEAR(st[0][2], 1.0 / 3, 1e-12);  // d/du of s: the square's width
+    EXPECT_NEAR(st[0][5], 0.5, 1e-12);      // d/dv of t: its height
+    expectFailure("eval " + sh(dataMesh("cube_uv.obj")) + " --at " + sh(locs) + " --channel st -o " + sh(values), 1,
+                  {"cube_uv.obj", "no face-varying channel 'st' (the mesh has uv)"});
+    // A bad option is named.
+    expectFailure("refine " + sh(dataMesh("cube_uv.obj")) + " --level 1 --face-varying boundaries -o " + sh(one), 1,
+                  {"cube_uv.obj", "interpolation 'boundaries' is not supported yet"});
+}
+
 TEST_F(Cli, RefinedTorusReloadsWithHalvedIntervals) {
     Result c = expectSuccess("info " + sh(dataMesh("torus_nonuniform.obj")) + " --json");
     const std::string out = tmp("torus2.obj");
@@ -602,7 +649,7 @@ TEST_F(Cli, LimitCubeTess4) {
     }
 
     // The output has no interval tags and still loads.
-    Result j = expectSuccess("info " + sh(out) + " --json");
+    Result j = expectSuccessWithWarning("info " + sh(out) + " --json", {"'vn' normals ignored"});
     EXPECT_EQ(jsonValue(j.out, "vertices"), 150) << j.out;
     EXPECT_EQ(jsonValue(j.out, "faces"), 96);
     EXPECT_EQ(jsonValue(jsonObject(j.out, "faceSizes"), "4"), 96);
@@ -731,7 +778,7 @@ TEST_F(Cli, LimitPlanarMeshesHaveUpNormals) {
             EXPECT_NEAR(v[i][2], 0.0, 1e-12) << "vertex " << i + 1;
             EXPECT_NEAR(dist(n[i], {0, 0, 1}), 0.0, 1e-9) << "normal " << i + 1;
         }
-        expectSuccess("info " + sh(out));
+        expectSuccessWithWarning("info " + sh(out), {"'vn' normals ignored"});
     }
 }
 
@@ -766,7 +813,7 @@ TEST_F(Cli, LimitZeroIntervalFacesGetFallbackNormals) {
             EXPECT_LT(dist(v[2 * 25 + j * 5 + i], v[1 * 25 + j * 5 + 4]), 1e-10) << i << " " << j;
             EXPECT_LT(dist(v[2 * 25 + j * 5 + i], v[3 * 25 + j * 5 + 0]), 1e-10) << i << " " << j;
         }
-    expectSuccess("info " + sh(out));
+    expectSuccessWithWarning("info " + sh(out), {"'vn' normals ignored"});
 }
 
 TEST_F(Cli, LimitBadTess) {

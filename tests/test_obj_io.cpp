@@ -54,10 +54,10 @@ vn 0 0 1
 g group
 s off
 usemtl m
-f 1 2 5 4
+f 1/1 2/1 5/1 4/1
 f 2/1 3/1 6/1 5/1
-f 4//1 5//1 \
-  -1//1
+f 4/1/1 5/-1/1 \
+  -1/1/1
 t interval 2/1/0 0 1 0.5
 t interval 2/1/0 1 2 +2e-1
 )";
@@ -78,6 +78,11 @@ TEST(ObjIo, ParsesQuadsIntervalsWeightsAndSlashForms) {
     // -1 is the last vertex defined before the face: vertex 6 (0-based 5).
     EXPECT_EQ(t.faceVertexIndices, (std::vector<int>{0, 1, 4, 3, 1, 2, 5, 4, 3, 4, 5}));
     EXPECT_EQ(t.faceSourceLines, (std::vector<int>{16, 17, 18}));
+    // The texture indices are a channel (tests/test_face_varying.cpp); the normals are named once.
+    ASSERT_EQ(t.faceVarying.size(), 1u);
+    EXPECT_EQ(t.faceVarying[0].valueIndices, std::vector<int>(11, 0));
+    ASSERT_EQ(d.warnings.size(), 1u);
+    EXPECT_NE(d.warnings[0].find("quads.obj:12: 'vn' normals ignored"), std::string::npos) << d.warnings[0];
     ASSERT_EQ(t.intervals.size(), 2u);
     EXPECT_EQ(t.intervals[0].vertex0, 0);
     EXPECT_EQ(t.intervals[0].vertex1, 1);

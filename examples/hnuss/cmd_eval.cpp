@@ -28,6 +28,7 @@
 #include "commands.h"
 #include "examples/common/progress.h"
 #include "far/error.h"
+#include "far/face_varying.h"
 #include "far/limit_stencil_factory.h"
 #include "examples/common/json.h"
 #include "limit_eval.h"
@@ -219,6 +220,25 @@ int runEval(const ParsedArgs& args) {
             throw far::Error(locsName + ":" + std::to_string(locs.lines[i]) + ": not on the limit surface: " +
                              factory->holeReason(locs.locations[i].face));
 
+    // --channel NAME: the face-varying channel's limit (far/face_varying.h) instead of the surface.
+    std::unique_ptr<far::FaceVaryingRefiner> channel;
+    if (args.has("--channel")) {
+        const std::string& name = args.required("--channel", "NAME");
+        std::string names;
+        for (const far::FaceVaryingChannel& c : m.obj.topology.faceVarying) {
+            names += (names.empty() ? "" : ", ") + c.name;
+            if (c.name != name) continue;
+            try {
+                channel = std::make_unique<far::FaceVaryingRefiner>(m.mesh, c, options);
+            } catch (const far::Error& e) {
+                rethrowWithMesh(path, e);
+            }
+        }
+        if (!channel)
+            throw far::Error(std::filesystem::path(path).filename().string() + ": no face-varying channel " + quoted(name) +
+                             " (the mesh has " + (names.empty() ? std::string("none") : names) + ")");
+    }
+
     OutputFile out(outPath);
     tools::Progress progress("hnuss eval", progressForced(args));
     for (size_t begin = 0; begin < locs.locations.size(); begin += kLimitBatch) {
@@ -228,6 +248,21 @@ int runEval(const ParsedArgs& args) {
                         double(begin) / double(locs.locations.size()));
         const std::vector<far::LimitLocation> batch(locs.locations.begin() + begin,
                                                     locs.locations.begin() + end);
+        if (channel) {
+            const far::LimitPoints c = far::applyLimitTable(channel->limitStencils(batch), m.obj.uvs, 2);
+            for (size_t i = 0; i < batch.size(); ++i) {
+                std::string& b = out.buffer();
+                const double* parts[3] = {&c.position[2 * i], &c.du[2 * i], &c.dv[2 * i]};
+                for (int p = 0; p < (derivs ? 3 : 1); ++p)
+                    for (int k = 0; k < 2; ++k) {
+                        if (p || k) b += ' ';
+                        appendNumber(b, parts[p][k]);
+                    }
+                b += '\n';
+                out.flushIfFull();
+            }
+            continue;
+        }
         const LimitSamples s = evaluateLimit(*factory, points, batch, path, [&](size_t i) {
             return locsName + ":" + std::to_string(locs.lines[begin + i]);
         });
@@ -243,7 +278,9 @@ int runEval(const ParsedArgs& args) {
     if (!out.isStdout())
         std::cout << outPath << ": " << locs.locations.size() << " location"
                   << (locs.locations.size() == 1 ? "" : "s")
-                  << (derivs ? ", positions and derivatives" : ", positions")
+                  << (channel ? ", channel " + channel->name() : std::string())
+                  << (channel ? (derivs ? ", values and derivatives" : ", values")
+                              : (derivs ? ", positions and derivatives" : ", positions"))
                   << (points.stride == 4 ? ", rational" : "") << " (" << shortNumber(ms)
                   << " ms)\n";
     return kExitOk;
@@ -266,6 +303,8 @@ const Command& evalCommand() {
         "and output (then no summary line is printed).",
         {{"--at", "LOCS.txt", "locations, one \"face u v\" per line"},
          {"--derivs", "", "also write the u and v derivatives"},
+         {"--channel", "NAME", "the face-varying channel's limit instead (\"uv\": the file's vt): \"s t\", with\n"
+                               "      --derivs \"s t dus dut dvs dvt\" (--face-varying says how it is interpolated)"},
          {"-o", "OUT.txt", "output file"}},
         &runEval,
     };

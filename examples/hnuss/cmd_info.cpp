@@ -11,6 +11,7 @@
 #include "commands.h"
 
 #include "far/error.h"
+#include "far/face_varying.h"
 #include "far/limit_holes.h"
 #include "far/fold_guard.h"
 #include "examples/common/json.h"
@@ -42,6 +43,11 @@ struct MeshInfo {
     double maxSharpness = 0;
     int creases = 0;   // edges of positive sharpness (crease tags)
     double maxEdgeSharpness = 0;
+    struct Channel {
+        std::string name;
+        int values = 0, seamEdges = 0, channelVertices = 0;
+    };
+    std::vector<Channel> faceVarying;  // the file's vt, validated (far/face_varying.h)
 };
 
 int total(const std::map<int, int>& h) {
@@ -88,6 +94,10 @@ MeshInfo gather(const std::string& path, const LoadedMesh& m) {
     for (int f = 0; f < mesh.numFaces(); ++f) {
         info.holeTags += mesh.isHole(f);
         info.holes += holes[f] != 0;
+    }
+    for (const far::FaceVaryingChannel& c : m.obj.topology.faceVarying) {
+        const far::FaceVaryingRefiner channel(mesh, c);
+        info.faceVarying.push_back({c.name, c.numValues, channel.numSeamEdges(), channel.numChannelVertices()});
     }
     const auto& w = m.obj.weights;
     info.rational = !w.empty();
@@ -162,6 +172,11 @@ void printText(const MeshInfo& i) {
                         (i.corners ? " (max sharpness " + shortNumber(i.maxSharpness) + ")" : std::string()));
     row("creases:", std::to_string(i.creases) + " sharp edges" +
                         (i.creases ? " (max sharpness " + shortNumber(i.maxEdgeSharpness) + ")" : std::string()));
+    std::string fv = i.faceVarying.empty() ? "none" : "";
+    for (const MeshInfo::Channel& c : i.faceVarying)
+        fv += (fv.empty() ? "" : "; ") + c.name + ": " + std::to_string(c.values) + " values, " +
+              std::to_string(c.seamEdges) + " seam edges, " + std::to_string(c.channelVertices) + " channel vertices";
+    row("face-varying:", fv);
 }
 
 void printJson(const MeshInfo& i) {
@@ -193,6 +208,13 @@ void printJson(const MeshInfo& i) {
     s += "  \"holes\": {\"faces\": " + std::to_string(i.holes) + ", \"tagged\": " + std::to_string(i.holeTags) + "},\n";
     s += "  \"corners\": {\"vertices\": " + std::to_string(i.corners) + ", \"maxSharpness\": " + jsonNumber(i.maxSharpness) + "},\n";
     s += "  \"creases\": {\"edges\": " + std::to_string(i.creases) + ", \"maxSharpness\": " + jsonNumber(i.maxEdgeSharpness) + "},\n";
+    s += "  \"faceVarying\": [";
+    for (size_t k = 0; k < i.faceVarying.size(); ++k) {
+        const MeshInfo::Channel& c = i.faceVarying[k];
+        s += std::string(k ? ", " : "") + "{\"name\": " + jsonString(c.name) + ", \"values\": " + std::to_string(c.values) +
+             ", \"seamEdges\": " + std::to_string(c.seamEdges) + ", \"channelVertices\": " + std::to_string(c.channelVertices) + "}";
+    }
+    s += "],\n";
     s += "  \"rational\": " + jsonBool(i.rational);
     if (i.rational)
         s += ",\n  \"weights\": {\"min\": " + jsonNumber(i.minWeight) +

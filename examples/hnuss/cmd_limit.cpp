@@ -27,6 +27,7 @@
 #include "commands.h"
 #include "examples/common/progress.h"
 #include "far/error.h"
+#include "far/face_varying.h"
 #include "far/limit_stencil_factory.h"
 #include "examples/common/json.h"
 #include "limit_eval.h"
@@ -69,6 +70,7 @@ struct Tessellation {
     int64_t perFace = 0;
     std::vector<double> position, normal;  // 3 per vertex
     std::vector<char> valid;               // du x dv was not degenerate
+    std::vector<double> uv;                // 2 per vertex: the file's texture coordinates, or empty
     int64_t fallbacks = 0;                 // normals from the fallback
     int64_t defaultNormals = 0;            // of those, (0, 0, 1)
     int64_t size() const { return static_cast<int64_t>(valid.size()); }
@@ -253,6 +255,25 @@ Tessellation tessellate(far::LimitStencilFactory& factory, const ControlPoints& 
     return t;
 }
 
+// The texture coordinates' limit (far/face_varying.h) at every vertex of the tessellation, in
+// batches of faces as the positions.
+void tessellateChannel(far::FaceVaryingRefiner& channel, const std::vector<double>& values, Tessellation& t) {
+    const int k1 = t.tess + 1;
+    const int facesPerBatch = static_cast<int>(std::max<int64_t>(1, static_cast<int64_t>(kLimitBatch) / t.perFace));
+    t.uv.resize(2 * static_cast<size_t>(t.size()));
+    std::vector<far::LimitLocation> batch;
+    for (int f0 = 0; f0 < t.faces; f0 += facesPerBatch) {
+        const int f1 = std::min(t.faces, f0 + facesPerBatch);
+        batch.clear();
+        for (int f = f0; f < f1; ++f)
+            for (int j = 0; j < k1; ++j)
+                for (int i = 0; i < k1; ++i)
+                    batch.push_back({t.faceIds[f], static_cast<double>(i) / t.tess, static_cast<double>(j) / t.tess});
+        const std::vector<double> uv = far::applyTable(channel.limitStencils(batch), values, 2);
+        std::copy(uv.begin(), uv.end(), t.uv.begin() + 2 * int64_t(f0) * t.perFace);
+    }
+}
+
 void writeTessellation(OutputFile& out, const Tessellation& t, const std::string& meshPath,
                        const far::RefineOptions& options) {
     const int k = t.tess, k1 = k + 1;
@@ -288,6 +309,14 @@ void writeTessellation(OutputFile& out, const Tessellation& t, const std::string
         b += '\n';
         out.flushIfFull();
     }
+    for (size_t i = 0; i < t.uv.size(); i += 2) {
+        b += "vt ";
+        appendNumber(b, t.uv[i]);
+        b += ' ';
+        appendNumber(b, t.uv[i + 1]);
+        b += '\n';
+        out.flushIfFull();
+    }
     for (int f = 0; f < t.faces; ++f) {
         const int64_t base = int64_t(f) * t.perFace + 1;
         for (int j = 0; j < k; ++j)
@@ -299,7 +328,7 @@ void writeTessellation(OutputFile& out, const Tessellation& t, const std::string
                     const std::string s = std::to_string(x);
                     b += ' ';
                     b += s;
-                    b += "//";
+                    b += t.uv.empty() ? "//" : "/" + s + "/";
                     b += s;
                 }
                 b += '\n';
@@ -325,7 +354,16 @@ int runLimit(const ParsedArgs& args) {
     }
     warnFirstLevelFallbacks(path, factory->refiner());
     tools::Progress progress("hnuss limit", progressForced(args));
-    const Tessellation t = tessellate(*factory, points, meshScale(m.obj.positions), tess, path, progress);
+    Tessellation t = tessellate(*factory, points, meshScale(m.obj.positions), tess, path, progress);
+    if (!m.obj.topology.faceVarying.empty()) {
+        progress.update("texture coordinates", -1);
+        try {
+            far::FaceVaryingRefiner uv(m.mesh, m.obj.topology.faceVarying[0], options);
+            tessellateChannel(uv, m.obj.uvs, t);
+        } catch (const far::Error& e) {
+            rethrowWithMesh(path, e);
+        }
+    }
 
     progress.update("writing " + outPath, -1);
     OutputFile out(outPath);
@@ -357,7 +395,8 @@ const Command& limitCommand() {
         "Per face of the evaluation domain (the control quads, then the NURSS quads of non-quad\n"
         "faces; see 'hnuss eval --help'), (K+1)^2 vertices row-major (v outer, u inner) at\n"
         "u = i/K, v = j/K, each with a \"vn\" normal, and K*K quads \"f a//a b//b c//c d//d\"\n"
-        "oriented like the face. Faces are not welded; shared boundaries coincide. Normals are\n"
+        "oriented like the face (\"f a/a/a ...\" with a \"vt\" per vertex when the mesh has texture\n"
+        "coordinates: their limit, --face-varying). Faces are not welded; shared boundaries coincide. Normals are\n"
         "du x dv normalized; where that is degenerate (a zero knot interval, du parallel to dv)\n"
         "they are the average normal of other faces' samples at the same point, else of the\n"
         "nearest samples of the same face, else (0, 0, 1). At most " +

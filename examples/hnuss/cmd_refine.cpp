@@ -6,6 +6,7 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -13,6 +14,7 @@
 #include "commands.h"
 #include "examples/common/progress.h"
 #include "far/error.h"
+#include "far/face_varying.h"
 #include "far/limit_holes.h"
 #include "far/refiner.h"
 #include "examples/common/json.h"
@@ -60,12 +62,13 @@ RefinedPoints refinedPoints(const far::Refiner& refiner, int level, const far::O
 
 void writeFile(const std::string& path, const far::Mesh& mesh, const RefinedPoints& p,
                far::BoundaryInterpolation boundary, const std::vector<char>& holes,
-               const std::vector<double>& sharpness, const std::vector<double>& edgeSharpness) {
+               const std::vector<double>& sharpness, const std::vector<double>& edgeSharpness,
+               const far::ObjTexture* texture) {
     const std::vector<double>* w = p.weights.empty() ? nullptr : &p.weights;
     OutputFile out(path);  // a temporary file beside the target, renamed over it when complete
     try {
         // The mode, holes, corners and creases go with the mesh, so that it reloads with the same surface.
-        far::writeObj(out.stream(), mesh, p.positions, w, boundary, &holes, &sharpness, &edgeSharpness);
+        far::writeObj(out.stream(), mesh, p.positions, w, boundary, &holes, &sharpness, &edgeSharpness, texture);
     } catch (const far::Error& e) {
         // writeObj's own messages do not name the file.
         const std::string what = e.what();
@@ -85,11 +88,21 @@ int runRefine(const ParsedArgs& args) {
     // --memory-budget bounds the whole command: the control points it keeps and the refined
     // points it makes count too; the file's topology is in the mesh now and is dropped, and the
     // mesh moves into the Refiner rather than being copied.
+    // The texture coordinates (the file's vt) refined on their own topology (far/face_varying.h).
+    std::unique_ptr<far::FaceVaryingRefiner> uv;
+    if (!m.obj.topology.faceVarying.empty()) {
+        try {
+            uv = std::make_unique<far::FaceVaryingRefiner>(m.mesh, m.obj.topology.faceVarying[0], options);
+        } catch (const far::Error& e) {
+            rethrowWithMesh(path, e);
+        }
+    }
     m.obj.topology = {};
     options.callerHeldBytes = int64_t(sizeof(double)) * int64_t(m.obj.positions.capacity() + m.obj.weights.capacity());
     options.callerBytesPerFinestVertex = int64_t(sizeof(double)) * (m.obj.weights.empty() ? 4 : 9);
     far::Refiner refiner(std::move(m.mesh), options);
     RefinedPoints p;
+    far::ObjTexture texture;
     tools::Progress progress("hnuss refine", progressForced(args));
     try {
         // One level at a time for the progress line, the whole request checked first. Each level
@@ -103,6 +116,12 @@ int runRefine(const ParsedArgs& args) {
         }
         progress.update("points of level " + std::to_string(level), -1);
         p = refinedPoints(refiner, level, m.obj);
+        if (uv) {
+            progress.update("texture coordinates of level " + std::to_string(level), -1);
+            uv->refineTo(level);
+            texture.uvs = far::refineChannel(*uv, level, m.obj.uvs, 2);
+            texture.corners = far::channelCorners(refiner, *uv, level);
+        }
     } catch (const far::Error& e) {
         rethrowWithMesh(path, e);
     }
@@ -112,7 +131,7 @@ int runRefine(const ParsedArgs& args) {
     const far::Mesh& mesh = refiner.mesh(level);
     // Corner sharpness of the level (decremented per level, as OpenSubdiv's), the holes, the mode.
     writeFile(outPath, mesh, p, options.boundaryInterpolation, far::levelHoles(refiner, level),
-              refiner.vertexSharpness(level), refiner.edgeSharpness(level));
+              refiner.vertexSharpness(level), refiner.edgeSharpness(level), uv ? &texture : nullptr);
     progress.clear();
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

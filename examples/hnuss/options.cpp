@@ -15,6 +15,7 @@ const char* const kFirstLevelFlag = "--first-level";
 const char* const kMemoryBudgetFlag = "--memory-budget";
 const char* const kFoldGuardFlag = "--fold-guard";
 const char* const kBoundaryFlag = "--boundary-interpolation";
+const char* const kFaceVaryingFlag = "--face-varying";
 const char* const kProgressFlag = "--progress";
 // Largest --memory-budget: 2^20 GiB (1 PiB) keeps the byte count far inside int64.
 constexpr double kMaxBudgetGib = 1048576.0;
@@ -99,10 +100,23 @@ const std::vector<EnumValue<far::BoundaryInterpolation>>& boundaryValues() {
          "the boundary is the B-spline curve of the boundary polygon, corners interpolated\n"
          "          (OpenSubdiv's VTX_BOUNDARY_EDGE_AND_CORNER, tag value 1; the default)"},
         {"edge-only", far::BoundaryInterpolation::EdgeOnly,
-         "corners smoothed (tag value 2): not supported yet on meshes with corners"},
+         "corners of one face smoothed: the boundary curve runs through them (tag value 2)"},
         {"none", far::BoundaryInterpolation::None,
-         "faces at the boundary not part of the limit (tag value 0): not supported yet on\n"
-         "          open meshes"},
+         "faces with a boundary vertex not part of the limit (tag value 0)"},
+    };
+    return v;
+}
+
+const std::vector<EnumValue<far::FaceVaryingInterpolation>>& faceVaryingValues() {
+    using F = far::FaceVaryingInterpolation;
+    static const std::vector<EnumValue<F>> v = {
+        {"all", F::LinearAll, "bilinear on every face (OpenSubdiv's FVAR_LINEAR_ALL; the default)"},
+        {"none", F::LinearNone, "the scheme on the channel's own topology, seams its boundaries, their\n"
+                                "          corners smoothed (FVAR_LINEAR_NONE)"},
+        {"corners-only", F::LinearCornersOnly, "the same with the channel's corners interpolated (FVAR_LINEAR_CORNERS_ONLY)"},
+        {"corners-plus1", F::LinearCornersPlus1, "not supported yet"},
+        {"corners-plus2", F::LinearCornersPlus2, "not supported yet"},
+        {"boundaries", F::LinearBoundaries, "not supported yet"},
     };
     return v;
 }
@@ -143,6 +157,7 @@ ParsedArgs parseArgs(const std::string& command, const std::vector<std::string>&
     specs[kMemoryBudgetFlag] = Spec{true};
     specs[kFoldGuardFlag] = Spec{true};
     specs[kBoundaryFlag] = Spec{true};
+    specs[kFaceVaryingFlag] = Spec{true};
     specs[kProgressFlag] = Spec{false};
 
     bool flagsDone = false;
@@ -212,6 +227,9 @@ far::RefineOptions schemeOptions(const ParsedArgs& args) {
     it = args.values.find(kBoundaryFlag);
     if (it != args.values.end())
         o.boundaryInterpolation = parseEnum(boundaryValues(), args.command, kBoundaryFlag, it->second);
+    it = args.values.find(kFaceVaryingFlag);
+    if (it != args.values.end())
+        o.faceVarying = parseEnum(faceVaryingValues(), args.command, kFaceVaryingFlag, it->second);
     it = args.values.find(kMemoryBudgetFlag);
     if (it != args.values.end()) {
         // GiB, fractions allowed ("0.5"); digits and one '.' only (no exponents, signs, inf, nan).
@@ -255,6 +273,7 @@ std::string schemeFlagsHelp() {
            enumHelp(kFirstLevelFlag, firstLevelValues(), "rule for the EP points of level 1") +
            enumHelp(kBoundaryFlag, boundaryValues(),
                     "boundary mode; overrides the file's \"t interpolateboundary\" tag") +
+           enumHelp(kFaceVaryingFlag, faceVaryingValues(), "how texture coordinates (the file's vt) are interpolated") +
            "  " + kFoldGuardFlag + " on|off\n"
            "      fold guard for section42 (default on): where the rule folds the surface around an\n"
            "      EP for these control points, that EP blends it with section3 (warning on stderr)\n"

@@ -1,0 +1,30 @@
+#pragma once
+// A face-varying channel's own mesh (docs/scheme.md "Face-varying data"): the faces of the control
+// mesh with each corner on a channel vertex, one per vertex and sector of its faces between seams
+// (where the two faces at an edge carry different values at the vertex). Seams are therefore the
+// channel mesh's boundaries, and a value index used at two vertices, or in two sectors of one
+// vertex, is a separate channel vertex at each (as in OpenSubdiv, a value belongs to a vertex).
+// The channel mesh has the control mesh's knot intervals on the same edges and its corner and
+// crease tags on the channel vertices and edges that lie on tagged ones.
+#include <vector>
+
+#include "../mesh.h"
+#include "../topology_descriptor.h"
+
+namespace hnuss::far {
+
+struct ChannelTopology {
+    Mesh mesh;                   // the channel's faces, in the control mesh's face order
+    std::vector<int> valueOf;    // per channel vertex: the caller's value index
+    std::vector<int> vertexOf;   // per channel vertex: the control vertex it lies on
+    std::vector<char> seamEdge;  // per control edge: the values differ across it at an end
+    int numSeamEdges = 0;
+};
+
+// Throws Error naming the channel and the face corner for a wrong count or an index out of range.
+// `holdCorners`: the channel vertices on the control mesh's corners of one face get sharpness 10
+// (an edge-and-corner mesh interpolates its corners, and so does OpenSubdiv's channel there,
+// whatever its own option).
+ChannelTopology buildChannelTopology(const Mesh& control, const FaceVaryingChannel& channel, bool holdCorners);
+
+}  // namespace hnuss::far

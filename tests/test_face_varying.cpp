@@ -1,0 +1,418 @@
+// Face-varying channels (far/face_varying.h, docs/scheme.md "Face-varying data"): the OBJ's vt and
+// its errors; seams; "linear all" against bilinear interpolation written here; a channel without
+// seams whose values are the vertices' x, y against the limit surface's x, y (the same scheme on
+// the same topology); seams stay sharp and each side of one is the B-spline of its side's values
+// (tests/bspline_reference.h); continuity inside a chart; OpenSubdiv's face-varying limit (Bfr)
+// with the same option on uniform intervals.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "bspline_reference.h"
+#include "far/error.h"
+#include "far/face_varying.h"
+#include "far/limit_stencil_factory.h"
+#include "far/obj_io.h"
+#include "far_test_support.h"
+#include "mesh_generators.h"
+
+#ifdef HNUSS_HAVE_OPENSUBDIV
+#include <opensubdiv/bfr/refinerSurfaceFactory.h>
+#include <opensubdiv/bfr/surface.h>
+#include <opensubdiv/far/topologyDescriptor.h>
+#include <opensubdiv/far/topologyRefinerFactory.h>
+#endif
+
+using namespace hnuss;
+using test::errorOf;
+
+namespace {
+
+// A 6 x 4 grid whose UVs are its x, y, cut along the column i = 3 into two charts: the right
+// chart's values are its own (shifted by 10 in u), so the seam is the column's 5 edges.
+struct Charted {
+    test::Grid grid;
+    far::FaceVaryingChannel channel;
+    std::vector<double> values;  // 2 per value
+};
+
+Charted chartedGrid(bool seam) {
+    Charted c;
+    c.grid = test::makeGrid(6);
+    const test::Grid& g = c.grid;
+    c.channel.name = "uv";
+    auto valueOf = [&](int i, int j, bool right) {
+        return right && i == 3 ? (g.n + 1) * (g.n + 1) + j : g.at(i, j);
+    };
+    c.values.resize(2 * static_cast<size_t>((g.n + 1) * (g.n + 1) + (g.n + 1)));
+    for (int j = 0; j <= g.n; ++j)
+        for (int i = 0; i <= g.n; ++i) {
+            for (bool right : {false, true}) {
+                const int id = valueOf(i, j, right);
+                c.values[2 * id] = g.positions[3 * g.at(i, j)] + (seam && (i > 3 || (i == 3 && right)) ? 10.0 : 0.0);
+                c.values[2 * id + 1] = g.positions[3 * g.at(i, j) + 1];
+            }
+        }
+    c.channel.numValues = static_cast<int>(c.values.size() / 2);
+    for (int f = 0; f < g.n * g.n; ++f) {
+        const bool right = seam && f % g.n >= 3;
+        for (int k = 0; k < 4; ++k) {
+            const int v = g.topology.faceVertexIndices[4 * f + k];
+            c.channel.valueIndices.push_back(valueOf(v % (g.n + 1), v / (g.n + 1), right));
+        }
+    }
+    return c;
+}
+
+std::vector<far::LimitLocation> samples(int faces, int perSide) {
+    std::vector<far::LimitLocation> at;
+    for (int f = 0; f < faces; ++f)
+        for (int j = 0; j <= perSide; ++j)
+            for (int i = 0; i <= perSide; ++i) at.push_back({f, double(i) / perSide, double(j) / perSide});
+    return at;
+}
+
+}  // namespace
+
+TEST(FaceVarying, ObjTextureCoordinatesAreAChannel) {
+    const std::string quad = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n";
+    const far::ObjData d = test::parseObjText(quad + "vt 0 0\nvt 1 0\nvt 1 1 0\nvt 0.5\nvn 0 0 1\nf 1/1/1 2/2/1 3/3/1 4/4/1\n");
+    ASSERT_EQ(d.topology.faceVarying.size(), 1u);
+    EXPECT_EQ(d.topology.faceVarying[0].name, "uv");
+    EXPECT_EQ(d.topology.faceVarying[0].numValues, 4);
+    EXPECT_EQ(d.topology.faceVarying[0].valueIndices, (std::vector<int>{0, 1, 2, 3}));
+    EXPECT_EQ(d.uvs, (std::vector<double>{0, 0, 1, 0, 1, 1, 0.5, 0}));
+    ASSERT_EQ(d.warnings.size(), 1u);
+    EXPECT_NE(d.warnings[0].find("test.obj:9: 'vn' normals ignored"), std::string::npos) << d.warnings[0];
+    // Relative indices count back from the last vt.
+    EXPECT_EQ(test::parseObjText(quad + "vt 0 0\nvt 1 0\nf 1/-1 2/-2 3/-1 4/-2\n").topology.faceVarying[0].valueIndices,
+              (std::vector<int>{1, 0, 1, 0}));
+    // Unused vt lines are named, not kept.
+    const far::ObjData unused = test::parseObjText(quad + "vt 0 0\nf 1 2 3 4\n");
+    EXPECT_TRUE(unused.topology.faceVarying.empty());
+    ASSERT_EQ(unused.warnings.size(), 1u);
+    EXPECT_NE(unused.warnings[0].find("1 texture coordinates (vt) ignored: no face corner uses them"), std::string::npos);
+    // Errors name the line.
+    EXPECT_NE(errorOf([&] { test::parseObjText(quad + "vt 0 0\nf 1/1 2/1 3 4\n"); })
+                  .find("test.obj:6: face corner '3' has no texture index, but the first face corner (line 6) has one"),
+              std::string::npos);
+    EXPECT_NE(errorOf([&] { test::parseObjText(quad + "vt 0 0\nf 1/1 2/1 3/1 4/2\n"); })
+                  .find("test.obj:6: face texture index 2 in '4/2' out of range (1 texture coordinates defined before this line"),
+              std::string::npos);
+    EXPECT_NE(errorOf([&] { test::parseObjText(quad + "vt 0 0\nf 1/0 2/1 3/1 4/1\n"); }).find("texture index 0 is invalid"),
+              std::string::npos);
+    EXPECT_NE(errorOf([&] { test::parseObjText(quad + "vt 0 nan\n"); }).find("test.obj:5:"), std::string::npos);
+    EXPECT_NE(errorOf([&] { test::parseObjText(quad + "vt\n"); }).find("texture coordinate has 0 values"), std::string::npos);
+}
+
+TEST(FaceVarying, BadChannelsAreRefusedNamingTheCorner) {
+    Charted c = chartedGrid(true);
+    const far::Mesh mesh = far::Mesh::fromDescriptor(c.grid.topology);
+    far::FaceVaryingChannel bad = c.channel;
+    bad.valueIndices[9] = c.channel.numValues;
+    EXPECT_NE(errorOf([&] { far::FaceVaryingRefiner r(mesh, bad); })
+                  .find("face-varying channel 'uv': face 2 corner 1 has value index " + std::to_string(c.channel.numValues) +
+                        ", but the channel has " + std::to_string(c.channel.numValues) + " values"),
+              std::string::npos);
+    bad = c.channel;
+    bad.valueIndices.pop_back();
+    EXPECT_NE(errorOf([&] { far::FaceVaryingRefiner r(mesh, bad); }).find("143 value indices for the mesh's 144 face corners"),
+              std::string::npos);
+    far::RefineOptions o;
+    o.faceVarying = far::FaceVaryingInterpolation::LinearBoundaries;
+    EXPECT_NE(errorOf([&] { far::FaceVaryingRefiner r(mesh, c.channel, o); }).find("interpolation 'boundaries' is not supported yet"),
+              std::string::npos);
+    far::FaceVaryingRefiner r(mesh, c.channel);
+    EXPECT_NE(errorOf([&] { r.limitStencils({{36, 0.5, 0.5}}); }).find("location 0: face 36 out of range"), std::string::npos);
+    EXPECT_NE(errorOf([&] { r.limitStencils({{0, 0.5, 0.5}, {0, 1.5, 0.5}}); }).find("location 1: (u, v)"), std::string::npos);
+}
+
+// The seam's 6 edges; its 7 vertices get a second channel vertex each.
+TEST(FaceVarying, SeamsSplitTheChannelsVertices) {
+    Charted c = chartedGrid(true);
+    const far::Mesh mesh = far::Mesh::fromDescriptor(c.grid.topology);
+    far::FaceVaryingRefiner r(mesh, c.channel);
+    EXPECT_EQ(r.numSeamEdges(), 6);
+    EXPECT_EQ(r.numChannelVertices(), 49 + 7);
+    Charted plain = chartedGrid(false);
+    far::FaceVaryingRefiner none(mesh, plain.channel);
+    EXPECT_EQ(none.numSeamEdges(), 0);
+    EXPECT_EQ(none.numChannelVertices(), 49);
+}
+
+// "Linear all" (OpenSubdiv's default) is bilinear interpolation of the corner values on every face,
+// written out here from (u, v), and on a non-quad face's children from its corners, edge midpoints
+// and centroid; its refinement puts edge points at midpoints and face points at centroids.
+TEST(FaceVarying, LinearAllIsBilinear) {
+    const far::ObjData o = far::readObj(std::string(HNUSS_SOURCE_DIR) + "/examples/data/nonquad.obj");
+    const far::Mesh mesh = far::Mesh::fromDescriptor(o.topology);
+    far::FaceVaryingChannel ch;
+    ch.name = "uv";
+    ch.numValues = static_cast<int>(o.topology.faceVertexIndices.size());  // every corner its own value
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> U(-1, 1);
+    std::vector<double> values;
+    for (int i = 0; i < ch.numValues; ++i) {
+        ch.valueIndices.push_back(i);
+        values.push_back(U(rng));
+    }
+    far::FaceVaryingRefiner r(mesh, ch);
+    std::vector<far::LimitLocation> at;
+    std::vector<double> want, wantDu, wantDv;
+    int location = 0;
+    // Quads first (location = their rank), then each non-quad face's children.
+    for (int f = 0; f < mesh.numFaces(); ++f)
+        if (mesh.faceSize(f) == 4) {
+            for (int s = 0; s < 5; ++s) {
+                const double u = U(rng) * 0.5 + 0.5, v = U(rng) * 0.5 + 0.5;
+                const double* c = &values[mesh.faceOffset(f)];
+                at.push_back({location, u, v});
+                want.push_back((1 - u) * (1 - v) * c[0] + u * (1 - v) * c[1] + u * v * c[2] + (1 - u) * v * c[3]);
+                wantDu.push_back((1 - v) * (c[1] - c[0]) + v * (c[2] - c[3]));
+                wantDv.push_back((1 - u) * (c[3] - c[0]) + u * (c[2] - c[1]));
+            }
+            ++location;
+        }
+    for (int f = 0; f < mesh.numFaces(); ++f)
+        if (mesh.faceSize(f) != 4)
+            for (int k = 0; k < mesh.faceSize(f); ++k, ++location) {
+                const int n = mesh.faceSize(f);
+                const double* c = &values[mesh.faceOffset(f)];
+                double centroid = 0;
+                for (int j = 0; j < n; ++j) centroid += c[j] / n;
+                const double p0 = c[k], p1 = 0.5 * (c[k] + c[(k + 1) % n]), p2 = centroid, p3 = 0.5 * (c[k] + c[(k + n - 1) % n]);
+                const double u = 0.3, v = 0.8;
+                at.push_back({location, u, v});
+                want.push_back((1 - u) * (1 - v) * p0 + u * (1 - v) * p1 + u * v * p2 + (1 - u) * v * p3);
+                wantDu.push_back((1 - v) * (p1 - p0) + v * (p2 - p3));
+                wantDv.push_back((1 - u) * (p3 - p0) + u * (p2 - p1));
+            }
+    const far::LimitPoints p = far::applyLimitTable(r.limitStencils(at), values, 1);
+    for (size_t i = 0; i < at.size(); ++i) {
+        EXPECT_NEAR(p.position[i], want[i], 1e-15);
+        EXPECT_NEAR(p.du[i], wantDu[i], 1e-14);
+        EXPECT_NEAR(p.dv[i], wantDv[i], 1e-14);
+    }
+    // Level 1 (the NURSS step's topology): vertex points keep their value, edge points are the
+    // mean of their ends', face points of their face's corners'.
+    r.refineTo(2);
+    const std::vector<double> one = far::refineChannel(r, 1, values, 1);
+    const std::vector<double> zero = far::refineChannel(r, 0, values, 1);
+    // Children of face f at level 1 are consecutive, child k at corner k: its corners are corner k,
+    // the midpoint of edge k, the face point and the midpoint of edge k - 1 (docs/conventions.md §2).
+    const far::Mesh& m1 = r.mesh(1);
+    int child = 0;
+    double worst = 0;
+    for (int f = 0; f < mesh.numFaces(); ++f) {
+        const int n = mesh.faceSize(f);
+        const double* c = &values[mesh.faceOffset(f)];
+        double centroid = 0;
+        for (int j = 0; j < n; ++j) centroid += c[j] / n;
+        for (int k = 0; k < n; ++k, ++child) {
+            ASSERT_EQ(m1.faceSize(child), 4);
+            const double want4[4] = {c[k], 0.5 * (c[k] + c[(k + 1) % n]), centroid, 0.5 * (c[k] + c[(k + n - 1) % n])};
+            for (int j = 0; j < 4; ++j) worst = std::max(worst, std::abs(one[m1.faceVertex(child, j)] - want4[j]));
+        }
+    }
+    EXPECT_EQ(child, m1.numFaces());
+    EXPECT_LT(worst, 1e-15);
+    EXPECT_EQ(zero.size(), static_cast<size_t>(r.numChannelVertices()));
+    // Every level's rows are convex combinations (partition of unity, weights in [0, 1]).
+    for (int level = 1; level <= 2; ++level) {
+        const far::StencilTable<double> t = r.factorizedTable(level);
+        EXPECT_EQ(t.numSources, ch.numValues);
+        for (int s = 0; s < t.numStencils(); ++s) {
+            double sum = 0;
+            for (int k = 0; k < t.sizes[s]; ++k) {
+                const double w = t.weights[t.offsets[s] + k];
+                EXPECT_GE(w, 0.0);
+                sum += w;
+            }
+            EXPECT_NEAR(sum, 1.0, 1e-14);
+        }
+    }
+    EXPECT_EQ(one.size(), static_cast<size_t>(r.mesh(1).numVertices()));
+}
+
+// Without seams a channel of the vertices' x, y is refined by the same scheme on the same topology:
+// its limit is the limit surface's x, y at every location (LinearNone: the boundary's corners
+// smoothed, as edge-only; LinearCornersOnly: interpolated, as edge-and-corner), EPs included.
+TEST(FaceVarying, ASeamlessChannelIsTheSurfacesOwnScheme) {
+    for (const char* file : {"square_val5.obj", "nonquad.obj", "grid_open_6x5.obj", "cube.obj"}) {
+        for (auto [fv, mode] : {std::pair{far::FaceVaryingInterpolation::LinearNone, far::BoundaryInterpolation::EdgeOnly},
+                                std::pair{far::FaceVaryingInterpolation::LinearCornersOnly, far::BoundaryInterpolation::EdgeAndCorner}}) {
+            SCOPED_TRACE(std::string(file) + " " + far::faceVaryingInterpolationName(fv));
+            const far::ObjData o = far::readObj(std::string(HNUSS_SOURCE_DIR) + "/examples/data/" + file);
+            const far::Mesh mesh = far::Mesh::fromDescriptor(o.topology);
+            far::FaceVaryingChannel ch;
+            ch.name = "xy";
+            ch.numValues = o.topology.numVertices;
+            ch.valueIndices = o.topology.faceVertexIndices;
+            std::vector<double> xy;
+            for (int v = 0; v < ch.numValues; ++v) xy.insert(xy.end(), {o.positions[3 * v], o.positions[3 * v + 1]});
+            far::RefineOptions options;
+            options.faceVarying = fv;
+            options.boundaryInterpolation = mode;
+            far::FaceVaryingRefiner channel(mesh, ch, options);
+            far::LimitStencilFactory surface(mesh, options);
+            const std::vector<far::LimitLocation> at = samples(surface.numFaces(), 3);
+            const far::LimitPoints c = far::applyLimitTable(channel.limitStencils(at), xy, 2);
+            const far::LimitPoints s = far::applyLimitTable(surface.create(at), o.positions, 3);
+            double worst = 0;
+            for (size_t i = 0; i < at.size(); ++i)
+                for (int d = 0; d < 2; ++d) {
+                    worst = std::max(worst, std::abs(c.position[2 * i + d] - s.position[3 * i + d]));
+                    worst = std::max(worst, std::abs(c.du[2 * i + d] - s.du[3 * i + d]));
+                }
+            EXPECT_LT(worst, 1e-12);
+        }
+    }
+}
+
+// A seam stays sharp: along it each side's limit is the open cubic B-spline of that side's values
+// on the seam (its own boundary curve), the two differ by the shift, and inside each chart the
+// limit is continuous across edges.
+TEST(FaceVarying, SeamsStaySharpAndChartsContinuous) {
+    Charted c = chartedGrid(true);
+    c.grid.topology.intervals = {{c.grid.at(0, 0), c.grid.at(0, 1), 2.0, 0}, {c.grid.at(0, 2), c.grid.at(0, 3), 0.5, 0}};
+    const far::Mesh mesh = far::Mesh::fromDescriptor(c.grid.topology);
+    // Corners only: the seam's ends (corners of one face of each chart) are interpolated, so each
+    // side is an open curve with the mirrored phantoms (with "none" it runs on round the chart).
+    far::RefineOptions options;
+    options.faceVarying = far::FaceVaryingInterpolation::LinearCornersOnly;
+    far::FaceVaryingRefiner r(mesh, c.channel, options);
+    const test::Grid& g = c.grid;
+    for (bool right : {false, true}) {
+        // The seam polygon of one side: its values at (3, j), with the column's intervals.
+        std::vector<double> pts, intervals;
+        for (int j = 0; j <= g.n; ++j) {
+            const int face = std::min(j, g.n - 1) * g.n + (right ? 3 : 2);
+            const int corner = right ? (j < g.n ? 0 : 3) : (j < g.n ? 1 : 2);
+            const int id = c.channel.valueIndices[4 * face + corner];
+            pts.insert(pts.end(), {c.values[2 * id], c.values[2 * id + 1]});
+        }
+        for (int j = 0; j < g.n; ++j) intervals.push_back(mesh.edgeInterval(mesh.faceEdge(j * g.n + 3, 3)));
+        EXPECT_NE(intervals[0], intervals[2]);
+        const bspline_ref::Curve curve = bspline_ref::extendOpen(pts, g.n + 1, 2, intervals);
+        double worst = 0;
+        for (int j = 0; j < g.n; ++j)
+            for (double t : {0.0, 0.25, 0.6}) {
+                const far::LimitLocation at = right ? far::LimitLocation{j * g.n + 3, 0.0, t} : far::LimitLocation{j * g.n + 2, 1.0, t};
+                const far::LimitPoints p = far::applyLimitTable(r.limitStencils({at}), c.values, 2);
+                const double k0 = curve.knots[j + 2], k1 = curve.knots[j + 3];
+                const std::vector<double> x = bspline_ref::evaluate(curve, k0 + t * (k1 - k0));
+                worst = std::max({worst, std::abs(p.position[0] - x[0]), std::abs(p.position[1] - x[1])});
+            }
+        EXPECT_LT(worst, 1e-12) << (right ? "right" : "left");
+    }
+    // Across the seam the values jump by the shift (10 in u); across every other interior edge
+    // the two faces agree.
+    double jump = 1e9, gap = 0;
+    for (int j = 0; j < g.n; ++j)
+        for (int i = 0; i + 1 < g.n; ++i)
+            for (double t : {0.1, 0.5, 0.9}) {
+                const far::LimitPoints p =
+                    far::applyLimitTable(r.limitStencils({{j * g.n + i, 1.0, t}, {j * g.n + i + 1, 0.0, t}}), c.values, 2);
+                const double d = std::hypot(p.position[0] - p.position[2], p.position[1] - p.position[3]);
+                if (i == 2) jump = std::min(jump, d);
+                else gap = std::max(gap, d);
+            }
+    EXPECT_GT(jump, 9.0);
+    EXPECT_LT(gap, 1e-12);
+}
+
+// With uniform intervals and no EP HNUSS is Catmull–Clark: the channel's limit is OpenSubdiv's
+// face-varying limit with the same option, seam included.
+TEST(FaceVarying, UniformIntervalsGiveOpenSubdivsFaceVaryingLimit) {
+#ifndef HNUSS_HAVE_OPENSUBDIV
+    FAIL() << "OpenSubdiv (libosd-dev) was not found at configure time: this reference is required";
+#else
+    namespace Osd = OpenSubdiv;
+    const Charted c = chartedGrid(true);
+    const far::Mesh mesh = far::Mesh::fromDescriptor(c.grid.topology);
+    using O = Osd::Sdc::Options;
+    for (auto [fv, osd] : {std::pair{far::FaceVaryingInterpolation::LinearAll, O::FVAR_LINEAR_ALL},
+                           std::pair{far::FaceVaryingInterpolation::LinearNone, O::FVAR_LINEAR_NONE},
+                           std::pair{far::FaceVaryingInterpolation::LinearCornersOnly, O::FVAR_LINEAR_CORNERS_ONLY}}) {
+        SCOPED_TRACE(far::faceVaryingInterpolationName(fv));
+        Osd::Far::TopologyDescriptor d;
+        const auto& t = c.grid.topology;
+        d.numVertices = t.numVertices;
+        d.numFaces = static_cast<int>(t.faceVertexCounts.size());
+        d.numVertsPerFace = t.faceVertexCounts.data();
+        d.vertIndicesPerFace = t.faceVertexIndices.data();
+        Osd::Far::TopologyDescriptor::FVarChannel channel;
+        channel.numValues = c.channel.numValues;
+        channel.valueIndices = c.channel.valueIndices.data();
+        d.numFVarChannels = 1;
+        d.fvarChannels = &channel;
+        O sdc;
+        sdc.SetVtxBoundaryInterpolation(O::VTX_BOUNDARY_EDGE_AND_CORNER);
+        sdc.SetFVarLinearInterpolation(osd);
+        using Factory = Osd::Far::TopologyRefinerFactory<Osd::Far::TopologyDescriptor>;
+        std::unique_ptr<Osd::Far::TopologyRefiner> refiner(Factory::Create(d, Factory::Options(Osd::Sdc::SCHEME_CATMARK, sdc)));
+        Osd::Bfr::RefinerSurfaceFactory<> factory(*refiner);
+        const Osd::Bfr::Surface<double>::PointDescriptor desc(2);
+        far::RefineOptions options;
+        options.faceVarying = fv;
+        far::FaceVaryingRefiner ours(mesh, c.channel, options);
+        const std::vector<far::LimitLocation> at = samples(mesh.numFaces(), 4);
+        const far::LimitPoints p = far::applyLimitTable(ours.limitStencils(at), c.values, 2);
+        double worst = 0;
+        for (size_t i = 0; i < at.size(); ++i) {
+            Osd::Bfr::Surface<double> surface;
+            ASSERT_TRUE(factory.InitFaceVaryingSurface(at[i].face, &surface, 0));
+            std::vector<double> patch(2 * static_cast<size_t>(surface.GetNumPatchPoints()));
+            surface.PreparePatchPoints(c.values.data(), desc, patch.data(), desc);
+            const double uv[2] = {at[i].u, at[i].v};
+            double x[2], du[2], dv[2];
+            surface.Evaluate(uv, patch.data(), desc, x, du, dv);
+            for (int k = 0; k < 2; ++k)
+                worst = std::max({worst, std::abs(x[k] - p.position[2 * i + k]), std::abs(du[k] - p.du[2 * i + k]),
+                                  std::abs(dv[k] - p.dv[2 * i + k])});
+        }
+        std::printf("[ fvar     ] %s: distance to OpenSubdiv's face-varying limit %.2e\n", far::faceVaryingInterpolationName(fv),
+                    worst);
+        EXPECT_LT(worst, 1e-12);
+    }
+#endif
+}
+
+// A written level reads back with its channel: away from EPs (no faces without area) the seams
+// are the original's, and refining the reloaded level once more gives the original's next level
+// corner for corner.
+TEST(FaceVarying, AWrittenLevelReloadsWithItsSeams) {
+    Charted c = chartedGrid(true);
+    c.grid.topology.intervals = {{c.grid.at(0, 0), c.grid.at(0, 1), 2.0, 0}};
+    const far::Mesh mesh = far::Mesh::fromDescriptor(c.grid.topology);
+    far::RefineOptions options;
+    options.faceVarying = far::FaceVaryingInterpolation::LinearNone;
+    far::Refiner r(mesh, options);
+    r.refineTo(2);
+    far::FaceVaryingRefiner uv(mesh, c.channel, options);
+    uv.refineTo(2);
+    far::ObjTexture texture{far::refineChannel(uv, 1, c.values, 2), far::channelCorners(r, uv, 1)};
+    std::ostringstream out;
+    far::writeObj(out, r.mesh(1), far::refinePoints(r, 1, c.grid.positions, 3), nullptr, std::nullopt, nullptr, nullptr,
+                  nullptr, &texture);
+    const far::ObjData back = test::parseObjText(out.str());
+    ASSERT_EQ(back.topology.faceVarying.size(), 1u);
+    const far::Mesh reloaded = far::Mesh::fromDescriptor(back.topology);
+    far::Refiner r2(reloaded, options);
+    r2.refineTo(1);
+    far::FaceVaryingRefiner uv2(reloaded, back.topology.faceVarying[0], options);
+    EXPECT_EQ(uv2.numSeamEdges(), 2 * uv.numSeamEdges());
+    uv2.refineTo(1);
+    const std::vector<double> a = far::refineChannel(uv, 2, c.values, 2), b = far::refineChannel(uv2, 1, back.uvs, 2);
+    const std::vector<int> ca = far::channelCorners(r, uv, 2), cb = far::channelCorners(r2, uv2, 1);
+    ASSERT_EQ(ca.size(), cb.size());
+    double worst = 0;
+    for (size_t h = 0; h < ca.size(); ++h)
+        for (int d = 0; d < 2; ++d) worst = std::max(worst, std::abs(a[2 * ca[h] + d] - b[2 * cb[h] + d]));
+    EXPECT_LT(worst, 1e-14);
+}
