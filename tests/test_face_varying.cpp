@@ -8,6 +8,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <memory>
+#include <tuple>
 #include <random>
 #include <sstream>
 #include <string>
@@ -20,6 +23,13 @@
 #include "far/obj_io.h"
 #include "far_test_support.h"
 #include "mesh_generators.h"
+#include "osd_kernels/cpu_backend.h"
+#ifdef HNUSS_HAVE_OPENCL
+#include "osd_kernels/opencl/cl_evaluator.h"
+#endif
+#ifdef HNUSS_HAVE_VULKAN
+#include "osd_kernels/vulkan/vk_evaluator.h"
+#endif
 
 #ifdef HNUSS_HAVE_OPENSUBDIV
 #include <opensubdiv/bfr/refinerSurfaceFactory.h>
@@ -415,4 +425,69 @@ TEST(FaceVarying, AWrittenLevelReloadsWithItsSeams) {
     for (size_t h = 0; h < ca.size(); ++h)
         for (int d = 0; d < 2; ++d) worst = std::max(worst, std::abs(a[2 * ca[h] + d] - b[2 * cb[h] + d]));
     EXPECT_LT(worst, 1e-14);
+}
+
+namespace {
+
+// The channel's limit table (float) applied by backend B, against the double reference applied
+// here, within a bound derived per stencil: sum |w| * max |value| * 64 float epsilons.
+template <class B>
+void checkBackend(const far::LimitStencilTable<double>& table, const std::vector<double>& values) {
+    SCOPED_TRACE(B::kName);
+    std::shared_ptr<typename B::Device> device;
+    try {
+        device = B::createDevice();
+    } catch (const std::exception& e) {
+        ADD_FAILURE() << B::kName << " has no device here (" << e.what() << "): the channel's tables were not run on it";
+        return;
+    }
+    const far::LimitStencilTable<float> tf = far::convertLimitTable<float>(table);
+    typename B::template LimitTable<float> t(device, tf);
+    std::vector<float> src(values.begin(), values.end());
+    typename B::template Buffer<float> in(device, int64_t(src.size())), p(device, int64_t(2 * table.numStencils())),
+        du(device, int64_t(2 * table.numStencils())), dv(device, int64_t(2 * table.numStencils()));
+    in.write(src.data(), int64_t(src.size()));
+    const osd::BufferDescriptor d(0, 2, 2);
+    B::Evaluator::evalLimitStencils(in, d, p, d, &du, d, &dv, d, t);
+    const far::LimitPoints want = far::applyLimitTable(table, values, 2);
+    double maxValue = 0;
+    for (double x : values) maxValue = std::max(maxValue, std::abs(x));
+    const double eps = std::numeric_limits<float>::epsilon();
+    int compared = 0;
+    for (const auto& [buffer, ref, weights] :
+         {std::tuple{&p, &want.position, &table.weights}, std::tuple{&du, &want.du, &table.duWeights},
+          std::tuple{&dv, &want.dv, &table.dvWeights}}) {
+        std::vector<float> got(size_t(buffer->count()));
+        buffer->read(got.data(), buffer->count());
+        for (int s = 0; s < table.numStencils(); ++s) {
+            double sum = 0;
+            for (int k = 0; k < table.sizes[s]; ++k) sum += std::abs((*weights)[table.offsets[s] + k]);
+            for (int c = 0; c < 2; ++c) {
+                EXPECT_LE(std::abs(got[2 * s + c] - (*ref)[2 * s + c]), 64 * eps * sum * maxValue + 1e-30) << "stencil " << s;
+                ++compared;
+            }
+        }
+    }
+    EXPECT_EQ(compared, 6 * table.numStencils());
+}
+
+}  // namespace
+
+// The channel's tables are the vertices' types: every backend of this build applies them (a
+// backend without its device here fails, saying so).
+TEST(FaceVarying, EveryBackendAppliesTheChannelsTables) {
+    const far::ObjData o = far::readObj(std::string(HNUSS_SOURCE_DIR) + "/examples/data/cube_uv.obj");
+    const far::Mesh mesh = far::Mesh::fromDescriptor(o.topology);
+    far::RefineOptions options;
+    options.faceVarying = far::FaceVaryingInterpolation::LinearNone;
+    far::FaceVaryingRefiner uv(mesh, o.topology.faceVarying[0], options);
+    const far::LimitStencilTable<double> table = uv.limitStencils(samples(mesh.numFaces(), 5));
+    checkBackend<osd::SerialBackend>(table, o.uvs);
+    checkBackend<osd::OpenMpBackend>(table, o.uvs);
+#ifdef HNUSS_HAVE_OPENCL
+    checkBackend<osd::ClBackend>(table, o.uvs);
+#endif
+#ifdef HNUSS_HAVE_VULKAN
+    checkBackend<osd::VulkanBackend>(table, o.uvs);
+#endif
 }
