@@ -18,6 +18,7 @@ BoundaryInterpolation channelBoundary(FaceVaryingInterpolation f) {
     // LinearNone smooths the channel's corners of one face (its boundary curve runs through them),
     // as OpenSubdiv's FVAR_LINEAR_NONE; CornersOnly interpolates them. LinearAll uses the channel's
     // refinement for its topology alone.
+    // (corners-plus1 and plus2 interpolate the corners too, and hold more: ChannelSharpening.)
     return f == FaceVaryingInterpolation::LinearNone ? BoundaryInterpolation::EdgeOnly : BoundaryInterpolation::EdgeAndCorner;
 }
 
@@ -57,13 +58,16 @@ void remapToValues(Table& t, const std::vector<int>& valueOf, int numValues) {
 
 FaceVaryingRefiner::FaceVaryingRefiner(const Mesh& control, const FaceVaryingChannel& channel, RefineOptions options)
     : name_(channel.name), numValues_(channel.numValues), options_(options) {
-    const FaceVaryingInterpolation f = options.faceVarying;
-    if (f == FaceVaryingInterpolation::LinearCornersPlus1 || f == FaceVaryingInterpolation::LinearCornersPlus2 ||
-        f == FaceVaryingInterpolation::LinearBoundaries)
+    using F = FaceVaryingInterpolation;
+    const F f = options.faceVarying;
+    if (f == F::LinearBoundaries)
         throw Error("face-varying channel '" + name_ + "': interpolation '" + faceVaryingInterpolationName(f) +
-                    "' is not supported yet (all, none and corners-only are)");
-    topology_ = std::make_unique<ChannelTopology>(
-        buildChannelTopology(control, channel, options.boundaryInterpolation == BoundaryInterpolation::EdgeAndCorner));
+                    "' is not supported yet (all, none, corners-only, corners-plus1 and corners-plus2 are)");
+    ChannelSharpening sharpening;
+    sharpening.meshCorners = options.boundaryInterpolation == BoundaryInterpolation::EdgeAndCorner;
+    sharpening.junctions = f == F::LinearCornersPlus1 || f == F::LinearCornersPlus2;
+    sharpening.cornerPairs = sharpening.darts = f == F::LinearCornersPlus2;
+    topology_ = std::make_unique<ChannelTopology>(buildChannelTopology(control, channel, sharpening));
     RefineOptions inner = options;
     inner.boundaryInterpolation = channelBoundary(f);
     inner.firstLevelBlends.clear();  // they name the control mesh's vertices

@@ -36,8 +36,9 @@ const char* boundaryInterpolationName(BoundaryInterpolation b);
 // on every face (the channel's value at (u, v) is the bilinear blend of the face's corner values).
 // LinearNone: the scheme itself on the channel's own topology, seams being its boundaries, their
 // corners smoothed (edge-only). LinearCornersOnly: the same with the channel's corners of one
-// face interpolated (edge-and-corner). The others (corners plus one, plus two, boundaries) are
-// refused for now, naming the option.
+// face interpolated (edge-and-corner). LinearCornersPlus1: also every run at a junction of three
+// charts or more held; LinearCornersPlus2: also both runs where one is a corner of one face, and
+// the end of a seam inside (a dart). LinearBoundaries is refused for now, naming the option.
 enum class FaceVaryingInterpolation { LinearNone, LinearCornersOnly, LinearCornersPlus1, LinearCornersPlus2, LinearBoundaries, LinearAll };
 // Its name on hnuss's command lines: "none", "corners-only", "corners-plus1", "corners-plus2",
 // "boundaries", "all".

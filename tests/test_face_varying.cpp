@@ -11,8 +11,10 @@
 #include <limits>
 #include <memory>
 #include <tuple>
+#include <map>
 #include <random>
 #include <sstream>
+#include <tuple>
 #include <string>
 #include <vector>
 
@@ -34,6 +36,7 @@
 #ifdef HNUSS_HAVE_OPENSUBDIV
 #include <opensubdiv/bfr/refinerSurfaceFactory.h>
 #include <opensubdiv/bfr/surface.h>
+#include <opensubdiv/far/primvarRefiner.h>
 #include <opensubdiv/far/topologyDescriptor.h>
 #include <opensubdiv/far/topologyRefinerFactory.h>
 #endif
@@ -490,4 +493,229 @@ TEST(FaceVarying, EveryBackendAppliesTheChannelsTables) {
 #ifdef HNUSS_HAVE_VULKAN
     checkBackend<osd::VulkanBackend>(table, o.uvs);
 #endif
+}
+
+namespace {
+
+// A 6 x 6 grid whose texture coordinates have the seams OpenSubdiv's options tell apart: three
+// charts meeting at a junction (3, 3) (a seam along column 3, and along row 3 right of it, both
+// reaching the boundary; runs of 2, 1 and 1 faces at the junction). With `darts`, also a seam
+// ending inside at (1, 2) (a dart: column 1 below it) and a chart of the one face (4, 0) (its inner
+// corners (4, 1), (5, 1) each a corner of one face beside a run of three): those make EPs of the
+// channel's mesh. Values: x + 0.3 y^2, y + 0.2 x^2 plus an offset per chart (not affine, so that
+// smooth rules move them; offsets, so that seams jump).
+Charted seamZoo(bool darts) {
+    Charted c;
+    c.grid = test::makeGrid(6);
+    const test::Grid& g = c.grid;
+    c.channel.name = "uv";
+    auto chartOf = [&](int f) {
+        const int i = f % g.n, j = f / g.n;
+        if (darts && i == 4 && j == 0) return 3;
+        if (i >= 3) return j >= 3 ? 2 : 1;
+        return (darts && i == 0 && j < 2) ? 4 : 0;  // the dart's faces left of its seam
+    };
+    std::map<std::pair<int, int>, int> id;  // (vertex, chart) -> value
+    for (int f = 0; f < g.n * g.n; ++f)
+        for (int k = 0; k < 4; ++k) {
+            const int v = g.topology.faceVertexIndices[4 * f + k];
+            int chart = chartOf(f);
+            // Left of the dart's seam only its two lower vertices (1, 0), (1, 1) have values of
+            // their own: the seam is the two edges between them and (1, 2), where it ends.
+            if (chart == 4 && v != g.at(1, 0) && v != g.at(1, 1)) chart = 0;
+            auto [it, fresh] = id.emplace(std::pair{v, chart}, static_cast<int>(id.size()));
+            const double x = g.positions[3 * v], y = g.positions[3 * v + 1];
+            if (fresh) c.values.insert(c.values.end(), {x + 0.3 * y * y + 10.0 * chart, y + 0.2 * x * x - 3.0 * chart});
+            c.channel.valueIndices.push_back(it->second);
+        }
+    c.channel.numValues = static_cast<int>(id.size());
+    return c;
+}
+
+}  // namespace
+
+namespace {
+
+// Whether the channel's value at control vertex (i, j), in the run of the face whose corner it is
+// towards (di, dj) = (+-1, +-1), is still its control value at level `level` (held there): found
+// at the level's face corner at that vertex in the level's face towards (di, dj).
+bool heldAt(const Charted& c, const far::Refiner& r, const far::FaceVaryingRefiner& uv, int level, int i, int j,
+            int di, int dj) {
+    const test::Grid& g = c.grid;
+    const far::Mesh& m = r.mesh(level);
+    const std::vector<double> points = far::refinePoints(r, level, g.positions, 3);
+    const std::vector<double> values = far::refineChannel(uv, level, c.values, 2);
+    const std::vector<int> corners = far::channelCorners(r, uv, level);
+    const double* p = &g.positions[3 * g.at(i, j)];
+    // The control face towards (di, dj) and its corner at (i, j): corners run (0,0) (1,0) (1,1) (0,1).
+    const int fi = di > 0 ? i : i - 1, fj = dj > 0 ? j : j - 1;
+    const int corner = di > 0 ? (dj > 0 ? 0 : 3) : (dj > 0 ? 1 : 2);
+    const int control = c.channel.valueIndices[4 * (fj * g.n + fi) + corner];
+    const double step = 0.5 / (1 << level);  // a level-k face's centre is this far from its corners
+    for (int f = 0; f < m.numFaces(); ++f) {
+        if (m.faceSize(f) != 4) continue;
+        double cx = 0, cy = 0;
+        for (int k = 0; k < 4; ++k) cx += points[3 * m.faceVertex(f, k)] / 4, cy += points[3 * m.faceVertex(f, k) + 1] / 4;
+        if (std::abs(cx - p[0] - di * step) > 0.25 * step || std::abs(cy - p[1] - dj * step) > 0.25 * step) continue;
+        for (int k = 0; k < 4; ++k) {
+            const double* q = &points[3 * m.faceVertex(f, k)];
+            if (std::abs(q[0] - p[0]) > 1e-9 || std::abs(q[1] - p[1]) > 1e-9) continue;
+            const int at = corners[m.faceOffset(f) + k];
+            return std::abs(values[2 * at] - c.values[2 * control]) + std::abs(values[2 * at + 1] - c.values[2 * control + 1]) < 1e-12;
+        }
+    }
+    ADD_FAILURE() << "no level-" << level << " face beside (" << i << ", " << j << ") towards (" << di << ", " << dj << ")";
+    return false;
+}
+
+}  // namespace
+
+// OpenSubdiv's face-varying refinement (Far::PrimvarRefiner, double weights) with every option
+// hnuss has, at every face corner of level 2 (uniform intervals and no EP in the channel's mesh:
+// HNUSS is Catmull–Clark there): the same values, so the same seams, corners and junction are held
+// or smoothed; and what is held stays at its control value.
+TEST(FaceVarying, EveryOptionRefinesAsOpenSubdivs) {
+#ifndef HNUSS_HAVE_OPENSUBDIV
+    FAIL() << "OpenSubdiv (libosd-dev) was not found at configure time: this reference is required";
+#else
+    namespace Osd = OpenSubdiv;
+    using O = Osd::Sdc::Options;
+    using F = far::FaceVaryingInterpolation;
+    const Charted c = seamZoo(false);
+    const far::Mesh mesh = far::Mesh::fromDescriptor(c.grid.topology);
+    far::Refiner r(mesh);
+    r.refineTo(2);
+    const std::vector<double> ours = far::refinePoints(r, 2, c.grid.positions, 3);
+    for (auto [fv, osd] : {std::pair{F::LinearAll, O::FVAR_LINEAR_ALL}, std::pair{F::LinearNone, O::FVAR_LINEAR_NONE},
+                           std::pair{F::LinearCornersOnly, O::FVAR_LINEAR_CORNERS_ONLY},
+                           std::pair{F::LinearCornersPlus1, O::FVAR_LINEAR_CORNERS_PLUS1},
+                           std::pair{F::LinearCornersPlus2, O::FVAR_LINEAR_CORNERS_PLUS2}}) {
+        SCOPED_TRACE(far::faceVaryingInterpolationName(fv));
+        const auto& t = c.grid.topology;
+        Osd::Far::TopologyDescriptor d;
+        d.numVertices = t.numVertices;
+        d.numFaces = static_cast<int>(t.faceVertexCounts.size());
+        d.numVertsPerFace = t.faceVertexCounts.data();
+        d.vertIndicesPerFace = t.faceVertexIndices.data();
+        Osd::Far::TopologyDescriptor::FVarChannel channel;
+        channel.numValues = c.channel.numValues;
+        channel.valueIndices = c.channel.valueIndices.data();
+        d.numFVarChannels = 1;
+        d.fvarChannels = &channel;
+        O sdc;
+        sdc.SetVtxBoundaryInterpolation(O::VTX_BOUNDARY_EDGE_AND_CORNER);
+        sdc.SetFVarLinearInterpolation(osd);
+        using Factory = Osd::Far::TopologyRefinerFactory<Osd::Far::TopologyDescriptor>;
+        std::unique_ptr<Osd::Far::TopologyRefiner> refiner(Factory::Create(d, Factory::Options(Osd::Sdc::SCHEME_CATMARK, sdc)));
+        refiner->RefineUniform(Osd::Far::TopologyRefiner::UniformOptions(2));
+        struct P2 {
+            double p[2] = {0, 0};
+            void Clear(void* = nullptr) { p[0] = p[1] = 0; }
+            void AddWithWeight(const P2& s, double w) { p[0] += w * s.p[0], p[1] += w * s.p[1]; }
+        };
+        struct P3 {
+            double p[3] = {0, 0, 0};
+            void Clear(void* = nullptr) { p[0] = p[1] = p[2] = 0; }
+            void AddWithWeight(const P3& s, double w) {
+                for (int k = 0; k < 3; ++k) p[k] += w * s.p[k];
+            }
+        };
+        std::vector<P2> fvar(static_cast<size_t>(refiner->GetNumFVarValuesTotal(0)));
+        std::vector<P3> vertex(static_cast<size_t>(refiner->GetNumVerticesTotal()));
+        for (int i = 0; i < c.channel.numValues; ++i) fvar[i].p[0] = c.values[2 * i], fvar[i].p[1] = c.values[2 * i + 1];
+        for (int v = 0; v < t.numVertices; ++v)
+            for (int k = 0; k < 3; ++k) vertex[v].p[k] = c.grid.positions[3 * v + k];
+        Osd::Far::PrimvarRefinerReal<double> primvar(*refiner);
+        P2* fsrc = fvar.data();
+        P3* vsrc = vertex.data();
+        for (int level = 1; level <= 2; ++level) {
+            P2* fdst = fsrc + refiner->GetLevel(level - 1).GetNumFVarValues(0);
+            P3* vdst = vsrc + refiner->GetLevel(level - 1).GetNumVertices();
+            primvar.InterpolateFaceVarying(level, fsrc, fdst, 0);
+            primvar.Interpolate(level, vsrc, vdst);
+            fsrc = fdst;
+            vsrc = vdst;
+        }
+        far::RefineOptions options;
+        options.faceVarying = fv;
+        far::FaceVaryingRefiner uv(mesh, c.channel, options);
+        uv.refineTo(2);
+        const std::vector<double> values = far::refineChannel(uv, 2, c.values, 2);
+        const std::vector<int> corners = far::channelCorners(r, uv, 2);
+        const auto& l2 = refiner->GetLevel(2);
+        const far::Mesh& m2 = r.mesh(2);
+        ASSERT_EQ(l2.GetNumFaces(), m2.numFaces());
+        // The two number level 2's faces and corners differently: match them by the corners'
+        // positions, whose x and y stay on the lattice of quarter steps (linear precision of both
+        // on this grid), so they name a vertex with no rounding ambiguity.
+        auto key = [](const double* p) { return std::pair{std::lround(p[0] * 8), std::lround(p[1] * 8)}; };
+        std::map<std::pair<long, long>, int> ourVertex;
+        for (int v = 0; v < m2.numVertices(); ++v) ourVertex[key(&ours[3 * v])] = v;
+        std::map<std::vector<int>, int> ourFace;  // sorted corners -> face
+        for (int f = 0; f < m2.numFaces(); ++f) {
+            std::vector<int> k;
+            for (int j = 0; j < 4; ++j) k.push_back(m2.faceVertex(f, j));
+            std::sort(k.begin(), k.end());
+            ourFace[k] = f;
+        }
+        double worst = 0;
+        int compared = 0;
+        for (int f = 0; f < l2.GetNumFaces(); ++f) {
+            const auto fv2 = l2.GetFaceFVarValues(f, 0);
+            const auto vv2 = l2.GetFaceVertices(f);
+            std::vector<int> mine;
+            for (int k = 0; k < 4; ++k) {
+                auto it = ourVertex.find(key(vsrc[vv2[k]].p));
+                ASSERT_NE(it, ourVertex.end()) << "OpenSubdiv's vertex " << vv2[k] << " is no vertex of ours";
+                mine.push_back(it->second);
+            }
+            std::vector<int> sorted = mine;
+            std::sort(sorted.begin(), sorted.end());
+            auto g = ourFace.find(sorted);
+            ASSERT_NE(g, ourFace.end()) << "OpenSubdiv's face " << f << " is no face of ours";
+            for (int k = 0; k < 4; ++k)
+                for (int j = 0; j < 4; ++j)
+                    if (m2.faceVertex(g->second, j) == mine[k]) {
+                        for (int a = 0; a < 2; ++a)
+                            worst = std::max(worst, std::abs(fsrc[fv2[k]].p[a] - values[2 * corners[m2.faceOffset(g->second) + j] + a]));
+                        ++compared;
+                    }
+        }
+        EXPECT_EQ(compared, 4 * m2.numFaces());
+        std::printf("[ fvar     ] %s: level 2 against OpenSubdiv's, largest difference %.2e\n",
+                    far::faceVaryingInterpolationName(fv), worst);
+        EXPECT_LT(worst, 1e-12);
+        if (fv == F::LinearAll) continue;
+        const bool plus = fv == F::LinearCornersPlus1 || fv == F::LinearCornersPlus2;
+        EXPECT_EQ(heldAt(c, r, uv, 2, 3, 3, -1, 1), plus) << "the junction's run of two faces";
+        EXPECT_EQ(heldAt(c, r, uv, 2, 3, 3, 1, -1), fv != F::LinearNone) << "the junction's corner of one face";
+        EXPECT_EQ(heldAt(c, r, uv, 2, 3, 0, 1, 1), fv != F::LinearNone) << "where the seam meets the boundary";
+        EXPECT_FALSE(heldAt(c, r, uv, 2, 3, 1, -1, 1)) << "on the seam";
+    }
+#endif
+}
+
+// What corners-plus2 adds (OpenSubdiv's Vtr::FVarLevel): the end of a seam inside (a dart) and
+// both runs at a corner of one face are held; corners-plus1 smooths them. (Both make EPs in the
+// channel's mesh, where HNUSS is not Catmull–Clark, so this is checked against the values alone.)
+TEST(FaceVarying, CornersPlusTwoHoldsDartsAndCornerPairs) {
+    const Charted c = seamZoo(true);
+    const far::Mesh mesh = far::Mesh::fromDescriptor(c.grid.topology);
+    far::Refiner r(mesh);
+    r.refineTo(2);
+    for (auto fv : {far::FaceVaryingInterpolation::LinearCornersPlus1, far::FaceVaryingInterpolation::LinearCornersPlus2}) {
+        SCOPED_TRACE(far::faceVaryingInterpolationName(fv));
+        far::RefineOptions options;
+        options.faceVarying = fv;
+        far::FaceVaryingRefiner uv(mesh, c.channel, options);
+        uv.refineTo(2);
+        const bool plus2 = fv == far::FaceVaryingInterpolation::LinearCornersPlus2;
+        EXPECT_EQ(heldAt(c, r, uv, 2, 1, 2, 1, 1), plus2) << "the dart";
+        EXPECT_EQ(heldAt(c, r, uv, 2, 4, 1, -1, 1), plus2) << "the run of three beside a corner of one face";
+        EXPECT_TRUE(heldAt(c, r, uv, 2, 4, 1, 1, -1)) << "the corner of one face";
+        EXPECT_TRUE(heldAt(c, r, uv, 2, 3, 3, -1, 1)) << "the junction";
+        // The limit is finite everywhere (held EPs have their local schemes).
+        const std::vector<far::LimitLocation> at = samples(mesh.numFaces(), 2);
+        for (double x : far::applyTable(uv.limitStencils(at), c.values, 2)) ASSERT_TRUE(std::isfinite(x));
+    }
 }

@@ -280,6 +280,30 @@ TEST(Viewer, CreaseEdgesAreDrawnOnTheCage) {
     EXPECT_EQ(creasePixels(plain), 0);
 }
 
+// --checker draws an 8 x 8 checker through the texture coordinates' limit (cube_uv.obj: each face
+// its own atlas square): the dark squares change much of the surface; a mesh without vt is refused.
+TEST(Viewer, TheCheckerFollowsTheTextureCoordinates) {
+    ASSERT_TRUE(haveXvfbRun()) << "xvfb-run not found: install xvfb and xauth";
+    const std::string mesh = sh(std::string(HNUSS_SOURCE_DIR) + "/examples/data/cube_uv.obj");
+    const Image plain = screenshot("uv-plain", "--backend serial --no-cage --animation none " + mesh);
+    const Image checker = screenshot("uv-checker", "--backend serial --no-cage --animation none --checker " + mesh);
+    ASSERT_FALSE(plain.rgba.empty());
+    ASSERT_FALSE(checker.rgba.empty());
+    const Coverage a = coverage(plain), b = coverage(checker);
+    const Difference d = difference(plain, checker);
+    std::printf("[ viewer   ] checker: %.1f%% of the pixels differ by more than %d (surface %.1f%%)\n",
+                100 * d.fractionOver, kPixelThreshold, 100 * a.fraction);
+    EXPECT_NEAR(a.fraction, b.fraction, 0.01);       // the same surface
+    EXPECT_GT(d.fractionOver, 0.25 * a.fraction);    // about half of it darkened
+    EXPECT_LT(d.fractionOver, 0.75 * a.fraction);
+    const fs::path png = workDir() / "uv-none.png";
+    const RunResult r = run("xvfb-run -a " + sh(kViewer) + " --frames 1 --screenshot " + sh(png.string()) + " --checker " +
+                                sh(std::string(HNUSS_SOURCE_DIR) + "/examples/data/cube.obj"),
+                            "uv-none");
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.err.find("cube.obj: no texture coordinates (vt) for --checker"), std::string::npos) << r.err;
+}
+
 TEST(Viewer, APanelScreenshotOfOneFrameShowsThePanel) {
     // Dear ImGui draws a new window from its second frame: --frames 1 --panel used to be the
     // picture without the panel.

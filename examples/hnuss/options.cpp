@@ -114,8 +114,10 @@ const std::vector<EnumValue<far::FaceVaryingInterpolation>>& faceVaryingValues()
         {"none", F::LinearNone, "the scheme on the channel's own topology, seams its boundaries, their\n"
                                 "          corners smoothed (FVAR_LINEAR_NONE)"},
         {"corners-only", F::LinearCornersOnly, "the same with the channel's corners interpolated (FVAR_LINEAR_CORNERS_ONLY)"},
-        {"corners-plus1", F::LinearCornersPlus1, "not supported yet"},
-        {"corners-plus2", F::LinearCornersPlus2, "not supported yet"},
+        {"corners-plus1", F::LinearCornersPlus1, "corners-only, and junctions of three charts or more held\n"
+                                                 "          (FVAR_LINEAR_CORNERS_PLUS1)"},
+        {"corners-plus2", F::LinearCornersPlus2, "plus1, and both sides of a corner of one face and the inside\n"
+                                                 "          ends of seams held (FVAR_LINEAR_CORNERS_PLUS2)"},
         {"boundaries", F::LinearBoundaries, "not supported yet"},
     };
     return v;

@@ -75,6 +75,7 @@ void handleKey(int key, GLFWwindow* window, ViewerSession& session, PanelState& 
             case GLFW_KEY_PERIOD: session.setStripScale(session.stripScale() * 1.25); break;
             case GLFW_KEY_COMMA: session.setStripScale(session.stripScale() / 1.25); break;
             case GLFW_KEY_C: session.style.cage = !session.style.cage; break;
+            case GLFW_KEY_T: session.style.checker = !session.style.checker; break;
             case GLFW_KEY_E: session.style.extraordinaryPoints = !session.style.extraordinaryPoints; break;
             case GLFW_KEY_L: session.style.patchLines = !session.style.patchLines; break;
             case GLFW_KEY_H: panel.visible = !panel.visible; break;

@@ -22,6 +22,7 @@ struct TessellationLayout {
     std::vector<far::LimitLocation> locations;  // one per sample
     std::vector<uint32_t> triangles;            // 3 per triangle, oriented like the face
     std::vector<float> uv;                      // 2 per sample: the face parameters (patch lines)
+    std::vector<float> texture;                 // 2 per sample: the mesh's texture coordinates, or empty
     // Per sample: the sample one step nearer its face's centre, where a degenerate normal
     // (du x dv = 0, e.g. on a zero knot interval) borrows one from (surface_normals.h).
     std::vector<uint32_t> towardCentre;

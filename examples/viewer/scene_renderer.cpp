@@ -82,6 +82,17 @@ void SceneRenderer::setSurfaceLayout(const TessellationLayout& layout,
     glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(layout.uv.size() * sizeof(float)), layout.uv.data(),
                  GL_STATIC_DRAW);
     glBindVertexArray(surfaceVao_.id());
+    // Texture coordinates: per sample where the mesh has them, else the constant (0, 0).
+    if (layout.texture.empty()) {
+        glDisableVertexAttribArray(3);
+        glVertexAttrib2f(3, 0.0f, 0.0f);
+    } else {
+        glBindBuffer(GL_ARRAY_BUFFER, surfaceTexture_.id());
+        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(layout.texture.size() * sizeof(float)), layout.texture.data(),
+                     GL_STATIC_DRAW);
+        glEnableVertexAttribArray(3);
+        glVertexAttribPointer(3, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
+    }
     uploadIndices(surfaceTriangles_, layout.triangles);
     triangleIndices_ = int(layout.triangles.size());
     glBindVertexArray(epSurfaceVao_.id());
@@ -147,6 +158,7 @@ void SceneRenderer::draw(const CameraMatrices& camera, const SceneStyle& style, 
     glUniform3fv(glGetUniformLocation(surfaceProgram_.id(), "frontColor"), 1, kFront);
     glUniform3fv(glGetUniformLocation(surfaceProgram_.id(), "backColor"), 1, kBack);
     glUniform1f(glGetUniformLocation(surfaceProgram_.id(), "patchLines"), style.patchLines ? 1.0f : 0.0f);
+    glUniform1f(glGetUniformLocation(surfaceProgram_.id(), "checker"), style.checker ? 1.0f : 0.0f);
     glEnable(GL_POLYGON_OFFSET_FILL);
     glPolygonOffset(1.0f, 1.0f);
     glBindVertexArray(surfaceVao_.id());

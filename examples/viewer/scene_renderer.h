@@ -17,6 +17,7 @@ struct SceneStyle {
     bool cage = true;
     bool extraordinaryPoints = true;
     bool patchLines = true;
+    bool checker = false;  // a checker through the texture coordinates (needs them)
 };
 
 // Background colour of every frame (the screenshot tests find the surface against it).
@@ -39,7 +40,7 @@ public:
 private:
     GlProgram surfaceProgram_, flatProgram_;
     GlVertexArray surfaceVao_, cageVao_;
-    GlBuffer surfaceVertices_, surfaceUv_, surfaceTriangles_, epSurfaceIndices_;
+    GlBuffer surfaceVertices_, surfaceUv_, surfaceTexture_, surfaceTriangles_, epSurfaceIndices_;
     GlBuffer cageVertices_, cageEdges_, cageHighlight_, cageEps_, cageCreases_;
     GlVertexArray epSurfaceVao_;
     int64_t surfaceFloats_ = 0, cageFloats_ = 0;

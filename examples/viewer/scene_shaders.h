@@ -9,16 +9,19 @@ inline const char* const kSurfaceVertex = R"GLSL(#version 410 core
 layout(location = 0) in vec3 position;
 layout(location = 1) in vec3 normal;
 layout(location = 2) in vec2 faceUv;
+layout(location = 3) in vec2 textureUv;  // the mesh's texture coordinates' limit (0 without)
 uniform mat4 viewMatrix;
 uniform mat4 projectionMatrix;
 out vec3 viewPosition;
 out vec3 viewNormal;
 out vec2 uv;
+out vec2 texUv;
 void main() {
     vec4 p = viewMatrix * vec4(position, 1.0);
     viewPosition = p.xyz;
     viewNormal = mat3(viewMatrix) * normal;  // the view is a rigid motion
     uv = faceUv;
+    texUv = textureUv;
     gl_Position = projectionMatrix * p;
 }
 )GLSL";
@@ -27,15 +30,19 @@ inline const char* const kSurfaceFragment = R"GLSL(#version 410 core
 in vec3 viewPosition;
 in vec3 viewNormal;
 in vec2 uv;
+in vec2 texUv;
 uniform vec3 frontColor;
 uniform vec3 backColor;
 uniform float patchLines;  // 0: off, 1: on
+uniform float checker;     // 0: off, 1: an 8 x 8 checker through the texture coordinates
 out vec4 fragColor;
 void main() {
     // Two-sided: an open mesh shows its back, and a coarse closed one may fold (docs/shape.md).
     vec3 n = normalize(viewNormal);
     if (!gl_FrontFacing) n = -n;
     vec3 base = gl_FrontFacing ? frontColor : backColor;
+    vec2 cell = floor(texUv * 8.0);
+    base *= mix(1.0, mix(0.35, 1.0, mod(cell.x + cell.y, 2.0)), checker);
     vec3 toEye = normalize(-viewPosition);
     vec3 key = normalize(vec3(0.45, 0.65, 0.6));
     vec3 fill = normalize(vec3(-0.7, -0.25, 0.45));

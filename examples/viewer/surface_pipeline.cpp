@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "far/error.h"
+#include "far/face_varying.h"
 #include "far/fold_guard.h"
 
 namespace hnuss::viewer {
@@ -89,6 +90,12 @@ void SurfacePipeline::rebuild(int tess, far::FirstLevelRule rule, const std::vec
         layout = makeTessellationLayout(f.numFaces(), tess, holes);
         // Refinement (and so far's checks of the intervals near EPs) happens here.
         table = std::make_shared<const LimitTable>(f.createAs<float>(layout.locations));
+        // The texture coordinates' limit (far/face_varying.h), once per layout: they do not move.
+        if (!cage_->obj.topology.faceVarying.empty()) {
+            far::FaceVaryingRefiner uv(mesh ? *mesh : *mesh_, cage_->obj.topology.faceVarying[0]);
+            const std::vector<double> st = far::applyTable(uv.limitStencils(layout.locations), cage_->obj.uvs, 2);
+            layout.texture.assign(st.begin(), st.end());
+        }
     } catch (const far::Error& e) {
         throw far::Error(withMeshName(cage_->path, e.what()));
     }

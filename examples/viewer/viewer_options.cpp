@@ -67,6 +67,8 @@ std::string viewerUsage() {
            "  --screenshot OUT.png     write the last frame as a PNG\n"
            "  --panel                  draw the panel into the screenshot too\n"
            "  --no-cage                hide the control cage\n"
+           "  --checker                an 8 x 8 checker through the mesh's texture coordinates (vt;\n"
+           "                           their limit, bilinear as OpenSubdiv's default), key T\n"
            "interactive keys: mouse drag orbit, wheel zoom, space animation, W twist/wave,\n"
            "  B backend, +/- tessellation, R first-level rule, [ ] strip, , . interval,\n"
            "  C cage, E EPs, L patch lines, N/P next/previous bundled mesh, H panel,\n"
@@ -122,6 +124,8 @@ ViewerOptions parseViewerOptions(int argc, char** argv) {
             o.panel = true;
         } else if (a == "--no-cage") {
             o.cage = false;
+        } else if (a == "--checker") {
+            o.checker = true;
         } else if (!a.empty() && a[0] == '-') {
             throw UsageError("unknown option '" + a + "' (see --help)");
         } else if (o.meshPath.empty()) {

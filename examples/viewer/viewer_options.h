@@ -2,7 +2,7 @@
 // The viewer's command line:
 //   hnuss_viewer [MESH.obj] [--backend B] [--tess K] [--first-level section42|section3]
 //                [--animation twist|wave|none] [--strip S --scale X] [--size WxH]
-//                [--frames N] [--screenshot OUT.png] [--panel] [--no-cage]
+//                [--frames N] [--screenshot OUT.png] [--panel] [--no-cage] [--checker]
 // --frames or --screenshot selects the headless mode. Bad usage throws UsageError.
 #include <stdexcept>
 #include <string>
@@ -32,6 +32,7 @@ struct ViewerOptions {
     std::string screenshotPath;  // headless: empty = no PNG
     bool panel = false;          // headless: draw the panel into the screenshot too
     bool cage = true;
+    bool checker = false;  // a checker through the mesh's texture coordinates (vt)
     bool help = false;
 };
 

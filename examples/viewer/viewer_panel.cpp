@@ -162,6 +162,7 @@ void drawViewerPanel(ViewerSession& session, PanelState& state, float aspect) {
     ImGui::Checkbox("EPs", &session.style.extraordinaryPoints);
     ImGui::SameLine();
     ImGui::Checkbox("patch lines", &session.style.patchLines);
+    if (!session.cage().obj.topology.faceVarying.empty()) ImGui::Checkbox("checker (texture coordinates)", &session.style.checker);
 
     // Timings.
     ImGui::Separator();

@@ -9,7 +9,10 @@ namespace hnuss::viewer {
 ViewerSession::ViewerSession(const ViewerOptions& options, float aspect)
     : animation(options.animation), frameTimes_(options.headless ? size_t(-1) / 2 : 600) {
     style.cage = options.cage;
+    style.checker = options.checker;
     cage_ = std::make_shared<const ControlCage>(loadControlCage(options.meshPath));
+    if (options.checker && cage_->obj.topology.faceVarying.empty())
+        throw far::Error(cage_->path + ": no texture coordinates (vt) for --checker");
     pipeline_ = std::make_unique<SurfacePipeline>(cage_, createBackend(options.backend), options.tess,
                                                   options.firstLevelRule, options.foldGuard);
     camera.fit(cage_->bounds, aspect);

@@ -6,7 +6,7 @@
 
 namespace hnuss::far {
 
-ChannelTopology buildChannelTopology(const Mesh& m, const FaceVaryingChannel& channel, bool holdCorners) {
+ChannelTopology buildChannelTopology(const Mesh& m, const FaceVaryingChannel& channel, const ChannelSharpening& sharpening) {
     const std::string name = "face-varying channel '" + channel.name + "'";
     const std::vector<int>& value = channel.valueIndices;  // per face corner = per half-edge
     if (value.size() != static_cast<size_t>(m.numHalfEdges()))
@@ -65,12 +65,29 @@ ChannelTopology buildChannelTopology(const Mesh& m, const FaceVaryingChannel& ch
     Mesh mesh = Mesh::fromFacesAndIntervals(static_cast<int>(out.valueOf.size()), counts, indices, intervals);
     // The control mesh's tags on what lies on them; the channel mesh numbers its half-edges as the
     // control mesh does (one per face corner, in face order).
-    std::vector<double> vertexSharpness, edgeSharpness;
-    auto isCorner = [&](int v) { return holdCorners && m.isBoundaryVertex(v) && m.vertexFaceCount(v) == 1; };
-    bool anyCorner = false;
-    for (int v = 0; v < m.numVertices() && !anyCorner; ++v) anyCorner = isCorner(v);
-    if (m.hasSharpVertices() || anyCorner)
-        for (int c : out.vertexOf) vertexSharpness.push_back(isCorner(c) ? kInfiniteSharpness : m.vertexSharpness(c));
+    std::vector<double> vertexSharpness(out.valueOf.size(), 0.0), edgeSharpness;
+    bool anySharp = false;
+    // Runs of each control vertex: channel vertices firstRun[v] .. firstRun[v + 1] - 1 (made in
+    // vertex order above).
+    std::vector<int> firstRun(m.numVertices() + 1, 0);
+    for (int v : out.vertexOf) ++firstRun[v + 1];
+    for (int v = 0; v < m.numVertices(); ++v) firstRun[v + 1] += firstRun[v];
+    for (int v = 0; v < m.numVertices(); ++v) {
+        const int first = firstRun[v], runs = firstRun[v + 1] - first;
+        bool all = m.vertexSharpness(v) >= kInfiniteSharpness ||
+                   (sharpening.meshCorners && m.isBoundaryVertex(v) && m.vertexFaceCount(v) == 1) ||
+                   (sharpening.junctions && runs >= 3) ||
+                   (sharpening.darts && runs == 1 && !m.isBoundaryVertex(v) && mesh.isBoundaryVertex(first));
+        if (sharpening.cornerPairs && runs == 2)
+            for (int c = first; c < first + 2; ++c) all |= mesh.vertexFaceCount(c) == 1;
+        for (int c = first; c < first + runs; ++c) {
+            bool disjoint = false;
+            for (int d = first; d < first + runs; ++d) disjoint |= d != c && out.valueOf[d] == out.valueOf[c];
+            vertexSharpness[c] = all || disjoint ? kInfiniteSharpness : m.vertexSharpness(v);
+            anySharp |= vertexSharpness[c] > 0.0;
+        }
+    }
+    if (!anySharp) vertexSharpness.clear();
     if (m.hasSharpEdges()) {
         edgeSharpness.assign(mesh.numEdges(), 0.0);
         for (int h = 0; h < m.numHalfEdges(); ++h) edgeSharpness[mesh.heEdge(h)] = m.edgeSharpness(m.heEdge(h));

@@ -21,10 +21,19 @@ struct ChannelTopology {
     int numSeamEdges = 0;
 };
 
+// Which channel vertices are infinitely sharp (sharpness 10: held at every level), as OpenSubdiv
+// sharpens a channel's values (Vtr::FVarLevel) for the option at hand; docs/scheme.md
+// "Face-varying data". Always: a control vertex's corner tag, and a value index that two runs of
+// one vertex share (a disjoint run).
+struct ChannelSharpening {
+    bool meshCorners = false;  // the control mesh's corners of one face (edge-and-corner interpolates them)
+    bool junctions = false;    // every channel vertex of a vertex with 3 runs or more (corners-plus1, plus2)
+    bool cornerPairs = false;  // both runs of a vertex with 2 where one is a corner of one face (plus2)
+    bool darts = false;        // an inside vertex with one run where a seam ends (plus2)
+};
+
 // Throws Error naming the channel and the face corner for a wrong count or an index out of range.
-// `holdCorners`: the channel vertices on the control mesh's corners of one face get sharpness 10
-// (an edge-and-corner mesh interpolates its corners, and so does OpenSubdiv's channel there,
-// whatever its own option).
-ChannelTopology buildChannelTopology(const Mesh& control, const FaceVaryingChannel& channel, bool holdCorners);
+ChannelTopology buildChannelTopology(const Mesh& control, const FaceVaryingChannel& channel,
+                                     const ChannelSharpening& sharpening);
 
 }  // namespace hnuss::far
