@@ -67,11 +67,19 @@ FaceVaryingRefiner::FaceVaryingRefiner(const Mesh& control, const FaceVaryingCha
     sharpening.meshCorners = options.boundaryInterpolation == BoundaryInterpolation::EdgeAndCorner;
     sharpening.junctions = f == F::LinearCornersPlus1 || f == F::LinearCornersPlus2;
     sharpening.cornerPairs = sharpening.darts = f == F::LinearCornersPlus2;
+    // Bilinear needs the channel's topology per level alone: no holds, no tags, so that its
+    // refinement refuses nothing the mesh's does not.
+    sharpening.tags = f != F::LinearAll;
     topology_ = std::make_unique<ChannelTopology>(buildChannelTopology(control, channel, sharpening));
     RefineOptions inner = options;
     inner.boundaryInterpolation = channelBoundary(f);
     inner.firstLevelBlends.clear();  // they name the control mesh's vertices
-    refiner_ = std::make_unique<Refiner>(topology_->mesh, inner);
+    try {
+        refiner_ = std::make_unique<Refiner>(topology_->mesh, inner);
+    } catch (const Error& e) {
+        options_ = inner;
+        throw Error(inChannel(e));
+    }
     options_ = inner;
 }
 
@@ -81,7 +89,20 @@ int FaceVaryingRefiner::numSeamEdges() const { return topology_->numSeamEdges; }
 const std::vector<char>& FaceVaryingRefiner::seamEdges() const { return topology_->seamEdge; }
 int FaceVaryingRefiner::numChannelVertices() const { return topology_->mesh.numVertices(); }
 
-void FaceVaryingRefiner::refineTo(int level) { refiner_->refineTo(level); }
+void FaceVaryingRefiner::refineTo(int level) {
+    try {
+        refiner_->refineTo(level);
+    } catch (const Error& e) {
+        throw Error(inChannel(e));
+    }
+}
+
+// The channel mesh's refusals name its vertices (one per vertex and run) and its holds as corner
+// tags: say whose they are.
+std::string FaceVaryingRefiner::inChannel(const Error& e) const {
+    return "face-varying channel '" + name_ + "' (interpolation " + faceVaryingInterpolationName(options_.faceVarying) +
+           "), on its own mesh: " + e.what();
+}
 
 StencilTable<double> FaceVaryingRefiner::fromValues() const {
     StencilTable<double> t;
@@ -152,10 +173,14 @@ LimitStencilTable<double> FaceVaryingRefiner::limitStencils(const std::vector<Li
                                                             bool secondDerivatives) {
     LimitStencilTable<double> t;
     if (options_.faceVarying != FaceVaryingInterpolation::LinearAll) {
-        LimitStencilFactory factory(topology_->mesh, options_);
         LimitOptions o;
         o.secondDerivatives = secondDerivatives;
-        t = factory.create(locations, o);
+        try {
+            LimitStencilFactory factory(topology_->mesh, options_);
+            t = factory.create(locations, o);
+        } catch (const Error& e) {
+            throw Error(inChannel(e));
+        }
         remapToValues(t, topology_->valueOf, numValues_);
         return t;
     }

@@ -24,6 +24,7 @@
 
 namespace hnuss::far {
 
+class Error;
 struct LimitOptions;
 struct ChannelTopology;
 
@@ -68,6 +69,7 @@ private:
     mutable std::vector<StencilTable<double>> bilinear_;
     const StencilTable<double>& bilinearTable(int level) const;
     StencilTable<double> fromValues() const;  // channel vertices of level 0 from the caller's values
+    std::string inChannel(const Error& e) const;
 };
 
 // For every face corner of `meshRefiner`'s level `level` (in face order, as Mesh::faceOffset),

@@ -87,8 +87,8 @@ ChannelTopology buildChannelTopology(const Mesh& m, const FaceVaryingChannel& ch
             anySharp |= vertexSharpness[c] > 0.0;
         }
     }
-    if (!anySharp) vertexSharpness.clear();
-    if (m.hasSharpEdges()) {
+    if (!anySharp || !sharpening.tags) vertexSharpness.clear();
+    if (m.hasSharpEdges() && sharpening.tags) {
         edgeSharpness.assign(mesh.numEdges(), 0.0);
         for (int h = 0; h < m.numHalfEdges(); ++h) edgeSharpness[mesh.heEdge(h)] = m.edgeSharpness(m.heEdge(h));
     }

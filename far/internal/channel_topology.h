@@ -26,6 +26,7 @@ struct ChannelTopology {
 // "Face-varying data". Always: a control vertex's corner tag, and a value index that two runs of
 // one vertex share (a disjoint run).
 struct ChannelSharpening {
+    bool tags = true;          // false: none of these, and none of the control mesh's tags either
     bool meshCorners = false;  // the control mesh's corners of one face (edge-and-corner interpolates them)
     bool junctions = false;    // every channel vertex of a vertex with 3 runs or more (corners-plus1, plus2)
     bool cornerPairs = false;  // both runs of a vertex with 2 where one is a corner of one face (plus2)
