@@ -335,10 +335,8 @@ TEST_P(PoissonHighValence, ClampedHnussRatesExceedCatmullClarksOnTheNaturalBound
 INSTANTIATE_TEST_SUITE_P(Valence, PoissonHighValence, ::testing::Values(6, 7, 8));
 
 // Smooth corners (edge-only): the linear solution is exact there too (far/limit_elements.h flags
-// the corners and splits the squares along their edges). Infinitely sharp creases are refused:
-// the refined levels' vertices along one are one per side, and this example has one unknown per
-// vertex.
-TEST(PoissonPatchTest, LinearSolutionIsExactWithSmoothCornersAndCreasesAreRefused) {
+// the corners and splits the squares along their edges).
+TEST(PoissonPatchTest, LinearSolutionIsExactWithSmoothCorners) {
     hnuss::test::Grid g = hnuss::test::makeGrid(4);
     for (size_t k = 2; k < g.positions.size(); k += 3) g.positions[k] = 0.0;
     g.topology.intervals = {{g.at(0, 0), g.at(1, 0), 2.0, 0}, {g.at(0, 1), g.at(0, 2), 0.6, 0}};
@@ -352,11 +350,70 @@ TEST(PoissonPatchTest, LinearSolutionIsExactWithSmoothCornersAndCreasesAreRefuse
         EXPECT_LT(r.errors[0].l2, 1e-10) << "level " << level;
         EXPECT_LT(r.errors[0].h1, 1e-8) << "level " << level;
     }
-    obj.topology.creases = {{g.at(2, 0), g.at(2, 1), 10.0, 0}};
-    try {
-        poisson::HnussBasisFamily creased(obj);
-        ADD_FAILURE() << "an infinitely sharp crease was not refused";
-    } catch (const far::Error& e) {
-        EXPECT_NE(std::string(e.what()).find("infinitely sharp crease (edge"), std::string::npos) << e.what();
+}
+
+namespace {
+
+// The unit square as an n x n grid with an infinitely sharp crease along column i = c (boundary to
+// boundary), and with `turn` a second one along row j = c from the first to the right boundary (a
+// T-junction: a corner of the crease).
+far::ObjData creasedSquare(int n, int c, bool turn) {
+    hnuss::test::Grid g = hnuss::test::makeGrid(n);
+    for (int j = 0; j <= n; ++j)
+        for (int i = 0; i <= n; ++i) {
+            double* p = &g.positions[3 * g.at(i, j)];
+            p[0] = double(i) / n, p[1] = double(j) / n, p[2] = 0.0;
+        }
+    for (int j = 0; j < n; ++j) g.topology.creases.push_back({g.at(c, j), g.at(c, j + 1), 10.0, 0});
+    if (turn)
+        for (int i = c; i < n; ++i) g.topology.creases.push_back({g.at(i, c), g.at(i + 1, c), 10.0, 0});
+    far::ObjData obj;
+    obj.topology = g.topology;
+    obj.positions = g.positions;
+    return obj;
+}
+
+}  // namespace
+
+// Infinitely sharp creases: the refined levels have one vertex per side of a crease, and their
+// copies of one point are one unknown (examples/poisson/hnuss_basis.cpp), so the space is C0
+// across the crease. The linear solution is exact (the two sides agree on the crease: a space
+// that kept the copies apart, or tied them wrongly, would not be conforming) and only the outer
+// boundary's unknowns are fixed. sin converges, at the rates the natural end condition allows: each
+// side of the crease is an open boundary with the mirrored phantom (OpenSubdiv's meaning of an
+// infinitely sharp crease), so every function of the space has a zero second derivative across
+// it in the parameter, where sin's is -pi^2 sin: the O(h^2.5) / O(h^1.5) layer that exp meets at
+// the boundary (PoissonRegular.ExpIsLimitedByTheNaturalEndConditionAtTheBoundary), against 4 and 3
+// without the crease.
+TEST(PoissonCreases, CopiesAlongAnInfiniteCreaseAreOneUnknown) {
+    for (bool turn : {false, true}) {
+        const far::ObjData obj = creasedSquare(4, 2, turn);
+        poisson::HnussBasisFamily family(obj);
+        for (int level : {0, 1, 2}) {
+            const poisson::LevelResult r = poisson::solvePoisson(*family.atLevel(level), solutions({"linear"}), {});
+            const std::string where = std::string(turn ? "T-junction" : "straight") + " level " + std::to_string(level);
+            EXPECT_LT(r.errors[0].l2, 1e-10) << where;
+            EXPECT_LT(r.errors[0].h1, 1e-8) << where;
+            EXPECT_LT(r.maxInteriorTrace, 1e-12) << where;
+        }
+        // Unknowns: level 1 of the straight crease's 4 x 4 grid has 9 x 9 vertices and 9 more
+        // along the crease (its second side), which are tied back: 81.
+        if (!turn) EXPECT_EQ(family.atLevel(1)->numDofs(), 81);
     }
+    std::vector<poisson::LevelResult> creased, plain;
+    poisson::HnussBasisFamily withCrease(creasedSquare(4, 2, false));
+    far::ObjData flat = creasedSquare(4, 2, false);
+    flat.topology.creases.clear();
+    poisson::HnussBasisFamily without(flat);
+    for (int level : {2, 3, 4}) {
+        creased.push_back(poisson::solvePoisson(*withCrease.atLevel(level), solutions({"sin"}), {}));
+        plain.push_back(poisson::solvePoisson(*without.atLevel(level), solutions({"sin"}), {}));
+    }
+    std::printf("[ poisson  ] sin on a creased square: L2 rate %.2f, H1 rate %.2f (without the crease %.2f, %.2f)\n",
+                rateL2(creased, 0), rateH1(creased, 0), rateL2(plain, 0), rateH1(plain, 0));
+    EXPECT_NEAR(rateL2(creased, 0), 2.5, 0.1);
+    EXPECT_NEAR(rateH1(creased, 0), 1.5, 0.1);
+    EXPECT_NEAR(rateL2(plain, 0), 4.0, 0.3);
+    EXPECT_NEAR(rateH1(plain, 0), 3.0, 0.3);
+    EXPECT_LT(creased.back().errors[0].h1, creased.front().errors[0].h1 / 8);  // it converges
 }

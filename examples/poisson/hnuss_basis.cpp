@@ -1,7 +1,14 @@
 // HNUSS basis of level k: the limit stencils over the level-k vertices (far::LimitStencilFactory,
 // LimitOptions::sourceLevel = k) are the level-k basis functions N_i^k and their (u, v)
-// derivatives, since the limit surface is sum_i N_i^k(u, v) P_i^k.
+// derivatives, since the limit surface is sum_i N_i^k(u, v) P_i^k. Along an infinitely sharp
+// crease the level's vertices are one per side (far/internal/crease_slit.h): those copies of one
+// point are one unknown here, so that the space is C0 across the crease (tieCreaseCopies).
+#include <cmath>
+#include <map>
+#include <random>
 #include <string>
+#include <tuple>
+#include <utility>
 
 #include "discretization.h"
 #include "far/error.h"
@@ -41,6 +48,58 @@ bool sideOnBoundary(const far::Mesh& m, int h) {
     return false;
 }
 
+// The unknowns of level `level`: one per vertex, except that the copies of a point of an infinitely
+// sharp crease (one per side, coinciding for any control points) are one. Copies are the ends of
+// the level's boundary edges that a second boundary edge duplicates (the crease's two sides), told
+// apart by their positions for generic control points. `onBoundary`: per unknown, whether it lies
+// on the domain's boundary (a boundary edge no other duplicates), not merely on the crease.
+std::vector<int> tieCreaseCopies(const far::Refiner& refiner, int level, std::vector<char>& onBoundary, int& numDofs) {
+    const far::Mesh& mesh = refiner.mesh(level);
+    std::mt19937 rng(20261217);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    std::vector<double> generic(3 * static_cast<size_t>(refiner.mesh(0).numVertices()));
+    for (double& x : generic) x = unit(rng);
+    const std::vector<double> p = far::refinePoints(refiner, level, generic, 3);
+    // Coinciding copies agree to rounding (1e-15); distinct points of generic nets are far apart.
+    using Key = std::tuple<long long, long long, long long>;
+    auto key = [&](int v) {
+        return Key{std::llround(p[3 * v] * 1e9), std::llround(p[3 * v + 1] * 1e9), std::llround(p[3 * v + 2] * 1e9)};
+    };
+    std::map<std::pair<Key, Key>, int> sides;
+    auto sideOf = [&](int e) {
+        const auto ends = mesh.edgeVertices(e);
+        const Key a = key(ends[0]), b = key(ends[1]);
+        return a < b ? std::pair{a, b} : std::pair{b, a};
+    };
+    for (int e = 0; e < mesh.numEdges(); ++e)
+        if (mesh.isBoundaryEdge(e)) ++sides[sideOf(e)];
+    std::vector<char> onCrease(mesh.numVertices(), 0), onOuter(mesh.numVertices(), 0);
+    for (int e = 0; e < mesh.numEdges(); ++e) {
+        if (!mesh.isBoundaryEdge(e)) continue;
+        const bool crease = sides[sideOf(e)] == 2;
+        for (int v : mesh.edgeVertices(e)) (crease ? onCrease : onOuter)[v] = 1;
+    }
+    std::vector<int> dofOf(mesh.numVertices(), -1);
+    std::map<Key, int> dofAt;
+    numDofs = 0;
+    onBoundary.clear();
+    for (int v = 0; v < mesh.numVertices(); ++v) {
+        if (onCrease[v]) {
+            auto [it, fresh] = dofAt.emplace(key(v), numDofs);
+            dofOf[v] = it->second;
+            if (!fresh) {
+                onBoundary[dofOf[v]] |= onOuter[v];
+                continue;
+            }
+        } else {
+            dofOf[v] = numDofs;
+        }
+        onBoundary.push_back(mesh.isBoundaryVertex(v) && (onOuter[v] || !onCrease[v]));
+        ++numDofs;
+    }
+    return dofOf;
+}
+
 class HnussDiscretization : public Discretization {
 public:
     HnussDiscretization(far::LimitStencilFactory& factory, const far::Mesh& control,
@@ -50,12 +109,18 @@ public:
         const far::Refiner& refiner = factory_.refiner();
         const std::vector<double> points = far::refinePoints(refiner, level, positions, 3);
         const far::Mesh& mesh = refiner.mesh(level);
-        controlPoints_.resize(2 * static_cast<size_t>(mesh.numVertices()));
-        boundaryDofs_.resize(mesh.numVertices());
+        int numDofs = mesh.numVertices();
+        if (control.hasSharpEdges()) {
+            dofOf_ = tieCreaseCopies(refiner, level, boundaryDofs_, numDofs);
+        } else {
+            boundaryDofs_.resize(mesh.numVertices());
+            for (int v = 0; v < mesh.numVertices(); ++v) boundaryDofs_[v] = mesh.isBoundaryVertex(v) ? 1 : 0;
+        }
+        controlPoints_.resize(2 * static_cast<size_t>(numDofs));
         for (int v = 0; v < mesh.numVertices(); ++v) {
-            controlPoints_[2 * v] = points[3 * v];
-            controlPoints_[2 * v + 1] = points[3 * v + 1];
-            boundaryDofs_[v] = mesh.isBoundaryVertex(v) ? 1 : 0;
+            const int d = dofOf_.empty() ? v : dofOf_[v];
+            controlPoints_[2 * d] = points[3 * v];
+            controlPoints_[2 * d + 1] = points[3 * v + 1];
         }
         elements_ = far::limitElements(control, level, factory_.refiner().options().boundaryInterpolation);
         // Boundary: the control faces' boundary edges, cut at the knots of the level (the sides
@@ -83,7 +148,9 @@ public:
     }
 
     far::LimitStencilTable<double> evaluate(const std::vector<far::LimitLocation>& locations) override {
-        return factory_.create(locations, options());
+        far::LimitStencilTable<double> t = factory_.create(locations, options());
+        if (!dofOf_.empty()) tie(t);
+        return t;
     }
 
 private:
@@ -92,7 +159,36 @@ private:
         o.sourceLevel = level_;
         return o;
     }
+    // A crease point's copies into its one unknown: their weights summed, in every quantity.
+    void tie(far::LimitStencilTable<double>& t) const {
+        std::vector<std::vector<double>*> parallel = {&t.weights, &t.duWeights, &t.dvWeights};
+        for (std::vector<double>* w : {&t.duuWeights, &t.duvWeights, &t.dvvWeights})
+            if (!w->empty()) parallel.push_back(w);
+        std::vector<int> slot(controlPoints_.size() / 2, -1);
+        int64_t out = 0;
+        for (int r = 0; r < t.numStencils(); ++r) {
+            const int64_t begin = t.offsets[r], end = begin + t.sizes[r], first = out;
+            for (int64_t k = begin; k < end; ++k) {
+                const int d = dofOf_[t.indices[k]];
+                if (slot[d] < 0) {
+                    slot[d] = static_cast<int>(out - first);
+                    t.indices[out] = d;
+                    for (std::vector<double>* w : parallel) (*w)[out] = (*w)[k];
+                    ++out;
+                } else {
+                    for (std::vector<double>* w : parallel) (*w)[first + slot[d]] += (*w)[k];
+                }
+            }
+            for (int64_t k = first; k < out; ++k) slot[t.indices[k]] = -1;
+            t.offsets[r] = first;
+            t.sizes[r] = static_cast<int>(out - first);
+        }
+        t.indices.resize(out);
+        for (std::vector<double>* w : parallel) w->resize(out);
+        t.numSources = static_cast<int>(slot.size());
+    }
     far::LimitStencilFactory& factory_;
+    std::vector<int> dofOf_;  // level vertex -> unknown where creases tie copies, else empty
 };
 
 }  // namespace
@@ -100,14 +196,6 @@ private:
 HnussBasisFamily::HnussBasisFamily(const far::ObjData& obj, far::RefineOptions options)
     : control_(far::Mesh::fromDescriptor(obj.topology)), positions_(obj.positions) {
     requirePlanar(obj);
-    // An infinitely sharp crease splits the refined levels' vertices along it into one per side
-    // (far/internal/crease_slit.h): as DOFs of level k >= 1 they would make a space that is not
-    // continuous across the crease. One DOF per point there is not done yet.
-    for (const far::CreaseTag& c : obj.topology.creases)
-        if (c.sharpness >= far::kInfiniteSharpness)
-            throw far::Error("poisson: the mesh has an infinitely sharp crease (edge " + std::to_string(c.vertex0) +
-                             "-" + std::to_string(c.vertex1) + "); its refined levels have one vertex per side of "
-                             "it, which this example does not tie into one unknown yet");
     // The file's boundary mode, as every hnuss command reads it (edge-only smooths its corners).
     if (obj.boundaryInterpolation) options.boundaryInterpolation = *obj.boundaryInterpolation;
     factory_ = std::make_unique<far::LimitStencilFactory>(control_, options);
