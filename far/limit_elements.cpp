@@ -97,18 +97,14 @@ std::vector<LimitElement> limitElements(const Mesh& control, int level, Boundary
                         std::to_string(control.faceSize(f)) + " corners (only all-quad control meshes)");
     // Each side of an infinitely sharp crease is an open boundary (internal/crease_slit.h): the
     // corners are read from the slit mesh. A boundary EP held by an infinite corner (a pinned one,
-    // docs/math.md §10) has not been measured: refused.
+    // docs/math.md §10) gets a boundary EP's elements: measured, every square they call bicubic is
+    // (tests/test_limit_elements.cpp), some of its corner squares are bicubic too (conservative).
     std::optional<CreaseSlit> slit;
     if (hasInfiniteCreases(control)) slit = slitInfiniteCreases(control);
     Corners corners;
     corners.mesh = slit ? &slit->mesh : &control;
     corners.mode = mode;
     if (slit) corners.smooth = slit->smoothCorner;
-    for (int v = 0; v < corners.mesh->numVertices(); ++v)
-        if (isBoundaryEp(*corners.mesh, v) && corners.mesh->vertexSharpness(v) >= kInfiniteSharpness)
-            throw Error("limit elements: vertex " + std::to_string(slit ? slit->parent[v] : v) +
-                        " is a boundary EP (of a crease's side or of the mesh) held by an infinite corner, where the "
-                        "elements are not supported yet");
     const int perSide = 1 << level;
     const double size = 1.0 / perSide;
     const std::vector<char> splitFace = level == 0 ? facesToSplitAtLevelZero(corners) : std::vector<char>();

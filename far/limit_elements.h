@@ -27,8 +27,8 @@
 // A cone point (an infinitely sharp corner tag at a regular vertex) is flagged too; only its
 // corner squares are not bicubic (measured, docs/math.md §10). Beside an infinitely sharp crease
 // (a boundary on each side) the corners are read from the mesh slit along it, so each face corner
-// is flagged as its side is. A boundary EP held by an infinite corner tag is refused (not
-// measured yet).
+// is flagged as its side is. A boundary EP held by an infinite corner tag has a boundary EP's
+// elements (measured; some of its corner squares are bicubic: a conservative flag).
 // The zero-width strips and zero n-gons of the hybrid mesh have no parameter area and so no
 // elements. tests/test_limit_elements.cpp checks that the basis is polynomial on every square
 // that has no flagged corner (levels 0-2, non-uniform intervals too) and not on flagged ones.

@@ -147,8 +147,11 @@ struct SplitCounts {
 // followed three rings down as their flags say to integrate them, are not, their children other
 // than the corner one are (split in four where `fineChildren` says), and every listed or named
 // split is needed (its parent square is not bicubic).
+// `flagsNeeded`: every flagged corner square is not bicubic (false: some may be, the flags being
+// conservative there; the least residual among them is returned in `leastFlagged`).
 SplitCounts checkListedSplits(const far::Mesh& m, far::LimitStencilFactory& factory, int level,
-                              far::BoundaryInterpolation mode = far::BoundaryInterpolation::EdgeAndCorner) {
+                              far::BoundaryInterpolation mode = far::BoundaryInterpolation::EdgeAndCorner,
+                              bool flagsNeeded = true, double* leastFlagged = nullptr) {
     const auto elements = far::limitElements(m, level, mode);
     std::vector<double> area(m.numFaces(), 0.0);
     SplitCounts n;
@@ -192,12 +195,37 @@ SplitCounts checkListedSplits(const far::Mesh& m, far::LimitStencilFactory& fact
     }
     for (int f = 0; f < m.numFaces(); ++f) EXPECT_NEAR(area[f], 1.0, 1e-15) << "face " << f;
     EXPECT_LT(worstBicubic, 1e-10);
-    EXPECT_GT(leastAtEp, 1e-6);
+    if (flagsNeeded) EXPECT_GT(leastAtEp, 1e-6);
+    if (leastFlagged) *leastFlagged = leastAtEp;
     EXPECT_GT(leastUnsplit, 1e-6);  // the splits are needed
     return n;
 }
 
 }  // namespace
+
+// A boundary EP held by a corner tag of 10 (its zero polygon pinned, docs/math.md §10) gets a
+// boundary EP's elements: the same splits are needed and make every other square bicubic; its
+// corner squares are flagged, and at k = 6 some of them turn out bicubic at level 0 (the flags are
+// conservative there: more quadrature, the same integral).
+TEST(LimitElements, AtHeldBoundaryEpsTheListedSplitsMakeEverySquareBicubic) {
+    for (int k : {3, 4, 6})
+        for (double ratio : {1.0, 10.0})
+            for (int level : {0, 1, 2}) {
+                SCOPED_TRACE("k = " + std::to_string(k) + ", ratio " + std::to_string(ratio) + ", level " +
+                             std::to_string(level));
+                hnuss::test::Fan fan = hnuss::test::makeHalfFan(k, 0.3, ratio, 4, level == 2 ? 2 : 3);
+                fan.topology.corners = {{0, 10, 0}};
+                const far::Mesh m = far::Mesh::fromDescriptor(fan.topology);
+                far::LimitStencilFactory factory(m);
+                double leastFlagged = 0;
+                const SplitCounts n = checkListedSplits(m, factory, level, far::BoundaryInterpolation::EdgeAndCorner,
+                                                        false, &leastFlagged);
+                EXPECT_EQ(n.flagged, k);
+                EXPECT_EQ(n.split, 4);
+                EXPECT_EQ(n.fine, 4 * 3);
+                if (k < 6 || level > 0) EXPECT_GT(leastFlagged, 1e-6);
+            }
+}
 
 TEST(LimitElements, NextToBoundaryEpsTheListedSplitsMakeEverySquareBicubic) {
     for (int k : {3, 4, 6})
@@ -283,7 +311,7 @@ void creaseAlongSpoke(const far::Mesh& m, int v, int slot, far::TopologyDescript
 // of one face, a smooth corner (flagged, with the squares along its two crease edges split, as at
 // a smooth corner), and one of two faces, regular. A turn at a valence-4 vertex makes a boundary EP
 // of its three-face side, flagged with its splits as any boundary EP's, and so does a crease
-// through an EP. A boundary EP held by a corner tag of 10 is refused (not measured).
+// through an EP.
 TEST(LimitElements, BesideInfiniteCreasesTheFlagsMakeEverySquareBicubic) {
     struct Case {
         const char* name;
@@ -360,18 +388,6 @@ TEST(LimitElements, BesideInfiniteCreasesTheFlagsMakeEverySquareBicubic) {
             EXPECT_EQ(n.flagged, 6);
             EXPECT_EQ(n.split, 8);
             EXPECT_EQ(n.fine, 8 * 3);
-        }
-    }
-    // A held boundary EP (a corner tag of 10 on a boundary vertex of three faces): refused.
-    {
-        const hnuss::test::Fan fan = hnuss::test::makeHalfFan(3, 0.0, 1.0, 1);
-        far::TopologyDescriptor t = fan.topology;
-        t.corners = {{0, 10, 0}};
-        try {
-            far::limitElements(far::Mesh::fromDescriptor(t), 1);
-            ADD_FAILURE() << "a held boundary EP was not refused";
-        } catch (const far::Error& e) {
-            EXPECT_NE(std::string(e.what()).find("vertex 0 is a boundary EP"), std::string::npos) << e.what();
         }
     }
 }

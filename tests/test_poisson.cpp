@@ -165,12 +165,14 @@ TEST(PoissonPatchTest, LinearSolutionIsExactOnEveryMeshAndScheme) {
 // Next to an extraordinary boundary vertex (5 faces, uniform and random intervals up to 10:1) the
 // elements' splits (far/limit_elements.h) make the quadrature exact for the linear solution:
 // ignoring `fineChildren` gave L2 errors up to 9e-7 and H1 up to 9e-6.
+// And with the boundary EP held by a corner tag of 10 (its elements: far/limit_elements.h).
 TEST(PoissonPatchTest, LinearSolutionIsExactNextToABoundaryEp) {
-    for (double ratio : {1.0, 10.0}) {
-        const hnuss::test::Fan fan = hnuss::test::makeHalfFan(5, 0.0, ratio, 3, 3);
+    for (double ratio : {1.0, 10.0, -1.0}) {
+        const hnuss::test::Fan fan = hnuss::test::makeHalfFan(5, 0.0, std::abs(ratio), 3, 3);
         far::ObjData obj;
         obj.topology = fan.topology;
         obj.positions = fan.positions;
+        if (ratio < 0) obj.topology.corners = {{0, 10.0, 0}};  // held
         poisson::HnussBasisFamily family(obj);
         for (int level : {0, 1, 2}) {
             const poisson::LevelResult r = poisson::solvePoisson(*family.atLevel(level), solutions({"linear"}), {});
