@@ -195,7 +195,9 @@ SplitCounts checkListedSplits(const far::Mesh& m, far::LimitStencilFactory& fact
     }
     for (int f = 0; f < m.numFaces(); ++f) EXPECT_NEAR(area[f], 1.0, 1e-15) << "face " << f;
     EXPECT_LT(worstBicubic, 1e-10);
-    if (flagsNeeded) EXPECT_GT(leastAtEp, 1e-6);
+    if (flagsNeeded) {
+        EXPECT_GT(leastAtEp, 1e-6);
+    }
     if (leastFlagged) *leastFlagged = leastAtEp;
     EXPECT_GT(leastUnsplit, 1e-6);  // the splits are needed
     return n;
@@ -223,7 +225,9 @@ TEST(LimitElements, AtHeldBoundaryEpsTheListedSplitsMakeEverySquareBicubic) {
                 EXPECT_EQ(n.flagged, k);
                 EXPECT_EQ(n.split, 4);
                 EXPECT_EQ(n.fine, 4 * 3);
-                if (k < 6 || level > 0) EXPECT_GT(leastFlagged, 1e-6);
+                if (k < 6 || level > 0) {
+                    EXPECT_GT(leastFlagged, 1e-6);
+                }
             }
 }
 

@@ -400,7 +400,9 @@ TEST(PoissonCreases, CopiesAlongAnInfiniteCreaseAreOneUnknown) {
         }
         // Unknowns: level 1 of the straight crease's 4 x 4 grid has 9 x 9 vertices and 9 more
         // along the crease (its second side), which are tied back: 81.
-        if (!turn) EXPECT_EQ(family.atLevel(1)->numDofs(), 81);
+        if (!turn) {
+            EXPECT_EQ(family.atLevel(1)->numDofs(), 81);
+        }
     }
     std::vector<poisson::LevelResult> creased, plain;
     poisson::HnussBasisFamily withCrease(creasedSquare(4, 2, false));
