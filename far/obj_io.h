@@ -25,6 +25,9 @@ struct ObjData {
     // "t interpolateboundary 1/0/0 N" if the file has one (OpenSubdiv's boundary mode,
     // refine_options.h); repeated tags must agree.
     std::optional<BoundaryInterpolation> boundaryInterpolation;
+    // "t facevaryinginterpolateboundary 1/0/0 N" if the file has one (RefineOptions::faceVarying,
+    // with the numbers of OpenSubdiv's shapes: docs/conventions.md §1); repeated tags must agree.
+    std::optional<FaceVaryingInterpolation> faceVarying;
     // One line per tag name that OpenSubdiv defines and that does not change this scheme's surface
     // ("FILE:LINE: tag 'smoothtriangles' ignored: ..."), first occurrence; the tools print them.
     std::vector<std::string> warnings;
@@ -48,6 +51,9 @@ ObjData parseObj(std::istream& in, const std::string& sourceName);
 struct ObjTexture {
     std::vector<double> uvs;
     std::vector<int> corners;
+    // Written as "t facevaryinginterpolateboundary 1/0/0 N" when set, so that the file reloads
+    // with the same option.
+    std::optional<FaceVaryingInterpolation> interpolation;
 };
 void writeObj(std::ostream& out, const Mesh& mesh, const std::vector<double>& positions,
               const std::vector<double>* weights = nullptr,

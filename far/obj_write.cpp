@@ -131,6 +131,12 @@ void writeObj(std::ostream& out, const Mesh& mesh, const std::vector<double>& po
                                       boundaryInterpolationTagValue(*boundary));
         buf.append(tmp, static_cast<size_t>(len));
     }
+    if (texture && texture->interpolation) {
+        // OpenSubdiv's shapes number the options in the enum's order (obj_tags.cpp).
+        const int len = std::snprintf(tmp, sizeof tmp, "t facevaryinginterpolateboundary 1/0/0 %d\n",
+                                      static_cast<int>(*texture->interpolation));
+        buf.append(tmp, static_cast<size_t>(len));
+    }
     buf += kEndLine;
     buf += '\n';
     flush(true);

@@ -39,6 +39,7 @@ const char* boundaryInterpolationName(BoundaryInterpolation b);
 // face interpolated (edge-and-corner). LinearCornersPlus1: also every run at a junction of three
 // charts or more held; LinearCornersPlus2: also both runs where one is a corner of one face, and
 // the end of a seam inside (a dart). LinearBoundaries is refused for now, naming the option.
+// (In this order: OpenSubdiv's shapes number them 0 to 5 so, "t facevaryinginterpolateboundary".)
 enum class FaceVaryingInterpolation { LinearNone, LinearCornersOnly, LinearCornersPlus1, LinearCornersPlus2, LinearBoundaries, LinearAll };
 // Its name on hnuss's command lines: "none", "corners-only", "corners-plus1", "corners-plus2",
 // "boundaries", "all".

@@ -304,6 +304,12 @@ TEST_F(Cli, TextureCoordinatesGoThroughInfoLimitAndRefine) {
     EXPECT_NEAR(st[0][5], 0.5, 1e-12);      // d/dv of t: its height
     expectFailure("eval " + sh(dataMesh("cube_uv.obj")) + " --at " + sh(locs) + " --channel st -o " + sh(values), 1,
                   {"cube_uv.obj", "no face-varying channel 'st' (the mesh has uv)"});
+    // The option travels with the file (OpenSubdiv's tag and numbers: none is 0).
+    const std::string smooth = tmp("cube_uv1_none.obj");
+    expectSuccess("refine " + sh(dataMesh("cube_uv.obj")) + " --level 1 --face-varying none -o " + sh(smooth));
+    EXPECT_TRUE(contains(readFile(smooth), "t facevaryinginterpolateboundary 1/0/0 0\n"));
+    EXPECT_TRUE(contains(expectSuccess("info " + sh(smooth) + " --json").out, "\"faceVaryingInterpolation\": \"none\""));
+    EXPECT_TRUE(contains(again.out, "\"faceVaryingInterpolation\": \"all\""));
     // A bad option is named.
     expectFailure("refine " + sh(dataMesh("cube_uv.obj")) + " --level 1 --face-varying boundaries -o " + sh(one), 1,
                   {"cube_uv.obj", "interpolation 'boundaries' is not supported yet"});

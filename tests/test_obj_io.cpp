@@ -194,25 +194,41 @@ TEST(ObjIo, FaceWithTooManyCorners) {
 }
 
 TEST(ObjIo, UnsupportedTag) {
-    expectError("v 0 0 0\nt edgeedit 2/1/0 0 1 2.0\n", 2, "unsupported tag 'edgeedit'");
+    expectError("v 0 0 0\nt edgeweight 2/1/0 0 1 2.0\n", 2, "unsupported tag 'edgeweight'");
     expectError("t\n", 1, "tag without a name");
 }
 
 // OpenSubdiv's tags that do not change this scheme's surface: checked, then named once per tag
 // name with the line of its first use; anything malformed in them is still an error.
 TEST(ObjIo, TagsThatDoNotChangeTheSurfaceAreNamedOnce) {
-    const ObjData d = parse("v 0 0 0\nt smoothtriangles 1/0/0 1\nt facevaryinginterpolateboundary 1/0/0 2\n"
+    const ObjData d = parse("v 0 0 0\nt smoothtriangles 1/0/0 1\nt vertexedit 1/3/1 0 0.5 0 0 add\n"
                             "t smoothtriangles 1/0/0 1\nt creasemethod 1/0/0 0\nt facevaryingpropagatecorners 1/0/0 0\n");
     ASSERT_EQ(d.warnings.size(), 4u);
     EXPECT_NE(d.warnings[0].find("x.obj:2: tag 'smoothtriangles' ignored: "), std::string::npos) << d.warnings[0];
-    EXPECT_NE(d.warnings[1].find("x.obj:3: tag 'facevaryinginterpolateboundary' ignored: face-varying"), std::string::npos);
+    EXPECT_NE(d.warnings[1].find("x.obj:3: tag 'vertexedit' ignored: hierarchical edits, which OpenSubdiv 3 dropped too"),
+              std::string::npos) << d.warnings[1];
     EXPECT_NE(d.warnings[2].find("x.obj:5: tag 'creasemethod'"), std::string::npos);
     EXPECT_NE(d.warnings[3].find("x.obj:6: tag 'facevaryingpropagatecorners'"), std::string::npos);
     EXPECT_TRUE(parse("v 0 0 0\n").warnings.empty());
     expectError("v 0 0 0\nt smoothtriangles 1/0/0\n", 2, "smoothtriangles tag has 0 values after 1/0/0 (expected 1)");
     expectError("v 0 0 0\nt creasemethod 1/0/0 x\n", 2, "malformed integer 'x'");
-    expectError("v 0 0 0\nt vertexedit 1/0/0 1\n", 2, "unsupported tag 'vertexedit'");
+    expectError("v 0 0 0\nt vertexedit 1/0/0\n", 2, "vertexedit tag has 0 values after 1/0/0 (expected 1)");
     expectError("v 0 0 0\nt creasemethod 1/0/0 1\n", 2, "creasemethod 1 (Chaikin) is not supported yet");
+}
+
+// OpenSubdiv's face-varying option, with its shapes' numbers (0 none ... 5 all).
+TEST(ObjIo, FaceVaryingInterpolationTag) {
+    EXPECT_FALSE(parse("v 0 0 0\n").faceVarying.has_value());
+    EXPECT_EQ(*parse("v 0 0 0\nt facevaryinginterpolateboundary 1/0/0 0\n").faceVarying,
+              hnuss::far::FaceVaryingInterpolation::LinearNone);
+    EXPECT_EQ(*parse("v 0 0 0\nt facevaryinginterpolateboundary 1/0/0 3\n").faceVarying,
+              hnuss::far::FaceVaryingInterpolation::LinearCornersPlus2);
+    EXPECT_EQ(*parse("v 0 0 0\nt facevaryinginterpolateboundary 1/0/0 5\nt facevaryinginterpolateboundary 1/0/0 5\n").faceVarying,
+              hnuss::far::FaceVaryingInterpolation::LinearAll);
+    expectError("v 0 0 0\nt facevaryinginterpolateboundary 1/0/0 6\n", 2, "facevaryinginterpolateboundary 6 is not an option");
+    expectError("v 0 0 0\nt facevaryinginterpolateboundary 1/0/0 1\nt facevaryinginterpolateboundary 1/0/0 2\n", 3,
+                "conflicts with the one on line 2");
+    expectError("v 0 0 0\nt facevaryinginterpolateboundary 2/0/0 1 1\n", 2, "must be 1/0/0 N");
 }
 
 TEST(ObjIo, IntervalTagCounts) {

@@ -48,6 +48,7 @@ struct MeshInfo {
         int values = 0, seamEdges = 0, channelVertices = 0;
     };
     std::vector<Channel> faceVarying;  // the file's vt, validated (far/face_varying.h)
+    far::FaceVaryingInterpolation faceVaryingInterpolation = far::FaceVaryingInterpolation::LinearAll;  // the file's tag
 };
 
 int total(const std::map<int, int>& h) {
@@ -95,6 +96,7 @@ MeshInfo gather(const std::string& path, const LoadedMesh& m) {
         info.holeTags += mesh.isHole(f);
         info.holes += holes[f] != 0;
     }
+    info.faceVaryingInterpolation = m.obj.faceVarying.value_or(far::FaceVaryingInterpolation::LinearAll);
     for (const far::FaceVaryingChannel& c : m.obj.topology.faceVarying) {
         const far::FaceVaryingRefiner channel(mesh, c);
         info.faceVarying.push_back({c.name, c.numValues, channel.numSeamEdges(), channel.numChannelVertices()});
@@ -176,6 +178,8 @@ void printText(const MeshInfo& i) {
     for (const MeshInfo::Channel& c : i.faceVarying)
         fv += (fv.empty() ? "" : "; ") + c.name + ": " + std::to_string(c.values) + " values, " +
               std::to_string(c.seamEdges) + " seam edges, " + std::to_string(c.channelVertices) + " channel vertices";
+    if (!i.faceVarying.empty())
+        fv += " (interpolation " + std::string(far::faceVaryingInterpolationName(i.faceVaryingInterpolation)) + ")";
     row("face-varying:", fv);
 }
 
@@ -215,6 +219,7 @@ void printJson(const MeshInfo& i) {
              ", \"seamEdges\": " + std::to_string(c.seamEdges) + ", \"channelVertices\": " + std::to_string(c.channelVertices) + "}";
     }
     s += "],\n";
+    s += "  \"faceVaryingInterpolation\": " + jsonString(far::faceVaryingInterpolationName(i.faceVaryingInterpolation)) + ",\n";
     s += "  \"rational\": " + jsonBool(i.rational);
     if (i.rational)
         s += ",\n  \"weights\": {\"min\": " + jsonNumber(i.minWeight) +
@@ -310,6 +315,7 @@ far::RefineOptions meshOptions(const ParsedArgs& args, const std::string& path, 
     far::RefineOptions options = schemeOptions(args);
     if (m.obj.boundaryInterpolation && !boundaryFlagGiven(args))
         options.boundaryInterpolation = *m.obj.boundaryInterpolation;
+    if (m.obj.faceVarying && !faceVaryingFlagGiven(args)) options.faceVarying = *m.obj.faceVarying;
     if (!foldGuardEnabled(args) || options.firstLevelRule != far::FirstLevelRule::Section42) return options;
     // Rational control points are refined in homogeneous coordinates: guard those.
     std::vector<double> points = m.obj.positions;

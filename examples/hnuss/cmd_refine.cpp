@@ -121,6 +121,7 @@ int runRefine(const ParsedArgs& args) {
             uv->refineTo(level);
             texture.uvs = far::refineChannel(*uv, level, m.obj.uvs, 2);
             texture.corners = far::channelCorners(refiner, *uv, level);
+            texture.interpolation = options.faceVarying;
         }
     } catch (const far::Error& e) {
         rethrowWithMesh(path, e);

@@ -208,6 +208,7 @@ ParsedArgs parseArgs(const std::string& command, const std::vector<std::string>&
 }
 
 bool boundaryFlagGiven(const ParsedArgs& args) { return args.values.count(kBoundaryFlag) != 0; }
+bool faceVaryingFlagGiven(const ParsedArgs& args) { return args.values.count(kFaceVaryingFlag) != 0; }
 
 bool progressForced(const ParsedArgs& args) { return args.has(kProgressFlag); }
 

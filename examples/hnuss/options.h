@@ -73,6 +73,8 @@ ParsedArgs parseArgs(const std::string& command, const std::vector<std::string>&
 far::RefineOptions schemeOptions(const ParsedArgs& args);
 // Whether --boundary-interpolation was given (it overrides the file's interpolateboundary tag).
 bool boundaryFlagGiven(const ParsedArgs& args);
+// Whether --face-varying was given (it overrides the file's "t facevaryinginterpolateboundary" tag).
+bool faceVaryingFlagGiven(const ParsedArgs& args);
 // --fold-guard on|off (default on).
 bool foldGuardEnabled(const ParsedArgs& args);
 // --progress: show the progress line even where stderr is not a terminal.

@@ -92,7 +92,11 @@ void SurfacePipeline::rebuild(int tess, far::FirstLevelRule rule, const std::vec
         table = std::make_shared<const LimitTable>(f.createAs<float>(layout.locations));
         // The texture coordinates' limit (far/face_varying.h), once per layout: they do not move.
         if (!cage_->obj.topology.faceVarying.empty()) {
-            far::FaceVaryingRefiner uv(mesh ? *mesh : *mesh_, cage_->obj.topology.faceVarying[0]);
+            far::RefineOptions channelOptions;
+            channelOptions.boundaryInterpolation =
+                cage_->obj.boundaryInterpolation.value_or(far::BoundaryInterpolation::EdgeAndCorner);
+            channelOptions.faceVarying = cage_->obj.faceVarying.value_or(far::FaceVaryingInterpolation::LinearAll);
+            far::FaceVaryingRefiner uv(mesh ? *mesh : *mesh_, cage_->obj.topology.faceVarying[0], channelOptions);
             const std::vector<double> st = far::applyTable(uv.limitStencils(layout.locations), cage_->obj.uvs, 2);
             layout.texture.assign(st.begin(), st.end());
         }

@@ -13,8 +13,8 @@ namespace {
 // One tag statement being read.
 class TagStatement {
 public:
-    TagStatement(const std::vector<std::string_view>& tokens, const Reporter& at, ObjData& data, int& boundaryLine)
-        : tokens_(tokens), at_(at), data_(data), boundaryLine_(boundaryLine) {}
+    TagStatement(const std::vector<std::string_view>& tokens, const Reporter& at, ObjData& data, TagReader::Lines& lines)
+        : tokens_(tokens), at_(at), data_(data), lines_(lines) {}
 
     void tag() {
         if (tokens_.size() < 2) fail("tag without a name");
@@ -23,6 +23,8 @@ public:
             intervalTag();
         else if (name == "interpolateboundary")
             boundaryTag();
+        else if (name == "facevaryinginterpolateboundary")
+            faceVaryingTag();
         else if (name == "hole")
             holeTag();
         else if (name == "corner")
@@ -54,9 +56,31 @@ public:
         if (data_.boundaryInterpolation && *data_.boundaryInterpolation != mode)
             fail("interpolateboundary " + std::to_string(n) + " conflicts with interpolateboundary " +
                  std::to_string(boundaryInterpolationTagValue(*data_.boundaryInterpolation)) + " on line " +
-                 std::to_string(boundaryLine_));
+                 std::to_string(lines_.boundary));
         data_.boundaryInterpolation = mode;
-        boundaryLine_ = at_.line();
+        lines_.boundary = at_.line();
+    }
+
+    // "t facevaryinginterpolateboundary 1/0/0 N": OpenSubdiv's face-varying interpolation with the
+    // numbers of its regression shapes (regression/common/far_utils.h there): 0 none, 1 corners
+    // only, 2 corners plus1, 3 corners plus2, 4 boundaries, 5 all (refine_options.h).
+    void faceVaryingTag() {
+        const char* expected = "0 none, 1 corners-only, 2 corners-plus1, 3 corners-plus2, 4 boundaries, 5 all";
+        if (tokens_.size() < 3) fail("facevaryinginterpolateboundary tag without counts (expected 1/0/0 N)");
+        const std::array<int64_t, 3> counts = parseTagCounts(tokens_[2], at_);
+        if (counts[0] != 1 || counts[1] != 0 || counts[2] != 0 || tokens_.size() != 4)
+            fail("facevaryinginterpolateboundary tag must be 1/0/0 N (" + std::string(expected) + ")");
+        const int64_t n = parseInt(tokens_[3], "facevaryinginterpolateboundary tag", at_);
+        using F = FaceVaryingInterpolation;
+        static const F modes[] = {F::LinearNone, F::LinearCornersOnly, F::LinearCornersPlus1,
+                                  F::LinearCornersPlus2, F::LinearBoundaries, F::LinearAll};
+        if (n < 0 || n > 5) fail("facevaryinginterpolateboundary " + std::to_string(n) + " is not an option (" + expected + ")");
+        const F mode = modes[n];
+        if (data_.faceVarying && *data_.faceVarying != mode)
+            fail("facevaryinginterpolateboundary " + std::to_string(n) + " conflicts with the one on line " +
+                 std::to_string(lines_.faceVarying));
+        data_.faceVarying = mode;
+        lines_.faceVarying = at_.line();
     }
 
     // "t hole N/0/0 f0 ... fN-1": faces (0-based) that are not part of the limit (limit_holes.h).
@@ -136,8 +160,11 @@ public:
 
     // OpenSubdiv's tags that do not change this scheme's surface, and why.
     static const char* ignoredTagReason(std::string_view name) {
-        if (name == "facevaryinginterpolateboundary" || name == "facevaryingpropagatecorners")
-            return "face-varying interpolation; hnuss does not refine face-varying data (vt) yet";
+        if (name == "facevaryingpropagatecorners")
+            return "OpenSubdiv 3 has no such option either (Hbr's propagated corners are corners-plus2, "
+                   "facevaryinginterpolateboundary 1/0/0 3)";
+        if (name == "vertexedit" || name == "edgeedit" || name == "faceedit")
+            return "hierarchical edits, which OpenSubdiv 3 dropped too: the surface is the unedited one, as there";
         if (name == "smoothtriangles")
             return "it selects Catmull-Clark's triangle weights; hnuss splits non-quad faces with its NURSS step";
         if (name == "creasemethod")
@@ -212,13 +239,13 @@ private:
     const std::vector<std::string_view>& tokens_;
     const Reporter& at_;
     ObjData& data_;
-    int& boundaryLine_;
+    TagReader::Lines& lines_;
 };
 
 }  // namespace
 
 void TagReader::read(const std::vector<std::string_view>& tokens, const Reporter& at) {
-    TagStatement(tokens, at, data_, boundaryLine_).tag();
+    TagStatement(tokens, at, data_, lines_).tag();
 }
 
 }  // namespace hnuss::far::obj

@@ -78,7 +78,7 @@ text("two_vertex_face.obj", join(SQUARE + ["f 1 2 3 4", "f 1 2"]))
 text("unknown_statement.obj", join(SQUARE + ["l 1 2", "f 1 2 3 4"]))
 
 # --- syntax: tags -------------------------------------------------------------------------
-text("unsupported_tag.obj", join(SQUARE + ["f 1 2 3 4", "t vertexedit 1/0/0 0"]))
+text("unsupported_tag.obj", join(SQUARE + ["f 1 2 3 4", "t edgeweight 1/0/0 0"]))
 text("bad_tag_counts.obj", join(SQUARE + ["f 1 2 3 4", "t interval 1/1/0 0 2"]))
 text("tag_counts_extra_part.obj", join(SQUARE + ["f 1 2 3 4", "t interval 2/1/0/garbage 0 1 1"]))
 text("tag_same_vertex.obj", join(SQUARE + ["f 1 2 3 4", "t interval 2/1/0 1 1 2"]))
