@@ -88,15 +88,10 @@ int runRefine(const ParsedArgs& args) {
     // --memory-budget bounds the whole command: the control points it keeps and the refined
     // points it makes count too; the file's topology is in the mesh now and is dropped, and the
     // mesh moves into the Refiner rather than being copied.
-    // The texture coordinates (the file's vt) refined on their own topology (far/face_varying.h).
+    // The texture coordinates (the file's vt), refined on their own topology (far/face_varying.h)
+    // once the mesh is, so that the budget counts what the mesh's levels hold.
+    std::vector<far::FaceVaryingChannel> channels = std::move(m.obj.topology.faceVarying);
     std::unique_ptr<far::FaceVaryingRefiner> uv;
-    if (!m.obj.topology.faceVarying.empty()) {
-        try {
-            uv = std::make_unique<far::FaceVaryingRefiner>(m.mesh, m.obj.topology.faceVarying[0], options);
-        } catch (const far::Error& e) {
-            rethrowWithMesh(path, e);
-        }
-    }
     m.obj.topology = {};
     options.callerHeldBytes = int64_t(sizeof(double)) * int64_t(m.obj.positions.capacity() + m.obj.weights.capacity());
     options.callerBytesPerFinestVertex = int64_t(sizeof(double)) * (m.obj.weights.empty() ? 4 : 9);
@@ -116,8 +111,12 @@ int runRefine(const ParsedArgs& args) {
         }
         progress.update("points of level " + std::to_string(level), -1);
         p = refinedPoints(refiner, level, m.obj);
-        if (uv) {
+        if (!channels.empty()) {
             progress.update("texture coordinates of level " + std::to_string(level), -1);
+            far::RefineOptions channelOptions = options;
+            channelOptions.callerHeldBytes += refiner.memoryBytes() +
+                                              int64_t(sizeof(double)) * int64_t(p.positions.capacity() + p.weights.capacity());
+            uv = std::make_unique<far::FaceVaryingRefiner>(refiner.mesh(0), channels[0], channelOptions);
             uv->refineTo(level);
             texture.uvs = far::refineChannel(*uv, level, m.obj.uvs, 2);
             texture.corners = far::channelCorners(refiner, *uv, level);
