@@ -176,8 +176,8 @@ LimitStencilTable<double> FaceVaryingRefiner::limitStencils(const std::vector<Li
         LimitOptions o;
         o.secondDerivatives = secondDerivatives;
         try {
-            LimitStencilFactory factory(topology_->mesh, options_);
-            t = factory.create(locations, o);
+            if (!limitFactory_) limitFactory_ = std::make_unique<LimitStencilFactory>(topology_->mesh, options_);
+            t = limitFactory_->create(locations, o);
         } catch (const Error& e) {
             throw Error(inChannel(e));
         }

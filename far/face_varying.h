@@ -26,6 +26,7 @@ namespace hnuss::far {
 
 class Error;
 struct LimitOptions;
+class LimitStencilFactory;
 struct ChannelTopology;
 
 class FaceVaryingRefiner {
@@ -56,7 +57,8 @@ public:
 
     // The channel's limit (value, du, dv; second derivatives on request) at locations of the
     // control mesh (LimitLocation: the same faces and (u, v) as LimitStencilFactory's), over the
-    // caller's values. Throws Error for a bad location, naming its index.
+    // caller's values. Throws Error for a bad location, naming its index. The first call builds
+    // the channel's limit factory; later ones reuse it (call in batches freely).
     LimitStencilTable<double> limitStencils(const std::vector<LimitLocation>& locations, bool secondDerivatives = false);
 
 private:
@@ -65,6 +67,7 @@ private:
     RefineOptions options_;
     std::unique_ptr<ChannelTopology> topology_;
     std::unique_ptr<Refiner> refiner_;
+    std::unique_ptr<LimitStencilFactory> limitFactory_;  // made on first use, then reused
     // Bilinear (LinearAll) level tables, over the previous level's channel vertices.
     mutable std::vector<StencilTable<double>> bilinear_;
     const StencilTable<double>& bilinearTable(int level) const;
