@@ -9,8 +9,9 @@
 // the limit of that iteration with its tangents from the 1/2-eigenspace projector: du is the
 // one-sided derivative along the face's edge v = 0, dv along u = 0 (the face parameterization is
 // only C0 at an EP; the surface is G1, so du x dv is the normal). Locations closer to the EP than
-// 2^-60 in (u, v) are the EP (the difference is below rounding). Second derivatives do not exist
-// at an EP; there the table holds those at (2^-61, 2^-61), a documented stand-in.
+// 2^-60 in (u, v) are the EP (the difference is below rounding; an EP held by a corner tag of 10
+// is a corner, with derivatives 0 at the point). Second derivatives do not exist
+// at an EP; there the table holds those at (2^-61, 2^-61), a documented stand-in (0 at a held EP).
 #include <memory>
 #include <string>
 #include <vector>

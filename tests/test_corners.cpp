@@ -382,6 +382,19 @@ TEST(Corners, InfinitelySharpExtraordinaryVerticesAreHeldCorners) {
                     return far::LimitLocation{f, cu[k] + (cu[k] ? -s : s), cv[k] + (cv[k] ? -s : s)};
                 };
                 const far::LimitPoints p = far::applyLimitTable(factory.create({at(0), at(1e-4), at(1e-6)}), positions, 3);
+                // Second derivatives: none at the point (0: its stand-in there was rounding amplified
+                // by 4^60, with weights summing to 256), translation-invariant beside it.
+                far::LimitOptions second;
+                second.secondDerivatives = true;
+                const far::LimitStencilTable<double> t2 = factory.create({at(0), at(1e-4)}, second);
+                for (int64_t j = 0; j < t2.sizes[0]; ++j) {
+                    EXPECT_EQ(t2.duuWeights[t2.offsets[0] + j], 0.0);
+                    EXPECT_EQ(t2.dvvWeights[t2.offsets[0] + j], 0.0);
+                }
+                double sum = 0, size = 0;
+                for (int64_t j = t2.offsets[1]; j < t2.offsets[1] + t2.sizes[1]; ++j)
+                    sum += t2.duuWeights[j], size += std::abs(t2.duuWeights[j]);
+                EXPECT_LT(std::abs(sum), 1e-9 * size);
                 for (int d = 0; d < 3; ++d) {
                     EXPECT_NEAR(p.position[d], positions[3 * v + d], 1e-14);  // interpolated
                     EXPECT_NEAR(p.du[d], 0.0, 1e-12);

@@ -195,6 +195,22 @@ bool LimitStencilFactory::Impl::buildSchemes(int K0) {
         }
         EpScheme s;
         s.level = K0 + depthOfPicks;
+        if (f >= 0) {
+            // Held: every corner of the zero polygon is the same combination of the control points.
+            auto control = [&](int corner) {
+                Sparse w = expand(Sparse{{m.faceVertex(f, corner), 1.0}}, K0, false, 0);
+                std::sort(w.begin(), w.end());
+                return w;
+            };
+            const Sparse first = control(0);
+            s.pinned = true;
+            for (int i = 1; i < n && s.pinned; ++i) {
+                const Sparse other = control(i);
+                s.pinned = other.size() == first.size();
+                for (size_t k = 0; k < first.size() && s.pinned; ++k)
+                    s.pinned = other[k].first == first[k].first && std::abs(other[k].second - first[k].second) < 1e-14;
+            }
+        }
         s.m = std::make_shared<LocalMatrix>();
         s.m->pickDepth = depthOfPicks;
         s.m->halfDimension = f >= 0 ? 2 : 1;
@@ -514,14 +530,18 @@ void LimitStencilFactory::Impl::evaluateAtScheme(int face, double u, double v, F
         intoChild(4, 0, 2, cu, cv, f2);  // child 2 local (0, 0) is the corner face's centre
         Eigen::RowVectorXd h[3];
         for (auto& x : h) x = Eigen::RowVectorXd::Zero(G);
-        addPatch(2, 0.0, 0.0, kDuu, 1.0, &h[0]);
-        addPatch(2, 0.0, 0.0, kDuv, 1.0, &h[1]);
-        addPatch(2, 0.0, 0.0, kDvv, 1.0, &h[2]);
-        for (int d = 0; d < depth; ++d)
-            for (auto& x : h) {
-                x = x * s.m->sparseA;
-                x -= x.sum() * s.m->leftOne;
-            }
+        // A held EP is a corner of the surface: its stand-in would be rounding amplified by the
+        // frames' 4^depth (its weights summed to 256, not 0): 0, as at a cone point.
+        if (!s.pinned) {
+            addPatch(2, 0.0, 0.0, kDuu, 1.0, &h[0]);
+            addPatch(2, 0.0, 0.0, kDuv, 1.0, &h[1]);
+            addPatch(2, 0.0, 0.0, kDvv, 1.0, &h[2]);
+            for (int d = 0; d < depth; ++d)
+                for (auto& x : h) {
+                    x = x * s.m->sparseA;
+                    x -= x.sum() * s.m->leftOne;
+                }
+        }
         r[kDuu] = h[0], r[kDuv] = h[1], r[kDvv] = h[2];
         // Frames: first derivatives use fr (control <- corner face at depth), second use f2.
         rowsToControlFrame(fr, f2, r);

@@ -59,6 +59,9 @@ struct LimitStencilFactory::Impl {
         int level = 0;                  // level K of the points G
         std::vector<int> points;        // G: vertices of level K
         std::shared_ptr<LocalMatrix> m;
+        // An EP held by a corner tag of 10: its zero polygon's corners stay at the vertex at every
+        // level (docs/math.md §10), so the surface has a corner there and no second derivatives.
+        bool pinned = false;
         // Per source level: the distinct sources of G, and G's stencils as a dense G x S matrix.
         struct Sources {
             std::vector<int> vertices;
