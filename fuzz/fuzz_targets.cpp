@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "far/error.h"
+#include "far/face_varying.h"
 #include "far/fold_guard.h"
 #include "far/limit_stencil_factory.h"
 #include "far/mesh.h"
@@ -216,6 +217,31 @@ bool runPipeline(const uint8_t* data, size_t size) {
         expectClose(pos, want.position, limitTol, "limit positions on CpuEvaluator");
         expectClose(du, want.du, limitTol, "limit du on CpuEvaluator");
         expectClose(dv, want.dv, limitTol, "limit dv on CpuEvaluator");
+
+        // Texture coordinates (far/face_varying.h), with an option from the input's size: level 2
+        // and its corners on the channel's vertices, and the limit at the same locations; every
+        // row an affine combination (bilinear: a convex one) of the file's values.
+        if (!obj.topology.faceVarying.empty()) {
+            using F = far::FaceVaryingInterpolation;
+            const F modes[] = {F::LinearAll, F::LinearNone, F::LinearCornersOnly, F::LinearCornersPlus1, F::LinearCornersPlus2};
+            options.faceVarying = modes[(size >> 3) % 5];
+            options.firstLevelBlends.clear();
+            far::FaceVaryingRefiner uv(mesh, obj.topology.faceVarying[0], options);
+            uv.refineTo(2);
+            const far::StencilTable<double> values = uv.factorizedTable(2);
+            checkRows(values, values.weights, 1.0, "face-varying level 2");
+            if (values.numSources != obj.topology.faceVarying[0].numValues) fail("face-varying table's sources");
+            for (int c : far::channelCorners(refiner, uv, 2))
+                if (c < 0 || c >= values.numStencils()) fail("face-varying corner on channel vertex " + std::to_string(c));
+            const far::LimitStencilTable<double> st = uv.limitStencils(locations, limitOptions.secondDerivatives);
+            if (st.numStencils() != static_cast<int>(locations.size())) fail("face-varying limit table's size");
+            checkRows(st, st.weights, 1.0, "face-varying limit");
+            checkRows(st, st.duWeights, 0.0, "face-varying limit du");
+            checkRows(st, st.dvWeights, 0.0, "face-varying limit dv");
+            if (options.faceVarying == F::LinearAll)
+                for (double w : st.weights)
+                    if (!(w >= -1e-15 && w <= 1.0 + 1e-15)) fail("bilinear face-varying weight " + std::to_string(w));
+        }
     } catch (const far::Error&) {
         return false;  // refused with a message: expected
     }
