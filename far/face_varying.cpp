@@ -1,7 +1,6 @@
 #include "face_varying.h"
 
 #include <cmath>
-#include <type_traits>
 #include <string>
 #include <utility>
 
@@ -20,38 +19,6 @@ BoundaryInterpolation channelBoundary(FaceVaryingInterpolation f) {
     // refinement for its topology alone.
     // (corners-plus1 and plus2 interpolate the corners too, and hold more: ChannelSharpening.)
     return f == FaceVaryingInterpolation::LinearNone ? BoundaryInterpolation::EdgeOnly : BoundaryInterpolation::EdgeAndCorner;
-}
-
-// Rows over channel vertices -> rows over the caller's values (several channel vertices may hold
-// one value: merged).
-template <class Table>
-void remapToValues(Table& t, const std::vector<int>& valueOf, int numValues) {
-    std::vector<std::vector<double>*> parallel = {&t.weights};
-    if constexpr (std::is_same_v<Table, LimitStencilTable<double>>)
-        for (std::vector<double>* w : {&t.duWeights, &t.dvWeights, &t.duuWeights, &t.duvWeights, &t.dvvWeights})
-            if (!w->empty()) parallel.push_back(w);
-    std::vector<int> slot(numValues, -1);
-    int64_t out = 0;
-    for (int r = 0; r < t.numStencils(); ++r) {
-        const int64_t begin = t.offsets[r], end = begin + t.sizes[r], first = out;
-        for (int64_t k = begin; k < end; ++k) {
-            const int v = valueOf[t.indices[k]];
-            if (slot[v] < 0) {
-                slot[v] = static_cast<int>(out - first);
-                t.indices[out] = v;
-                for (std::vector<double>* w : parallel) (*w)[out] = (*w)[k];
-                ++out;
-            } else {
-                for (std::vector<double>* w : parallel) (*w)[first + slot[v]] += (*w)[k];
-            }
-        }
-        for (int64_t k = first; k < out; ++k) slot[t.indices[k]] = -1;
-        t.offsets[r] = first;
-        t.sizes[r] = static_cast<int>(out - first);
-    }
-    t.indices.resize(out);
-    for (std::vector<double>* w : parallel) w->resize(out);
-    t.numSources = numValues;
 }
 
 }  // namespace
@@ -181,7 +148,7 @@ LimitStencilTable<double> FaceVaryingRefiner::limitStencils(const std::vector<Li
         } catch (const Error& e) {
             throw Error(inChannel(e));
         }
-        remapToValues(t, topology_->valueOf, numValues_);
+        remapSources(t, topology_->valueOf, numValues_);
         return t;
     }
     // Bilinear: the face's corners, or for a non-quad face's child k (docs/conventions.md §2) its
@@ -238,7 +205,7 @@ LimitStencilTable<double> FaceVaryingRefiner::limitStencils(const std::vector<Li
         }
         t.sizes.push_back(n);
     }
-    remapToValues(t, topology_->valueOf, numValues_);
+    remapSources(t, topology_->valueOf, numValues_);
     return t;
 }
 

@@ -21,6 +21,41 @@ LimitStencilTable<Real> convertLimitTable(const LimitStencilTable<double>& t) {
 template LimitStencilTable<float> convertLimitTable<float>(const LimitStencilTable<double>&);
 template LimitStencilTable<double> convertLimitTable<double>(const LimitStencilTable<double>&);
 
+void remapSources(LimitStencilTable<double>& t, const std::vector<int>& sourceMap, int numSources) {
+    if (sourceMap.size() != static_cast<size_t>(t.numSources))
+        throw Error("remapSources: a map of " + std::to_string(sourceMap.size()) + " entries for " +
+                    std::to_string(t.numSources) + " sources");
+    for (int x : sourceMap)
+        if (x < 0 || x >= numSources)
+            throw Error("remapSources: entry " + std::to_string(x) + " out of range (" + std::to_string(numSources) + ")");
+    std::vector<std::vector<double>*> parallel = {&t.weights};
+    for (std::vector<double>* w : {&t.duWeights, &t.dvWeights, &t.duuWeights, &t.duvWeights, &t.dvvWeights})
+        if (!w->empty()) parallel.push_back(w);
+    // In place, row by row: `slot` is where a target source sits in the row being written.
+    std::vector<int> slot(static_cast<size_t>(numSources), -1);
+    int64_t out = 0;
+    for (int r = 0; r < t.numStencils(); ++r) {
+        const int64_t begin = t.offsets[r], end = begin + t.sizes[r], first = out;
+        for (int64_t k = begin; k < end; ++k) {
+            const int to = sourceMap[t.indices[k]];
+            if (slot[to] < 0) {
+                slot[to] = static_cast<int>(out - first);
+                t.indices[out] = to;
+                for (std::vector<double>* w : parallel) (*w)[out] = (*w)[k];
+                ++out;
+            } else {
+                for (std::vector<double>* w : parallel) (*w)[first + slot[to]] += (*w)[k];
+            }
+        }
+        for (int64_t k = first; k < out; ++k) slot[t.indices[k]] = -1;
+        t.offsets[r] = first;
+        t.sizes[r] = static_cast<int>(out - first);
+    }
+    t.indices.resize(out);
+    for (std::vector<double>* w : parallel) w->resize(out);
+    t.numSources = numSources;
+}
+
 LimitPoints applyLimitTable(const LimitStencilTable<double>& t, const std::vector<double>& points,
                             int stride) {
     if (stride <= 0 || points.size() != static_cast<size_t>(t.numSources) * stride)

@@ -38,6 +38,12 @@ LimitStencilTable<Real> convertLimitTable(const LimitStencilTable<double>& table
 struct LimitPoints {
     std::vector<double> position, du, dv;
 };
+// The same table over other sources: source s of every row becomes `sourceMap[s]` (one of
+// `numSources`), the weights of sources that meet summed in every quantity (a face-varying
+// channel's vertices onto its values; copies of one point onto one unknown). Throws Error for a
+// map of the wrong size or an entry out of range.
+void remapSources(LimitStencilTable<double>& table, const std::vector<int>& sourceMap, int numSources);
+
 LimitPoints applyLimitTable(const LimitStencilTable<double>& table, const std::vector<double>& points,
                             int stride);
 

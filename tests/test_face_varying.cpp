@@ -82,6 +82,31 @@ Charted chartedGrid(bool seam) {
     return c;
 }
 
+#ifdef HNUSS_HAVE_OPENSUBDIV
+// OpenSubdiv's Catmull–Clark refiner of the grid with the channel and the face-varying option
+// (boundary edge-and-corner, as hnuss's default).
+std::unique_ptr<OpenSubdiv::Far::TopologyRefiner> openSubdivRefiner(const Charted& c,
+                                                                   OpenSubdiv::Sdc::Options::FVarLinearInterpolation option) {
+    namespace Osd = OpenSubdiv;
+    const auto& t = c.grid.topology;
+    Osd::Far::TopologyDescriptor d;
+    d.numVertices = t.numVertices;
+    d.numFaces = static_cast<int>(t.faceVertexCounts.size());
+    d.numVertsPerFace = t.faceVertexCounts.data();
+    d.vertIndicesPerFace = t.faceVertexIndices.data();
+    Osd::Far::TopologyDescriptor::FVarChannel channel;
+    channel.numValues = c.channel.numValues;
+    channel.valueIndices = c.channel.valueIndices.data();
+    d.numFVarChannels = 1;
+    d.fvarChannels = &channel;
+    Osd::Sdc::Options sdc;
+    sdc.SetVtxBoundaryInterpolation(Osd::Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER);
+    sdc.SetFVarLinearInterpolation(option);
+    using Factory = Osd::Far::TopologyRefinerFactory<Osd::Far::TopologyDescriptor>;
+    return std::unique_ptr<Osd::Far::TopologyRefiner>(Factory::Create(d, Factory::Options(Osd::Sdc::SCHEME_CATMARK, sdc)));
+}
+#endif
+
 std::vector<far::LimitLocation> samples(int faces, int perSide) {
     std::vector<far::LimitLocation> at;
     for (int f = 0; f < faces; ++f)
@@ -353,22 +378,7 @@ TEST(FaceVarying, UniformIntervalsGiveOpenSubdivsFaceVaryingLimit) {
                            std::pair{far::FaceVaryingInterpolation::LinearNone, O::FVAR_LINEAR_NONE},
                            std::pair{far::FaceVaryingInterpolation::LinearCornersOnly, O::FVAR_LINEAR_CORNERS_ONLY}}) {
         SCOPED_TRACE(far::faceVaryingInterpolationName(fv));
-        Osd::Far::TopologyDescriptor d;
-        const auto& t = c.grid.topology;
-        d.numVertices = t.numVertices;
-        d.numFaces = static_cast<int>(t.faceVertexCounts.size());
-        d.numVertsPerFace = t.faceVertexCounts.data();
-        d.vertIndicesPerFace = t.faceVertexIndices.data();
-        Osd::Far::TopologyDescriptor::FVarChannel channel;
-        channel.numValues = c.channel.numValues;
-        channel.valueIndices = c.channel.valueIndices.data();
-        d.numFVarChannels = 1;
-        d.fvarChannels = &channel;
-        O sdc;
-        sdc.SetVtxBoundaryInterpolation(O::VTX_BOUNDARY_EDGE_AND_CORNER);
-        sdc.SetFVarLinearInterpolation(osd);
-        using Factory = Osd::Far::TopologyRefinerFactory<Osd::Far::TopologyDescriptor>;
-        std::unique_ptr<Osd::Far::TopologyRefiner> refiner(Factory::Create(d, Factory::Options(Osd::Sdc::SCHEME_CATMARK, sdc)));
+        const std::unique_ptr<Osd::Far::TopologyRefiner> refiner = openSubdivRefiner(c, osd);
         Osd::Bfr::RefinerSurfaceFactory<> factory(*refiner);
         const Osd::Bfr::Surface<double>::PointDescriptor desc(2);
         far::RefineOptions options;
@@ -409,7 +419,7 @@ TEST(FaceVarying, AWrittenLevelReloadsWithItsSeams) {
     r.refineTo(2);
     far::FaceVaryingRefiner uv(mesh, c.channel, options);
     uv.refineTo(2);
-    far::ObjTexture texture{far::refineChannel(uv, 1, c.values, 2), far::channelCorners(r, uv, 1)};
+    far::ObjTexture texture{far::refineChannel(uv, 1, c.values, 2), far::channelCorners(r, uv, 1), options.faceVarying};
     std::ostringstream out;
     far::writeObj(out, r.mesh(1), far::refinePoints(r, 1, c.grid.positions, 3), nullptr, std::nullopt, nullptr, nullptr,
                   nullptr, &texture);
@@ -592,21 +602,7 @@ TEST(FaceVarying, EveryOptionRefinesAsOpenSubdivs) {
                            std::pair{F::LinearCornersPlus2, O::FVAR_LINEAR_CORNERS_PLUS2}}) {
         SCOPED_TRACE(far::faceVaryingInterpolationName(fv));
         const auto& t = c.grid.topology;
-        Osd::Far::TopologyDescriptor d;
-        d.numVertices = t.numVertices;
-        d.numFaces = static_cast<int>(t.faceVertexCounts.size());
-        d.numVertsPerFace = t.faceVertexCounts.data();
-        d.vertIndicesPerFace = t.faceVertexIndices.data();
-        Osd::Far::TopologyDescriptor::FVarChannel channel;
-        channel.numValues = c.channel.numValues;
-        channel.valueIndices = c.channel.valueIndices.data();
-        d.numFVarChannels = 1;
-        d.fvarChannels = &channel;
-        O sdc;
-        sdc.SetVtxBoundaryInterpolation(O::VTX_BOUNDARY_EDGE_AND_CORNER);
-        sdc.SetFVarLinearInterpolation(osd);
-        using Factory = Osd::Far::TopologyRefinerFactory<Osd::Far::TopologyDescriptor>;
-        std::unique_ptr<Osd::Far::TopologyRefiner> refiner(Factory::Create(d, Factory::Options(Osd::Sdc::SCHEME_CATMARK, sdc)));
+        const std::unique_ptr<Osd::Far::TopologyRefiner> refiner = openSubdivRefiner(c, osd);
         refiner->RefineUniform(Osd::Far::TopologyRefiner::UniformOptions(2));
         struct P2 {
             double p[2] = {0, 0};

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "bspline_reference.h"
+#include "crease_curve_check.h"
 #include "far/error.h"
 #include "far/limit_stencil_factory.h"
 #include "far/obj_io.h"
@@ -123,39 +123,10 @@ TEST(NonQuadTags, AnInfiniteCreaseIsTheBSplineOfItsPolygon) {
                             {g.at(0, 3), g.at(0, 4), 1.75, 0}};
     addChain(g, {{3, 0}, {3, 1}, {3, 2}, {3, 3}, {3, 4}, {3, 5}, {3, 6}}, 10.0);
     const far::Mesh mesh = far::Mesh::fromDescriptor(g.topology);
-    std::vector<double> pts, intervals;
-    for (int j = 0; j <= 6; ++j) pts.insert(pts.end(), g.positions.begin() + 3 * g.at(3, j), g.positions.begin() + 3 * g.at(3, j) + 3);
-    for (int j = 0; j < 6; ++j)
-        for (int k = 0; k < mesh.valence(g.at(3, j)); ++k)
-            if (mesh.vertexNeighbor(g.at(3, j), k) == g.at(3, j + 1)) intervals.push_back(mesh.edgeInterval(mesh.vertexEdge(g.at(3, j), k)));
-    ASSERT_EQ(intervals, (std::vector<double>{1, 2.5, 0.5, 1.75, 1, 1}));
-    const bspline_ref::Curve curve = bspline_ref::extendOpen(pts, 7, 3, intervals);
     far::LimitStencilFactory factory(mesh);
-    double worst = 0, gap = 0, least = 10;
-    for (int j = 0; j < 6; ++j)
-        for (double t : {0.0, 0.3, 0.5, 0.9}) {
-            // Quad (2, j) has the crease as its edge u = 1; quad (3, j) as its edge u = 0.
-            const far::LimitPoints p =
-                far::applyLimitTable(factory.create({{j * 6 + 2, 1.0, t}, {j * 6 + 3, 0.0, t}}), g.positions, 3);
-            // X_{j+1} is P_j (one phantom before it); the edge P_j P_{j+1} spans [K_{j+2}, K_{j+3}].
-            const double k0 = curve.knots[j + 2], k1 = curve.knots[j + 3];
-            const std::vector<double> x = bspline_ref::evaluate(curve, k0 + t * (k1 - k0));
-            for (int d = 0; d < 3; ++d) {
-                worst = std::max(worst, std::abs(p.position[d] - x[d]));
-                gap = std::max(gap, std::abs(p.position[d] - p.position[3 + d]));
-            }
-            double n[2][3];
-            for (int s = 0; s < 2; ++s) {
-                const double* a = &p.du[3 * s];
-                const double* b = &p.dv[3 * s];
-                n[s][0] = a[1] * b[2] - a[2] * b[1];
-                n[s][1] = a[2] * b[0] - a[0] * b[2];
-                n[s][2] = a[0] * b[1] - a[1] * b[0];
-            }
-            const double c = (n[0][0] * n[1][0] + n[0][1] * n[1][1] + n[0][2] * n[1][2]) /
-                             (std::hypot(n[0][0], n[0][1], n[0][2]) * std::hypot(n[1][0], n[1][1], n[1][2]));
-            if (t > 0.0 || j > 0) least = std::min(least, std::acos(std::max(-1.0, std::min(1.0, c))));
-        }
+    const test::CreaseAlongColumn c = test::checkCreaseAlongColumn(g, mesh, factory, 3);
+    ASSERT_EQ(c.intervals, (std::vector<double>{1, 2.5, 0.5, 1.75, 1, 1}));
+    const double worst = c.worst, gap = c.gap, least = c.least;
     EXPECT_LT(worst, 1e-12);
     EXPECT_LT(gap, 1e-12);
     EXPECT_GT(least, 0.3);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "far/error.h"
+#include "far/limit_stencil_table.h"
 #include "far/stencil_table.h"
 
 using hnuss::far::composeTables;
@@ -259,4 +260,28 @@ TEST(StencilTable, ComposeLargeChain) {
         acc = std::move(next);
         sources = rows;
     }
+}
+
+// remapSources: sources meeting on one target are summed in every quantity, against the sums
+// written out here; rows keep their order; a bad map is an error.
+TEST(LimitStencilTable, RemapSourcesSumsWhatMeets) {
+    hnuss::far::LimitStencilTable<double> t;
+    t.numSources = 4;
+    t.sizes = {3, 2};
+    t.offsets = {0, 3};
+    t.indices = {0, 1, 2, 3, 1};
+    t.weights = {0.5, 0.25, 0.25, 0.75, 0.25};
+    t.duWeights = {1, -2, 1, 3, -3};
+    t.dvWeights = {0, 1, -1, 0, 0};
+    // 0 and 2 meet on target 0, 1 and 3 on target 1.
+    hnuss::far::remapSources(t, {0, 1, 0, 1}, 2);
+    EXPECT_EQ(t.numSources, 2);
+    EXPECT_EQ(t.sizes, (std::vector<int>{2, 1}));
+    EXPECT_EQ(t.offsets, (std::vector<int64_t>{0, 2}));
+    EXPECT_EQ(t.indices, (std::vector<int>{0, 1, 1}));
+    EXPECT_EQ(t.weights, (std::vector<double>{0.75, 0.25, 1.0}));
+    EXPECT_EQ(t.duWeights, (std::vector<double>{2, -2, 0}));
+    EXPECT_EQ(t.dvWeights, (std::vector<double>{-1, 1, 0}));
+    EXPECT_THROW(hnuss::far::remapSources(t, {0}, 2), hnuss::far::Error);
+    EXPECT_THROW(hnuss::far::remapSources(t, {0, 2}, 2), hnuss::far::Error);
 }

@@ -149,7 +149,8 @@ public:
 
     far::LimitStencilTable<double> evaluate(const std::vector<far::LimitLocation>& locations) override {
         far::LimitStencilTable<double> t = factory_.create(locations, options());
-        if (!dofOf_.empty()) tie(t);
+        // A crease point's copies into its one unknown: their weights summed.
+        if (!dofOf_.empty()) far::remapSources(t, dofOf_, numDofs());
         return t;
     }
 
@@ -158,34 +159,6 @@ private:
         far::LimitOptions o;
         o.sourceLevel = level_;
         return o;
-    }
-    // A crease point's copies into its one unknown: their weights summed, in every quantity.
-    void tie(far::LimitStencilTable<double>& t) const {
-        std::vector<std::vector<double>*> parallel = {&t.weights, &t.duWeights, &t.dvWeights};
-        for (std::vector<double>* w : {&t.duuWeights, &t.duvWeights, &t.dvvWeights})
-            if (!w->empty()) parallel.push_back(w);
-        std::vector<int> slot(controlPoints_.size() / 2, -1);
-        int64_t out = 0;
-        for (int r = 0; r < t.numStencils(); ++r) {
-            const int64_t begin = t.offsets[r], end = begin + t.sizes[r], first = out;
-            for (int64_t k = begin; k < end; ++k) {
-                const int d = dofOf_[t.indices[k]];
-                if (slot[d] < 0) {
-                    slot[d] = static_cast<int>(out - first);
-                    t.indices[out] = d;
-                    for (std::vector<double>* w : parallel) (*w)[out] = (*w)[k];
-                    ++out;
-                } else {
-                    for (std::vector<double>* w : parallel) (*w)[first + slot[d]] += (*w)[k];
-                }
-            }
-            for (int64_t k = first; k < out; ++k) slot[t.indices[k]] = -1;
-            t.offsets[r] = first;
-            t.sizes[r] = static_cast<int>(out - first);
-        }
-        t.indices.resize(out);
-        for (std::vector<double>* w : parallel) w->resize(out);
-        t.numSources = static_cast<int>(slot.size());
     }
     far::LimitStencilFactory& factory_;
     std::vector<int> dofOf_;  // level vertex -> unknown where creases tie copies, else empty
