@@ -282,6 +282,48 @@ TEST(Corners, InfinitelySharpCornersAtRegularVerticesAreConePoints) {
 
 // With non-uniform intervals: the point is interpolated, neighbouring faces meet, and the
 // derivative stencils near it are the derivatives of the position stencils.
+namespace {
+
+// Around held vertex v of `mesh` (lifted in `positions`): how far the limit at v is from it, how
+// far apart the two faces at each of v's edges are along it (at 1e-6, 0.01, 0.3 from v), and how
+// far derivative stencils beside v are from central differences of position stencils.
+struct HeldVertexCheck {
+    double interpolated = 0, gap = 0, worst = 0;
+};
+HeldVertexCheck checkHeldVertex(const far::Mesh& mesh, const std::vector<double>& positions, int v) {
+    far::LimitStencilFactory factory(mesh);
+    HeldVertexCheck c;
+    const double cu[4] = {0, 1, 1, 0}, cv[4] = {0, 0, 1, 1};
+    for (int f = 0; f < mesh.numFaces(); ++f)
+        for (int k = 0; k < 4; ++k) {
+            if (mesh.faceVertex(f, k) != v) continue;
+            // Along the face's two edges at v, from both sides; and v itself.
+            const far::LimitPoints p = far::applyLimitTable(factory.create({{f, cu[k], cv[k]}}), positions, 3);
+            for (int d = 0; d < 3; ++d) c.interpolated = std::max(c.interpolated, std::abs(p.position[d] - positions[3 * v + d]));
+            for (int side : {0, 3}) {
+                const int h = mesh.faceOffset(f) + (k + side) % 4;
+                const int a = mesh.heVertex(h), b = mesh.heTip(h);
+                for (double s : {1e-6, 0.01, 0.3}) {
+                    const std::vector<far::LimitLocation> both = test::locationsOnEdge(mesh, a, b, a == v ? s : 1 - s);
+                    EXPECT_EQ(both.size(), 2u);
+                    if (both.size() != 2) continue;
+                    const far::LimitPoints q = far::applyLimitTable(factory.create(both), positions, 3);
+                    for (int d = 0; d < 3; ++d) c.gap = std::max(c.gap, std::abs(q.position[d] - q.position[3 + d]));
+                }
+            }
+            const double h = 1e-7, u = cu[k] + (cu[k] ? -0.01 : 0.01), w = cv[k] + (cv[k] ? -0.02 : 0.02);
+            const far::LimitPoints q = far::applyLimitTable(
+                factory.create({{f, u, w}, {f, u + h, w}, {f, u - h, w}, {f, u, w + h}, {f, u, w - h}}), positions, 3);
+            for (int d = 0; d < 3; ++d) {
+                c.worst = std::max(c.worst, std::abs(q.du[d] - (q.position[3 + d] - q.position[6 + d]) / (2 * h)));
+                c.worst = std::max(c.worst, std::abs(q.dv[d] - (q.position[9 + d] - q.position[12 + d]) / (2 * h)));
+            }
+        }
+    return c;
+}
+
+}  // namespace
+
 TEST(Corners, ConePointsWithNonUniformIntervals) {
     Grid g = grid(6);
     g.topology.intervals = {{g.at(2, 0), g.at(3, 0), 2.5, 0}, {g.at(0, 3), g.at(0, 4), 0.4, 0}};
@@ -289,37 +331,37 @@ TEST(Corners, ConePointsWithNonUniformIntervals) {
     g.topology.corners = {{v, 10, 0}};
     std::vector<double> positions = g.positions;
     positions[3 * v + 2] += 0.8;
-    const far::Mesh mesh = far::Mesh::fromDescriptor(g.topology);
-    far::LimitStencilFactory factory(mesh);
-    double gap = 0, interpolated = 0, worst = 0;
-    const double cu[4] = {0, 1, 1, 0}, cv[4] = {0, 0, 1, 1};
-    for (int f = 0; f < mesh.numFaces(); ++f)
-        for (int k = 0; k < 4; ++k) {
-            if (mesh.faceVertex(f, k) != v) continue;
-            // Along the face's two edges at v, from both sides; and v itself.
-            const far::LimitPoints p = far::applyLimitTable(factory.create({{f, cu[k], cv[k]}}), positions, 3);
-            for (int d = 0; d < 3; ++d) interpolated = std::max(interpolated, std::abs(p.position[d] - positions[3 * v + d]));
-            for (int side : {0, 3}) {
-                const int h = mesh.faceOffset(f) + (k + side) % 4;
-                const int a = mesh.heVertex(h), b = mesh.heTip(h);
-                for (double s : {1e-6, 0.01, 0.3}) {
-                    const std::vector<far::LimitLocation> both = test::locationsOnEdge(mesh, a, b, a == v ? s : 1 - s);
-                    ASSERT_EQ(both.size(), 2u);
-                    const far::LimitPoints q = far::applyLimitTable(factory.create(both), positions, 3);
-                    for (int d = 0; d < 3; ++d) gap = std::max(gap, std::abs(q.position[d] - q.position[3 + d]));
-                }
-            }
-            const double h = 1e-7, u = cu[k] + (cu[k] ? -0.01 : 0.01), w = cv[k] + (cv[k] ? -0.02 : 0.02);
-            const far::LimitPoints q = far::applyLimitTable(
-                factory.create({{f, u, w}, {f, u + h, w}, {f, u - h, w}, {f, u, w + h}, {f, u, w - h}}), positions, 3);
-            for (int d = 0; d < 3; ++d) {
-                worst = std::max(worst, std::abs(q.du[d] - (q.position[3 + d] - q.position[6 + d]) / (2 * h)));
-                worst = std::max(worst, std::abs(q.dv[d] - (q.position[9 + d] - q.position[12 + d]) / (2 * h)));
-            }
-        }
-    EXPECT_EQ(interpolated, 0.0);
-    EXPECT_LT(gap, 1e-12);
-    EXPECT_LT(worst, 1e-5);
+    const HeldVertexCheck c = checkHeldVertex(far::Mesh::fromDescriptor(g.topology), positions, v);
+    EXPECT_EQ(c.interpolated, 0.0);
+    EXPECT_LT(c.gap, 1e-12);
+    EXPECT_LT(c.worst, 1e-5);
+}
+
+// A held vertex on an EP's parametric line: the first level makes two copies of it across the
+// zero strip it inserts there, and both stay at the vertex at every level (corner_rule.h
+// hybridSharpness); the limit's local scheme serves the two together (docs/math.md §10).
+TEST(Corners, HeldVerticesOnAnEPsLineStayPutOnBothSides) {
+    far::ObjData obj = far::readObj(std::string(HNUSS_SOURCE_DIR) + "/examples/data/square_val5_nonuniform.obj");
+    const int v = 1;  // on spoke 0 of the EP (vertex 0)
+    obj.topology.corners = {{v, 10, 0}};
+    std::vector<double> positions = obj.positions;
+    positions[3 * v + 2] += 0.6;
+    const far::Mesh mesh = far::Mesh::fromDescriptor(obj.topology);
+    far::Refiner r(mesh);
+    r.refineTo(3);
+    for (int level = 1; level <= 3; ++level) {
+        const std::vector<double> x = far::refinePoints(r, level, positions, 3);
+        int copies = 0;
+        for (size_t i = 0; i < x.size() / 3; ++i)
+            copies += x[3 * i] == positions[3 * v] && x[3 * i + 1] == positions[3 * v + 1] && x[3 * i + 2] == positions[3 * v + 2];
+        EXPECT_EQ(copies, 2) << "level " << level;
+    }
+    const HeldVertexCheck c = checkHeldVertex(mesh, positions, v);
+    std::printf("[ corners  ] held vertex on an EP's line: interpolated to %.1e, faces meet to %.1e, derivatives %.1e "
+                "from central differences\n", c.interpolated, c.gap, c.worst);
+    EXPECT_EQ(c.interpolated, 0.0);
+    EXPECT_LT(c.gap, 1e-12);
+    EXPECT_LT(c.worst, 1e-5);
 }
 
 namespace {

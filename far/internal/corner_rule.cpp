@@ -4,6 +4,7 @@
 
 #include "../error.h"
 #include "nurss_step.h"
+#include "stencil_builder.h"
 
 namespace hnuss::far {
 
@@ -45,11 +46,12 @@ void checkCornerTags(const Mesh& m) {
 }
 
 std::vector<double> hybridSharpness(const std::vector<double>& base, const std::vector<int>& parents,
-                                    const StencilTable<double>& hybridTable) {
+                                    StencilTable<double>& hybridTable) {
     if (base.empty()) return {};
     std::vector<int> wedges(base.size(), 0);
     for (int p : parents) ++wedges[p];
     std::vector<double> out(parents.size(), 0.0);
+    std::vector<int> pinned;  // wedges whose rows become their vertex's
     for (size_t h = 0; h < parents.size(); ++h) {
         const int p = parents[h];
         if (base[p] <= 0.0) continue;
@@ -58,11 +60,34 @@ std::vector<double> hybridSharpness(const std::vector<double>& base, const std::
         // An EP of infinite sharpness: every wedge (zero polygon corner) is the vertex itself, and
         // the zero-face rule, affine in the corners, keeps them there: no tag needed below.
         if (identity && wedges[p] > 1 && base[p] >= kInfiniteSharpness) continue;
+        if (base[p] >= kInfiniteSharpness && !identity) {
+            // On an EP's parametric line the first level makes two copies of the vertex across the
+            // zero strip it inserts there: a held vertex stays where it is, so both copies are the
+            // vertex itself and held at every level after (docs/math.md §10).
+            pinned.push_back(static_cast<int>(h));
+            out[h] = base[p];
+            continue;
+        }
         if (wedges[p] != 1 || !identity)
             throw Error("corner tag on vertex " + std::to_string(p) +
                         ": the vertex lies on a parametric line from an extraordinary vertex, which the first "
-                        "level splits; sharpness there is not supported yet");
+                        "level splits; finite sharpness there is not supported yet");
         out[h] = base[p];
+    }
+    if (!pinned.empty()) {
+        StencilBuilder rows(hybridTable.numSources, hybridTable.numStencils());
+        size_t next = 0;
+        for (int r = 0; r < hybridTable.numStencils(); ++r) {
+            if (next < pinned.size() && pinned[next] == r) {
+                rows.add(parents[r], 1.0);
+                ++next;
+            } else {
+                for (int k = 0; k < hybridTable.sizes[r]; ++k)
+                    rows.add(hybridTable.indices[hybridTable.offsets[r] + k], hybridTable.weights[hybridTable.offsets[r] + k]);
+            }
+            rows.finishRow();
+        }
+        hybridTable = rows.take();
     }
     return out;
 }

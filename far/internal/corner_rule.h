@@ -11,8 +11,10 @@
 // where it is (checked: its hybrid row is the identity).
 //
 // Infinite sharpness at a regular vertex makes a cone point (isInfiniteCorner); at an EP the first
-// level puts its zero polygon at the vertex (hybrid_rules.cpp), which holds it. Not yet (refused,
-// naming the vertex): finite sharpness at EPs, vertices the hybrid step splits. On a mesh with
+// level puts its zero polygon at the vertex (hybrid_rules.cpp), which holds it; on an EP's
+// parametric line both copies the hybrid step makes of the vertex are the vertex and held
+// (hybridSharpness; docs/math.md §10). Not yet (refused, naming the vertex): finite sharpness at
+// EPs and at vertices the hybrid step splits. On a mesh with
 // non-quad faces the NURSS step applies the tag first (Refiner) and the rest of it is checked for
 // level 1. A corner of one face is interpolated in edge-and-corner and none at
 // every level already (its split row is P' = P, which the rule leaves so); in edge-only the tag
@@ -48,10 +50,12 @@ std::string sharpnessText(double s);
 // The next level's sharpness of a vertex point.
 inline double childSharpness(double s) { return s >= kInfiniteSharpness ? kInfiniteSharpness : (s > 1.0 ? s - 1.0 : 0.0); }
 
-// Sharpness of the hybrid mesh's vertices from their parents' (empty stays empty). Throws Error if
-// a sharp vertex became more than one wedge or its hybrid point is not the vertex itself.
+// Sharpness of the hybrid mesh's vertices from their parents' (empty stays empty). A vertex of
+// infinite sharpness that the hybrid step copied across a zero strip (an EP's line) has every
+// copy's row in `hybridTable` replaced by the vertex itself, and each copy keeps the sharpness.
+// Throws Error if a vertex of finite sharpness became more than one wedge or moved.
 std::vector<double> hybridSharpness(const std::vector<double>& base, const std::vector<int>& parents,
-                                    const StencilTable<double>& hybridTable);
+                                    StencilTable<double>& hybridTable);
 
 // Applies the rule to a split of `parent` whose vertices have `sharpness` (empty: none) and
 // returns the new level's sharpness (empty when none is left). Vertices flagged in `keep` (the

@@ -88,7 +88,36 @@ int ngonAtLevel(const Mesh& m, int corner) {
     return -1;
 }
 
+// The held vertices joined to held vertex v by zero-interval edges, v's included: the copies the
+// first level makes of a held vertex on an EP's parametric line, all at the vertex (corner_rule.h
+// hybridSharpness), lowest index first. One local scheme serves them all (docs/math.md §10).
+std::vector<int> heldCluster(const Mesh& m, int v, const std::vector<double>& sharp) {
+    std::vector<int> out = {v};
+    for (size_t at = 0; at < out.size(); ++at)
+        for (int q = 0; q < m.valence(out[at]); ++q) {
+            const int e = m.vertexEdge(out[at], q);
+            if (m.edgeInterval(e) != 0.0) continue;
+            const std::array<int, 2> ends = m.edgeVertices(e);
+            const int w = ends[0] == out[at] ? ends[1] : ends[0];
+            if (sharp[w] >= kInfiniteSharpness && std::find(out.begin(), out.end(), w) == out.end()) out.push_back(w);
+        }
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
 }  // namespace
+
+bool LimitStencilFactory::Impl::LocalMatrix::makeProjectorHalf() {
+    const Eigen::Index G = A.rows();
+    const Eigen::MatrixXd shifted = A - 0.5 * Eigen::MatrixXd::Identity(G, G);
+    Eigen::FullPivLU<Eigen::MatrixXd> right(shifted), left(shifted.transpose());
+    right.setThreshold(1e-10);
+    left.setThreshold(1e-10);
+    if (right.dimensionOfKernel() != halfDimension || left.dimensionOfKernel() != halfDimension) return false;
+    const Eigen::MatrixXd R = right.kernel(), L = left.kernel().transpose();
+    projectorHalf = R * (L * R).inverse() * L;
+    return true;
+}
 
 // G's stencils over the source level as a dense G x S matrix (cached per source level).
 LimitStencilFactory::Impl::EpScheme::Sources& LimitStencilFactory::Impl::sourcesOf(EpScheme& s,
@@ -161,7 +190,11 @@ bool LimitStencilFactory::Impl::buildSchemes(int K0) {
         // (docs/math.md §9), whose one face's corner square is never a B-spline patch either.
         const int f = centre < m.numFaces() ? centre : -1, vertex = f < 0 ? centre - m.numFaces() : -1;
         if (f >= 0 && !isExtraordinaryZeroFace(m, f)) continue;
-        const bool cone = vertex >= 0 && isInfiniteCorner(m, vertex, sharpK0);
+        const std::vector<int> cluster =
+            vertex >= 0 && !sharpK0.empty() && sharpK0[vertex] >= kInfiniteSharpness ? heldCluster(m, vertex, sharpK0)
+                                                                                      : std::vector<int>{vertex};
+        if (cluster.front() != vertex) continue;  // served by the scheme of its lowest vertex
+        const bool cone = vertex >= 0 && (cluster.size() > 1 || isInfiniteCorner(m, vertex, sharpK0));
         const std::vector<char>& smoothK0 = refiner.smoothCorners(K0);
         if (vertex >= 0 && !cone && !(!smoothK0.empty() && smoothK0[vertex])) continue;
         if (vertex >= 0 && !cone && !sharpK0.empty() && sharpK0[vertex] > 0.0) return false;  // held by a corner tag still
@@ -169,12 +202,19 @@ bool LimitStencilFactory::Impl::buildSchemes(int K0) {
         // An extraordinary zero n-gon (or a boundary EP's k-gon): its corners' sector faces, each
         // with the corner at index 0. A smooth corner or a cone point: its faces in rotation
         // order, with the vertex at index 0.
+        // A cluster's sectors are the faces with area at its vertices (one cluster vertex each);
+        // the zero-width strips and quads between the copies are never descended into.
         std::vector<int> corner;
-        for (int q = 0; vertex >= 0 && q < m.vertexFaceCount(vertex); ++q) {
-            const int g = m.vertexFace(vertex, q);
-            if (m.faceSize(g) != 4 || m.faceVertex(g, 0) != vertex) return false;
-            corner.push_back(g);
-        }
+        for (int x : vertex >= 0 ? cluster : std::vector<int>{})
+            for (int q = 0; q < m.vertexFaceCount(x); ++q) {
+                const int g = m.vertexFace(x, q);
+                int members = 0;
+                for (int k = 0; k < m.faceSize(g); ++k)
+                    members += std::binary_search(cluster.begin(), cluster.end(), m.faceVertex(g, k));
+                if (members > 1) continue;
+                if (m.faceSize(g) != 4 || m.faceVertex(g, 0) != x) return false;
+                corner.push_back(g);
+            }
         const int n = f >= 0 ? m.faceSize(f) : static_cast<int>(corner.size());
         if (f >= 0) corner.resize(n);
         for (int i = 0; i < n && f >= 0; ++i) {
@@ -234,7 +274,7 @@ bool LimitStencilFactory::Impl::buildSchemes(int K0) {
                     if (ngon < 0) return false;
                     points = ringAround(ml, ngon, 5);
                 } else {
-                    points = ringFrom(ml, {vertex}, {0}, 5);
+                    points = ringFrom(ml, cluster, std::vector<int>(cluster.size(), 0), 5);
                 }
                 for (size_t j = 0; j < points.size(); ++j) index.emplace(points[j], static_cast<int>(j));
             }
@@ -293,6 +333,17 @@ bool LimitStencilFactory::Impl::buildSchemes(int K0) {
         if (!gatherLevel(K0 + 1, corner, s.points, s.m->picks, s.m->pickU, s.m->pickV, next1)) return false;
         if (!gatherLevel(K0 + 2, next1, points2, picks2, pu2, pv2, next2)) return false;
         if (points2.size() != s.points.size() || picks2 != s.m->picks) return false;
+        // A held vertex in G that is not this scheme's own adds an eigenvalue 1 to A (its row is
+        // its own): the limit point and the 1/2-eigenspace would mix it in. Such neighbourhoods
+        // are not clean yet; a level further down they are apart.
+        const std::vector<double>& sharpG = refiner.vertexSharpness(s.level);
+        if (!sharpG.empty())
+            for (int x : s.points) {
+                if (sharpG[x] < kInfiniteSharpness) continue;
+                bool own = vertex >= 0 && std::binary_search(cluster.begin(), cluster.end(), x);
+                for (int i = 0; f >= 0 && i < n; ++i) own |= m.faceVertex(f, i) == x;
+                if (!own) return false;
+            }
         for (size_t i = 0; i < pu2.size(); ++i)
             for (int k = 0; k < 5; ++k)
                 if (std::abs(2 * pu2[i][k] - s.m->pickU[i][k]) > 1e-14 * (1 + s.m->pickU[i][k]) ||
@@ -350,6 +401,10 @@ bool LimitStencilFactory::Impl::buildSchemes(int K0) {
                 if (std::abs(clean(j)) < 1e-14) clean(j) = 0.0;
             s.m->leftOne = (clean / clean.sum()).transpose();
         }
+        // An EP's derivatives need the projector on A's 1/2-eigenspace (Lemma 1: two-dimensional).
+        // A held feature within G (a kink of a linear boundary, a held EP's k-gon) adds modes
+        // of 1/2 of its own: not clean yet, as for a held vertex above.
+        if (f >= 0 && !s.pinned && s.m->projectorHalf.size() == 0 && !s.m->makeProjectorHalf()) return false;
         const int id = static_cast<int>(schemes.size());
         for (int i = 0; i < n; ++i) {
             schemeOfCornerFace[corner[i]] = id;
@@ -491,10 +546,12 @@ void LimitStencilFactory::Impl::evaluateAtScheme(int face, double u, double v, F
         std::array<Eigen::RowVectorXd, kQuantities> r;
         Eigen::RowVectorXd a = Eigen::RowVectorXd::Zero(G), b = Eigen::RowVectorXd::Zero(G),
                            c = Eigen::RowVectorXd::Zero(G);
-        if (s.m->cone) {
+        if (s.m->cone || s.pinned) {
             // A cone point is the vertex itself, and has no derivatives: A's spectrum makes them
             // grow without bound towards it (docs/math.md §10). They are 0 here, so that du x dv
-            // = 0 marks the point, as at a smooth corner.
+            // = 0 marks the point, as at a smooth corner. So are a held EP's: the data have no
+            // part on its 1/2-eigenvectors (§10), and held vertices near it (face-varying
+            // `boundaries`) add eigenvalues 1 that leave that eigenspace no projector.
             r[kPos] = s.m->leftOne;
             for (int k = kDu; k < kQuantities; ++k) r[k] = Eigen::RowVectorXd::Zero(G);
             scatterRows(r, sourceLevel, s, row);
@@ -506,19 +563,11 @@ void LimitStencilFactory::Impl::evaluateAtScheme(int face, double u, double v, F
         r[kPos] = a;  // times A^depth below: converges to the dominant eigenvector like 2^-depth
         for (int d = 0; d < depth; ++d) r[kPos] = r[kPos] * s.m->sparseA;
         // Derivatives in the corner face's frame at depth 0 scale as 2^depth * A^depth -> P_half.
-        if (s.m->projectorHalf.size() == 0) {
-            const Eigen::MatrixXd shifted = s.m->A - 0.5 * Eigen::MatrixXd::Identity(G, G);
-            Eigen::FullPivLU<Eigen::MatrixXd> right(shifted), left(shifted.transpose());
-            right.setThreshold(1e-10);
-            left.setThreshold(1e-10);
-            if (right.dimensionOfKernel() != s.m->halfDimension || left.dimensionOfKernel() != s.m->halfDimension)
-                throw Error(s.m->halfDimension == 2 ? "the local subdivision matrix of an EP has no two-dimensional "
-                                                      "1/2-eigenspace (Lemma 1)"
-                                                    : "the local subdivision matrix of a smooth corner has no simple "
-                                                      "eigenvalue 1/2 (docs/math.md §9)");
-            const Eigen::MatrixXd R = right.kernel(), L = left.kernel().transpose();
-            s.m->projectorHalf = R * (L * R).inverse() * L;
-        }
+        if (s.m->projectorHalf.size() == 0 && !s.m->makeProjectorHalf())
+            throw Error(s.m->halfDimension == 2 ? "the local subdivision matrix of an EP has no two-dimensional "
+                                                  "1/2-eigenspace (Lemma 1)"
+                                                : "the local subdivision matrix of a smooth corner has no simple "
+                                                  "eigenvalue 1/2 (docs/math.md §9)");
         r[kDu] = b * s.m->projectorHalf;
         r[kDv] = c * s.m->projectorHalf;
         // fr already includes the 2^depth factors; undo them for the projected first derivatives.

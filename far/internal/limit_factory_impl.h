@@ -49,6 +49,8 @@ struct LimitStencilFactory::Impl {
         int halfDimension = 2;          // of the 1/2-eigenspace: 2 at EPs (Lemma 1), 1 at smooth corners
         bool cone = false;              // an infinitely sharp corner: no derivatives at the point
         Eigen::MatrixXd projectorHalf;  // spectral projector of A on its 1/2-eigenspace
+        // Makes projectorHalf; false if that eigenspace's dimension is not halfDimension.
+        bool makeProjectorHalf();
         Eigen::RowVectorXd leftOne;     // left eigenvector of 1, summing to 1 (the limit point)
         bool sameAs(const LocalMatrix& o) const {
             return pickDepth == o.pickDepth && picks == o.picks && pickU == o.pickU && pickV == o.pickV && A.rows() == o.A.rows() &&
