@@ -27,19 +27,18 @@ FaceVaryingRefiner::FaceVaryingRefiner(const Mesh& control, const FaceVaryingCha
     : name_(channel.name), numValues_(channel.numValues), options_(options) {
     using F = FaceVaryingInterpolation;
     const F f = options.faceVarying;
-    if (f == F::LinearBoundaries)
-        throw Error("face-varying channel '" + name_ + "': interpolation '" + faceVaryingInterpolationName(f) +
-                    "' is not supported yet (all, none, corners-only, corners-plus1 and corners-plus2 are)");
     ChannelSharpening sharpening;
     sharpening.meshCorners = options.boundaryInterpolation == BoundaryInterpolation::EdgeAndCorner;
     sharpening.junctions = f == F::LinearCornersPlus1 || f == F::LinearCornersPlus2;
     sharpening.cornerPairs = sharpening.darts = f == F::LinearCornersPlus2;
+    sharpening.boundary = f == F::LinearBoundaries;
     // Bilinear needs the channel's topology per level alone: no holds, no tags, so that its
     // refinement refuses nothing the mesh's does not.
     sharpening.tags = f != F::LinearAll;
     topology_ = std::make_unique<ChannelTopology>(buildChannelTopology(control, channel, sharpening));
     RefineOptions inner = options;
     inner.boundaryInterpolation = channelBoundary(f);
+    inner.linearBoundaryCurves = f == F::LinearBoundaries;
     inner.firstLevelBlends.clear();  // they name the control mesh's vertices
     try {
         refiner_ = std::make_unique<Refiner>(topology_->mesh, inner);

@@ -4,8 +4,9 @@
 // mesh has the control mesh's faces, a vertex per control vertex and sector between seams
 // (internal/channel_topology.h), the control mesh's knot intervals and tags; seams are its
 // boundaries. RefineOptions::faceVarying picks the rule with OpenSubdiv's meaning: LinearAll
-// (OpenSubdiv's default) is bilinear on every face; the others but LinearBoundaries (refused) are
-// this scheme on the channel's mesh, with what OpenSubdiv holds for each held (channel_topology.h).
+// (OpenSubdiv's default) is bilinear on every face; the others are this scheme on the channel's
+// mesh, with what OpenSubdiv holds for each held (channel_topology.h); LinearBoundaries also makes
+// every boundary of a chart the polyline of its values (internal/linear_boundary.h).
 //
 // Levels match the control mesh's Refiner: level k's first faces (the descendants of the control
 // faces, in the same order) are the same faces in both, corner for corner; the faces without

@@ -38,7 +38,8 @@ const char* boundaryInterpolationName(BoundaryInterpolation b);
 // corners smoothed (edge-only). LinearCornersOnly: the same with the channel's corners of one
 // face interpolated (edge-and-corner). LinearCornersPlus1: also every run at a junction of three
 // charts or more held; LinearCornersPlus2: also both runs where one is a corner of one face, and
-// the end of a seam inside (a dart). LinearBoundaries is refused for now, naming the option.
+// the end of a seam inside (a dart); LinearBoundaries: every channel boundary value held and every
+// boundary of a chart the polyline of its values (linear between them), darts included.
 // (In this order: OpenSubdiv's shapes number them 0 to 5 so, "t facevaryinginterpolateboundary".)
 enum class FaceVaryingInterpolation { LinearNone, LinearCornersOnly, LinearCornersPlus1, LinearCornersPlus2, LinearBoundaries, LinearAll };
 // Its name on hnuss's command lines: "none", "corners-only", "corners-plus1", "corners-plus2",
@@ -59,6 +60,11 @@ struct RefineOptions {
     AlphaVariant alpha = AlphaVariant::Corrected;
     BoundaryInterpolation boundaryInterpolation = BoundaryInterpolation::EdgeAndCorner;
     FaceVaryingInterpolation faceVarying = FaceVaryingInterpolation::LinearAll;
+    // Boundary curves are the polylines of their control points: every boundary vertex is held
+    // and every boundary edge point is its edge's midpoint, at every level. A face-varying
+    // channel's refinement under `boundaries` sets it (internal/linear_boundary.h); the limit
+    // factory needs it with every control boundary vertex held as well (corner tag 10).
+    bool linearBoundaryCurves = false;
     // A level with more vertices than this is refused before it is allocated (about 230 bytes
     // per vertex of tables and topology were measured on a 256x256 grid at level 3).
     long long maxVertices = 50'000'000;

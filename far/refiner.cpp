@@ -8,6 +8,7 @@
 #include "internal/corner_rule.h"
 #include "internal/crease_rule.h"
 #include "internal/hybrid_step.h"
+#include "internal/linear_boundary.h"
 #include "internal/memory_estimate.h"
 #include "internal/nurss_step.h"
 #include "internal/smooth_corner.h"
@@ -170,6 +171,7 @@ void Refiner::refineTo(int level) {
         SplitResult split = splitStep(parent, options_, from.sharpness, from.smoothCorners);
         const std::vector<char> creaseRuled = applyCreaseRule(split, parent, from.edgeSharpness, from.sharpness);
         std::vector<double> sharpness = applyCornerRule(split, from.sharpness, creaseRuled);
+        if (options_.linearBoundaryCurves) applyLinearBoundaries(split, parent, from.sharpness);
         Level next = makeLevel(std::move(split));
         next.sharpness = std::move(sharpness);
         next.smoothCorners = childSmoothCorners(from.smoothCorners, next.origins);
@@ -191,6 +193,7 @@ Refiner::Level Refiner::nurssLevel() {
     // and the vertex alone), and HNUSS starts from level 1 with what is left.
     const std::vector<char> creaseRuled = applyCreaseRule(split, mesh(0), from.edgeSharpness, from.sharpness);
     std::vector<double> sharpness = applyCornerRule(split, from.sharpness, creaseRuled);
+    if (options_.linearBoundaryCurves) applyLinearBoundaries(split, mesh(0), from.sharpness);
     Level next = makeLevel(std::move(split));
     next.smoothCorners = childSmoothCorners(from.smoothCorners, next.origins);
     if (from.sharpness.empty() && from.edgeSharpness.empty()) return next;

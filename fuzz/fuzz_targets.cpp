@@ -223,8 +223,9 @@ bool runPipeline(const uint8_t* data, size_t size) {
         // row an affine combination (bilinear: a convex one) of the file's values.
         if (!obj.topology.faceVarying.empty()) {
             using F = far::FaceVaryingInterpolation;
-            const F modes[] = {F::LinearAll, F::LinearNone, F::LinearCornersOnly, F::LinearCornersPlus1, F::LinearCornersPlus2};
-            options.faceVarying = modes[(size >> 3) % 5];
+            const F modes[] = {F::LinearAll,          F::LinearNone,          F::LinearCornersOnly,
+                               F::LinearCornersPlus1, F::LinearCornersPlus2, F::LinearBoundaries};
+            options.faceVarying = modes[(size >> 3) % 6];
             options.firstLevelBlends.clear();
             far::FaceVaryingRefiner uv(mesh, obj.topology.faceVarying[0], options);
             uv.refineTo(2);

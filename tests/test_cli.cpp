@@ -310,9 +310,13 @@ TEST_F(Cli, TextureCoordinatesGoThroughInfoLimitAndRefine) {
     EXPECT_TRUE(contains(readFile(smooth), "t facevaryinginterpolateboundary 1/0/0 0\n"));
     EXPECT_TRUE(contains(expectSuccess("info " + sh(smooth) + " --json").out, "\"faceVaryingInterpolation\": \"none\""));
     EXPECT_TRUE(contains(again.out, "\"faceVaryingInterpolation\": \"all\""));
-    // A bad option is named.
-    expectFailure("refine " + sh(dataMesh("cube_uv.obj")) + " --level 1 --face-varying boundaries -o " + sh(one), 1,
-                  {"cube_uv.obj", "interpolation 'boundaries' is not supported yet"});
+    const std::string linear = tmp("cube_uv1_boundaries.obj");
+    expectSuccess("refine " + sh(dataMesh("cube_uv.obj")) + " --level 1 --face-varying boundaries -o " + sh(linear));
+    EXPECT_TRUE(contains(readFile(linear), "t facevaryinginterpolateboundary 1/0/0 4\n"));
+    EXPECT_TRUE(contains(expectSuccess("info " + sh(linear) + " --json").out, "\"faceVaryingInterpolation\": \"boundaries\""));
+    // A bad option is named, with the ones there are.
+    expectFailure("refine " + sh(dataMesh("cube_uv.obj")) + " --level 1 --face-varying sideways -o " + sh(one), 2,
+                  {"unknown value 'sideways' for --face-varying", "corners-plus2|boundaries"});
 }
 
 TEST_F(Cli, RefinedTorusReloadsWithHalvedIntervals) {

@@ -162,9 +162,6 @@ TEST(FaceVarying, BadChannelsAreRefusedNamingTheCorner) {
     EXPECT_NE(errorOf([&] { far::FaceVaryingRefiner r(mesh, bad); }).find("143 value indices for the mesh's 144 face corners"),
               std::string::npos);
     far::RefineOptions o;
-    o.faceVarying = far::FaceVaryingInterpolation::LinearBoundaries;
-    EXPECT_NE(errorOf([&] { far::FaceVaryingRefiner r(mesh, c.channel, o); }).find("interpolation 'boundaries' is not supported yet"),
-              std::string::npos);
     far::FaceVaryingRefiner r(mesh, c.channel);
     EXPECT_NE(errorOf([&] { r.limitStencils({{36, 0.5, 0.5}}); }).find("location 0: face 36 out of range"), std::string::npos);
     EXPECT_NE(errorOf([&] { r.limitStencils({{0, 0.5, 0.5}, {0, 1.5, 0.5}}); }).find("location 1: (u, v)"), std::string::npos);
@@ -599,7 +596,8 @@ TEST(FaceVarying, EveryOptionRefinesAsOpenSubdivs) {
     for (auto [fv, osd] : {std::pair{F::LinearAll, O::FVAR_LINEAR_ALL}, std::pair{F::LinearNone, O::FVAR_LINEAR_NONE},
                            std::pair{F::LinearCornersOnly, O::FVAR_LINEAR_CORNERS_ONLY},
                            std::pair{F::LinearCornersPlus1, O::FVAR_LINEAR_CORNERS_PLUS1},
-                           std::pair{F::LinearCornersPlus2, O::FVAR_LINEAR_CORNERS_PLUS2}}) {
+                           std::pair{F::LinearCornersPlus2, O::FVAR_LINEAR_CORNERS_PLUS2},
+                           std::pair{F::LinearBoundaries, O::FVAR_LINEAR_BOUNDARIES}}) {
         SCOPED_TRACE(far::faceVaryingInterpolationName(fv));
         const auto& t = c.grid.topology;
         const std::unique_ptr<Osd::Far::TopologyRefiner> refiner = openSubdivRefiner(c, osd);
@@ -682,11 +680,11 @@ TEST(FaceVarying, EveryOptionRefinesAsOpenSubdivs) {
                     far::faceVaryingInterpolationName(fv), worst);
         EXPECT_LT(worst, 1e-12);
         if (fv == F::LinearAll) continue;
-        const bool plus = fv == F::LinearCornersPlus1 || fv == F::LinearCornersPlus2;
+        const bool plus = fv == F::LinearCornersPlus1 || fv == F::LinearCornersPlus2 || fv == F::LinearBoundaries;
         EXPECT_EQ(heldAt(c, r, uv, 2, 3, 3, -1, 1), plus) << "the junction's run of two faces";
         EXPECT_EQ(heldAt(c, r, uv, 2, 3, 3, 1, -1), fv != F::LinearNone) << "the junction's corner of one face";
         EXPECT_EQ(heldAt(c, r, uv, 2, 3, 0, 1, 1), fv != F::LinearNone) << "where the seam meets the boundary";
-        EXPECT_FALSE(heldAt(c, r, uv, 2, 3, 1, -1, 1)) << "on the seam";
+        EXPECT_EQ(heldAt(c, r, uv, 2, 3, 1, -1, 1), fv == F::LinearBoundaries) << "on the seam";
     }
 #endif
 }
@@ -714,4 +712,126 @@ TEST(FaceVarying, CornersPlusTwoHoldsDartsAndCornerPairs) {
         const std::vector<far::LimitLocation> at = samples(mesh.numFaces(), 2);
         for (double x : far::applyTable(uv.limitStencils(at), c.values, 2)) ASSERT_TRUE(std::isfinite(x));
     }
+}
+
+namespace {
+
+// The channel's value of face f's corner k (a control value).
+const double* cornerValue(const Charted& c, int f, int k) { return &c.values[2 * c.channel.valueIndices[4 * f + k]]; }
+
+// (u, v) at parameter t along edge k of a quad (corner k to corner k + 1), and the sign with which
+// du (edges 0, 2) or dv (edges 1, 3) runs along it.
+far::LimitLocation alongEdge(int f, int k, double t) {
+    const double u[4] = {t, 1.0, 1.0 - t, 0.0}, v[4] = {0.0, t, 1.0, 1.0 - t};
+    return {f, u[k], v[k]};
+}
+
+}  // namespace
+
+// Boundaries (FVAR_LINEAR_BOUNDARIES) on a grid whose charts meet at a junction, no EP in the
+// channel's mesh, uniform intervals: the limit is OpenSubdiv's (Bfr) with the same option. At a
+// held value itself the stencils give no derivatives, as at every cone point (docs/math.md §10):
+// where the boundary polyline has a kink the derivative across it grows without bound there.
+TEST(FaceVarying, LinearBoundariesAreOpenSubdivsWithUniformIntervals) {
+#ifndef HNUSS_HAVE_OPENSUBDIV
+    FAIL() << "OpenSubdiv (libosd-dev) was not found at configure time: this reference is required";
+#else
+    namespace Osd = OpenSubdiv;
+    const Charted c = seamZoo(false);
+    const far::Mesh mesh = far::Mesh::fromDescriptor(c.grid.topology);
+    const std::unique_ptr<Osd::Far::TopologyRefiner> refiner = openSubdivRefiner(c, Osd::Sdc::Options::FVAR_LINEAR_BOUNDARIES);
+    Osd::Bfr::RefinerSurfaceFactory<> factory(*refiner);
+    const Osd::Bfr::Surface<double>::PointDescriptor desc(2);
+    far::RefineOptions options;
+    options.faceVarying = far::FaceVaryingInterpolation::LinearBoundaries;
+    far::FaceVaryingRefiner ours(mesh, c.channel, options);
+    const far::Mesh& channelMesh = ours.mesh(0);
+    const std::vector<far::LimitLocation> at = samples(mesh.numFaces(), 4);
+    const far::LimitPoints p = far::applyLimitTable(ours.limitStencils(at), c.values, 2);
+    double position = 0, derivative = 0;
+    int heldPoints = 0;
+    for (size_t i = 0; i < at.size(); ++i) {
+        Osd::Bfr::Surface<double> surface;
+        ASSERT_TRUE(factory.InitFaceVaryingSurface(at[i].face, &surface, 0));
+        std::vector<double> patch(2 * static_cast<size_t>(surface.GetNumPatchPoints()));
+        surface.PreparePatchPoints(c.values.data(), desc, patch.data(), desc);
+        const double uv[2] = {at[i].u, at[i].v};
+        double x[2], du[2], dv[2];
+        surface.Evaluate(uv, patch.data(), desc, x, du, dv);
+        const bool corner = (at[i].u == 0.0 || at[i].u == 1.0) && (at[i].v == 0.0 || at[i].v == 1.0);
+        const int k = at[i].v == 0.0 ? (at[i].u == 0.0 ? 0 : 1) : (at[i].u == 0.0 ? 3 : 2);
+        const int cv = channelMesh.faceVertex(at[i].face, k);
+        // A corner of one face is a B-spline corner patch's corner, with derivatives.
+        const bool held = corner && channelMesh.isBoundaryVertex(cv) && channelMesh.vertexFaceCount(cv) > 1;
+        heldPoints += held;
+        for (int a = 0; a < 2; ++a) {
+            position = std::max(position, std::abs(x[a] - p.position[2 * i + a]));
+            if (held) {
+                EXPECT_EQ(p.du[2 * i + a], 0.0);
+                EXPECT_EQ(p.dv[2 * i + a], 0.0);
+            } else {
+                derivative = std::max({derivative, std::abs(du[a] - p.du[2 * i + a]), std::abs(dv[a] - p.dv[2 * i + a])});
+            }
+        }
+    }
+    std::printf("[ fvar     ] boundaries: distance to OpenSubdiv's limit %.2e (positions), %.2e (derivatives away from "
+                "the %d held points)\n", position, derivative, heldPoints);
+    EXPECT_GT(heldPoints, 50);
+    EXPECT_LT(position, 1e-12);
+    EXPECT_LT(derivative, 1e-10);
+#endif
+}
+
+// Boundaries with non-uniform intervals (on the grid's boundary and on seams) and EPs in the
+// channel's mesh (a dart, a run of three faces beside a corner of one face): every seam and
+// boundary of a chart is the polyline of its values, linear in the parameter (value and derivative
+// along it), and the charts' faces meet inside.
+TEST(FaceVarying, LinearBoundariesAreTheirPolylines) {
+  for (bool darts : {false, true}) {
+    SCOPED_TRACE(darts ? "with a dart" : "no EP in the channel's mesh");
+    Charted c = seamZoo(darts);
+    const test::Grid& g = c.grid;
+    c.grid.topology.intervals = {{g.at(0, 0), g.at(0, 1), 2.0, 0}, {g.at(2, 0), g.at(3, 0), 0.5, 0}, {g.at(3, 4), g.at(3, 5), 1.7, 0}};
+    const far::Mesh mesh = far::Mesh::fromDescriptor(c.grid.topology);
+    far::RefineOptions options;
+    options.faceVarying = far::FaceVaryingInterpolation::LinearBoundaries;
+    far::FaceVaryingRefiner uv(mesh, c.channel, options);
+    const far::Mesh& channelMesh = uv.mesh(0);
+    double worst = 0, worstAlong = 0, gap = 0;
+    int edges = 0;
+    for (int f = 0; f < mesh.numFaces(); ++f)
+        for (int k = 0; k < 4; ++k) {
+            const int e = channelMesh.faceEdge(f, k);
+            if (!channelMesh.isBoundaryEdge(e)) {
+                // Inside a chart: the two faces at the edge agree along it.
+                const int t = mesh.heTwin(mesh.faceOffset(f) + k);
+                if (t < 0) continue;
+                const int f2 = mesh.heFace(t), k2 = t - mesh.faceOffset(f2);
+                for (double s : {0.2, 0.5, 0.9}) {
+                    const far::LimitPoints p = far::applyLimitTable(uv.limitStencils({alongEdge(f, k, s), alongEdge(f2, k2, 1.0 - s)}),
+                                                                    c.values, 2);
+                    gap = std::max({gap, std::abs(p.position[0] - p.position[2]), std::abs(p.position[1] - p.position[3])});
+                }
+                continue;
+            }
+            ++edges;
+            const double *a = cornerValue(c, f, k), *b = cornerValue(c, f, (k + 1) % 4);
+            for (double s : {0.0, 0.1, 0.37, 0.5, 0.83, 1.0}) {
+                const far::LimitPoints p = far::applyLimitTable(uv.limitStencils({alongEdge(f, k, s)}), c.values, 2);
+                const std::vector<double>& along = k % 2 == 0 ? p.du : p.dv;
+                const double sign = k < 2 ? 1.0 : -1.0;
+                for (int x = 0; x < 2; ++x) {
+                    worst = std::max(worst, std::abs(p.position[x] - ((1 - s) * a[x] + s * b[x])));
+                    if (s > 0.0 && s < 1.0) worstAlong = std::max(worstAlong, std::abs(along[x] - sign * (b[x] - a[x])));
+                }
+            }
+        }
+    std::printf("[ fvar     ] boundaries, non-uniform intervals, %s: %d boundary edges of charts, off their polylines by "
+                "%.2e (derivative along %.2e); faces inside charts meet to %.2e\n", darts ? "a dart" : "no EP", edges, worst,
+                worstAlong, gap);
+    EXPECT_GT(edges, 30);
+    EXPECT_LT(worst, 1e-12);
+    EXPECT_LT(worstAlong, 1e-10);
+    EXPECT_LT(gap, 1e-12);
+  }
 }

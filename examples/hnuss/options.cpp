@@ -118,7 +118,8 @@ const std::vector<EnumValue<far::FaceVaryingInterpolation>>& faceVaryingValues()
                                                  "          (FVAR_LINEAR_CORNERS_PLUS1)"},
         {"corners-plus2", F::LinearCornersPlus2, "plus1, and both sides of a corner of one face and the inside\n"
                                                  "          ends of seams held (FVAR_LINEAR_CORNERS_PLUS2)"},
-        {"boundaries", F::LinearBoundaries, "not supported yet"},
+        {"boundaries", F::LinearBoundaries, "the scheme inside, every seam and boundary linear between its\n"
+                                             "          values, which stay put (FVAR_LINEAR_BOUNDARIES)"},
     };
     return v;
 }

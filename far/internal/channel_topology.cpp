@@ -83,7 +83,8 @@ ChannelTopology buildChannelTopology(const Mesh& m, const FaceVaryingChannel& ch
         for (int c = first; c < first + runs; ++c) {
             bool disjoint = false;
             for (int d = first; d < first + runs; ++d) disjoint |= d != c && out.valueOf[d] == out.valueOf[c];
-            vertexSharpness[c] = all || disjoint ? kInfiniteSharpness : m.vertexSharpness(v);
+            const bool onBoundary = sharpening.boundary && mesh.isBoundaryVertex(c);
+            vertexSharpness[c] = all || disjoint || onBoundary ? kInfiniteSharpness : m.vertexSharpness(v);
             anySharp |= vertexSharpness[c] > 0.0;
         }
     }

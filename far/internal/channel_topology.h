@@ -31,6 +31,7 @@ struct ChannelSharpening {
     bool junctions = false;    // every channel vertex of a vertex with 3 runs or more (corners-plus1, plus2)
     bool cornerPairs = false;  // both runs of a vertex with 2 where one is a corner of one face (plus2)
     bool darts = false;        // an inside vertex with one run where a seam ends (plus2)
+    bool boundary = false;     // every channel vertex on the channel mesh's boundary (boundaries)
 };
 
 // Throws Error naming the channel and the face corner for a wrong count or an index out of range.
