@@ -31,6 +31,8 @@ option(HNUSS_VULKAN "Build the Vulkan evaluator (when Vulkan and glslc are found
 option(HNUSS_EXAMPLES "Build the examples (the hnuss command-line tool)" ON)
 option(HNUSS_TESTS "Build the GoogleTest suites (when GTest is found)" ON)
 option(HNUSS_BENCHMARKS "Build the benchmarks (when google-benchmark and OpenSubdiv are found)" ON)
+set(HNUSS_PYTHON AUTO CACHE STRING "Build the Python package (nanobind): AUTO (when its environment can be made: cmake/HnussPython.cmake), ON (required), OFF")
+set_property(CACHE HNUSS_PYTHON PROPERTY STRINGS AUTO ON OFF)
 option(HNUSS_FUZZ "Build the libFuzzer targets of fuzz/ (clang only; instruments everything with -fsanitize=fuzzer-no-link,address,undefined)" OFF)
 
 # Sanitizers for a whole build (.ci/run: address,undefined for the test suite; thread for
@@ -134,6 +136,14 @@ if(HNUSS_TESTS)
         add_subdirectory(tests)
     else()
         message(WARNING "hnuss: GTest not found (apt-get install libgtest-dev): tests are not built")
+    endif()
+endif()
+
+if(NOT HNUSS_PYTHON STREQUAL "OFF")
+    include(HnussPython)
+    hnuss_python_environment()
+    if(HNUSS_PYTHON_READY)
+        add_subdirectory(python)
     endif()
 endif()
 

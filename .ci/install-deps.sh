@@ -23,6 +23,9 @@ PACKAGES=(
     # fuzzing (fuzz/, .ci/run): clang with libFuzzer and the sanitizer runtimes (libclang-rt,
     # only recommended by clang), and LLVM's OpenMP runtime, which clang's -fopenmp links
     clang libclang-rt-14-dev libomp-dev
+    # Python package (python/, docs/python.md): headers, venv, and Debian's numpy, scipy and
+    # pytest (cmake/HnussPython.cmake takes nanobind from PyPI into a venv in the build tree)
+    python3-dev python3-venv python3-numpy python3-scipy python3-pytest
     # viewer (examples/viewer): GL entry points without a generated loader (libepoxy); the panel
     # (Dear ImGui 1.86: a static libimgui.a with its GLFW and OpenGL 3 backends, needs libstb);
     # PNG screenshots, read back by tests/test_viewer.cpp (libpng)

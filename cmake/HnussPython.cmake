@@ -1,0 +1,65 @@
+# The Python package's build environment (HNUSS_PYTHON): an interpreter with nanobind, numpy,
+# scipy and pytest. Debian's own python3 refuses system-wide pip installs (PEP 668), so when the
+# interpreter lacks nanobind a virtual environment is made in the build tree
+# (build/python-env, with the system's site packages: Debian's python3-numpy, python3-scipy and
+# python3-pytest are used where installed) and what is missing is taken from PyPI into it.
+# Sets HNUSS_PYTHON_EXECUTABLE and HNUSS_PYTHON_READY; with HNUSS_PYTHON=ON a failure is fatal,
+# with AUTO it is a warning and the package is not built.
+
+function(hnuss_python_environment)
+    set(HNUSS_PYTHON_READY OFF PARENT_SCOPE)
+    if(SKBUILD)  # pip install .: scikit-build-core's interpreter, nanobind in its build environment
+        find_package(Python 3.8 COMPONENTS Interpreter Development.Module REQUIRED)
+        set(HNUSS_PYTHON_EXECUTABLE "${Python_EXECUTABLE}" PARENT_SCOPE)
+        set(HNUSS_PYTHON_READY ON PARENT_SCOPE)
+        return()
+    endif()
+    find_package(Python3 3.8 COMPONENTS Interpreter QUIET)
+    if(NOT Python3_Interpreter_FOUND)
+        set(_why "no python3 interpreter")
+    else()
+        set(_python "${Python3_EXECUTABLE}")
+        set(_modules nanobind numpy scipy pytest)
+        execute_process(COMMAND "${_python}" -c "import nanobind, numpy, scipy, pytest"
+                        RESULT_VARIABLE _have OUTPUT_QUIET ERROR_QUIET)
+        if(NOT _have EQUAL 0)
+            set(_env "${CMAKE_BINARY_DIR}/python-env")
+            if(NOT EXISTS "${_env}/bin/python")
+                message(STATUS "hnuss Python: making ${_env} (venv with the system's site packages)")
+                execute_process(COMMAND "${_python}" -m venv --system-site-packages "${_env}"
+                                RESULT_VARIABLE _venv OUTPUT_QUIET ERROR_VARIABLE _venv_err)
+                if(NOT _venv EQUAL 0)
+                    set(_why "python3 -m venv failed (Debian: apt install python3-venv): ${_venv_err}")
+                endif()
+            endif()
+            if(NOT _why)
+                set(_python "${_env}/bin/python")
+                set(_missing "")
+                foreach(_m IN LISTS _modules)
+                    execute_process(COMMAND "${_python}" -c "import ${_m}" RESULT_VARIABLE _ok OUTPUT_QUIET ERROR_QUIET)
+                    if(NOT _ok EQUAL 0)
+                        list(APPEND _missing ${_m})
+                    endif()
+                endforeach()
+                if(_missing)
+                    string(JOIN " " _list ${_missing})
+                    message(STATUS "hnuss Python: pip install ${_list} into ${_env}")
+                    execute_process(COMMAND "${_python}" -m pip install --quiet --disable-pip-version-check ${_missing}
+                                    RESULT_VARIABLE _pip ERROR_VARIABLE _pip_err)
+                    if(NOT _pip EQUAL 0)
+                        set(_why "pip install ${_missing} failed: ${_pip_err}")
+                    endif()
+                endif()
+            endif()
+        endif()
+    endif()
+    if(_why)
+        if(HNUSS_PYTHON STREQUAL "ON")
+            message(FATAL_ERROR "hnuss Python (HNUSS_PYTHON=ON): ${_why}")
+        endif()
+        message(WARNING "hnuss Python package not built (HNUSS_PYTHON=AUTO): ${_why}")
+        return()
+    endif()
+    set(HNUSS_PYTHON_EXECUTABLE "${_python}" PARENT_SCOPE)
+    set(HNUSS_PYTHON_READY ON PARENT_SCOPE)
+endfunction()
