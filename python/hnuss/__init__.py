@@ -29,7 +29,7 @@ import scipy.sparse
 from ._hnuss import Error, Mesh
 from . import _hnuss
 
-__all__ = ["Error", "Mesh", "ObjFile", "Refiner", "LimitStencils", "LimitStencilFactory", "mesh",
+__all__ = ["Error", "Mesh", "ObjFile", "Refiner", "LimitStencils", "LimitStencilFactory", "Evaluator", "mesh",
            "read_obj", "limit_elements"]
 
 
@@ -190,3 +190,48 @@ def limit_elements(mesh: Mesh, level: int, boundary="edge-and-corner") -> dict:
     (for integration): a dict of arrays face, u0, v0, size, ep_corners, fine_children (bits as
     ``far::LimitElement``)."""
     return _hnuss.limit_elements(mesh, level, boundary)
+
+
+class Evaluator:
+    """A table prepared once for hnuss's CPU evaluators, applied to numpy point buffers.
+
+    `table`: a ``scipy.sparse`` matrix (a refinement table: ``apply`` returns its rows times the
+    points) or :class:`LimitStencils` (``apply`` returns P, du, dv, and duu, duv, dvv when it has
+    them). `backend`: 'cpu' (the serial reference evaluator) or 'omp' (OpenMP threads; the same
+    numbers bit for bit). ``apply`` releases the GIL. The same as ``table @ points`` up to the
+    order of the sums; for tables applied every frame or to many point sets.
+    """
+
+    def __init__(self, table, backend="cpu"):
+        if backend not in ("cpu", "omp"):
+            raise ValueError(f"unknown backend '{backend}' (expected cpu or omp)")
+        self.backend = backend
+        if isinstance(table, LimitStencils):
+            mats = [table.P, table.du, table.dv]
+            second = table.duu is not None
+            if second:
+                mats += [table.duu, table.duv, table.dvv]
+            mats = [scipy.sparse.csr_matrix(m) for m in mats]
+            P = mats[0]
+            for m in mats[1:]:
+                if m.shape != P.shape or not (np.array_equal(m.indptr, P.indptr) and np.array_equal(m.indices, P.indices)):
+                    raise ValueError("LimitStencils: P, du, dv (and second derivatives) must share one sparsity pattern")
+            empty = np.zeros(0)
+            data = [np.ascontiguousarray(m.data, dtype=np.float64) for m in mats] + [empty] * (6 - len(mats))
+            self._t = _hnuss.LimitTable(np.ascontiguousarray(P.indptr, dtype=np.int64),
+                                        np.ascontiguousarray(P.indices, dtype=np.int32), *data, P.shape[1])
+        else:
+            m = scipy.sparse.csr_matrix(table)
+            self._t = _hnuss.StencilTable(np.ascontiguousarray(m.indptr, dtype=np.int64),
+                                          np.ascontiguousarray(m.indices, dtype=np.int32),
+                                          np.ascontiguousarray(m.data, dtype=np.float64), m.shape[1])
+        self.shape = (P if isinstance(table, LimitStencils) else m).shape
+
+    def apply(self, points):
+        """The table applied to `points` (sources x coordinates, or a 1D array of one coordinate)."""
+        p = np.ascontiguousarray(points, dtype=np.float64)
+        flat = p.ndim == 1
+        out = self._t.apply(p.reshape(-1, 1) if flat else p, self.backend)
+        if isinstance(out, tuple):
+            return tuple(o[:, 0] for o in out) if flat else out
+        return out[:, 0] if flat else out

@@ -21,5 +21,6 @@ far::RefineOptions refineOptions(const std::string& firstLevel, const std::strin
 void bindMesh(nb::module_& m);
 void bindRefiner(nb::module_& m);
 void bindLimit(nb::module_& m);
+void bindEvaluators(nb::module_& m);
 
 }  // namespace hnuss::python

@@ -59,4 +59,5 @@ NB_MODULE(_hnuss, m) {
     hnuss::python::bindMesh(m);
     hnuss::python::bindRefiner(m);
     hnuss::python::bindLimit(m);
+    hnuss::python::bindEvaluators(m);
 }

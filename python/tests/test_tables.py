@@ -66,3 +66,32 @@ def test_limit_elements_cover_every_quad(data):
     np.add.at(area, e["face"], e["size"] ** 2)
     assert np.allclose(area, 1.0)
     assert (e["ep_corners"] != 0).sum() == 5  # one square at the EP per face around it
+
+
+@pytest.mark.parametrize("backend", ["cpu", "omp"])
+def test_the_evaluators_apply_the_tables_as_scipy_does(data, backend):
+    obj = hnuss.read_obj(data / "square_val6_nonuniform.obj")
+    r = hnuss.Refiner(obj.mesh)
+    r.refine_to(2)
+    S = r.factorized_table(2)
+    e = hnuss.Evaluator(S, backend)
+    assert np.abs(e.apply(obj.positions) - S @ obj.positions).max() < 1e-13
+    assert np.abs(e.apply(obj.positions[:, 0]) - S @ obj.positions[:, 0]).max() < 1e-13
+    f = hnuss.LimitStencilFactory(obj.mesh)
+    rng = np.random.default_rng(5)
+    L = f.create(rng.integers(0, f.num_faces, 30), rng.random(30), rng.random(30), second_derivatives=True)
+    got = hnuss.Evaluator(L, backend).apply(obj.positions)
+    want = [M @ obj.positions for M in (L.P, L.du, L.dv, L.duu, L.duv, L.dvv)]
+    assert len(got) == 6
+    for g, w in zip(got, want):
+        assert np.abs(g - w).max() <= 1e-12 * (1 + np.abs(w).max())
+    with pytest.raises(hnuss.Error, match="rows for the table's"):
+        e.apply(obj.positions[:-1])
+
+
+def test_the_serial_and_threaded_evaluators_agree_bit_for_bit(data):
+    obj = hnuss.read_obj(data / "square_val5.obj")
+    r = hnuss.Refiner(obj.mesh)
+    r.refine_to(3)
+    S = r.factorized_table(3)
+    assert np.array_equal(hnuss.Evaluator(S, "cpu").apply(obj.positions), hnuss.Evaluator(S, "omp").apply(obj.positions))
