@@ -135,6 +135,24 @@ class Refiner:
         """Level `level`'s vertices from the control vertices."""
         return _csr(self._r.factorized_table(level))
 
+    def origins(self, level: int):
+        """Where each vertex of `level` comes from: ``(kind, index)`` arrays, kind 0 a vertex
+        point, 1 an edge point, 2 a face point of the mesh above it, and index that vertex, edge
+        or face. The mesh above level ``hybrid_base_level + 1`` is the hybrid mesh (the first
+        level's zero polygons and strips inserted at EPs), whose vertices ``hybrid_parents`` maps
+        to the vertices of level ``hybrid_base_level``; every other level's is level - 1."""
+        return self._r.origins(level)
+
+    @property
+    def hybrid_base_level(self) -> int:
+        """0, or 1 when the control mesh has non-quad faces (level 1 is then a NURSS step)."""
+        return self._r.hybrid_base_level
+
+    @property
+    def hybrid_parents(self) -> np.ndarray:
+        """Per vertex of the hybrid mesh: the vertex of level ``hybrid_base_level`` it copies."""
+        return self._r.hybrid_parents
+
     def refine_points(self, level: int, points) -> np.ndarray:
         """Refined points (any number of coordinates per vertex; rational: homogeneous)."""
         p = np.ascontiguousarray(points, dtype=np.float64)

@@ -46,6 +46,25 @@ void bindRefiner(nb::module_& m) {
             },
             nb::arg("level"))
         .def(
+            "origins",
+            [](const far::Refiner& r, int level) {
+                const std::vector<far::ChildOrigin>& o = r.origins(level);
+                std::vector<int8_t> kind(o.size());
+                std::vector<int> index(o.size());
+                for (size_t i = 0; i < o.size(); ++i) kind[i] = static_cast<int8_t>(o[i].kind), index[i] = o[i].index;
+                return nb::make_tuple(toNumpy(std::move(kind), {o.size()}), toNumpy(std::move(index), {o.size()}));
+            },
+            nb::arg("level"))
+        .def_prop_ro("hybrid_base_level", &far::Refiner::hybridBaseLevel)
+        .def_prop_ro("hybrid_parents",
+                     [](far::Refiner& r) {
+                         r.refineHybrid();
+                         std::vector<int> p = r.hybridParents();
+                         const size_t n = p.size();
+                         return toNumpy(std::move(p), {n});
+                     },
+                     nb::rv_policy::move)
+        .def(
             "refine_points",
             [](const far::Refiner& r, int level, const Input<double>& points) {
                 if (points.ndim() != 2) throw far::Error("points must be a 2D array (vertices x coordinates)");

@@ -95,3 +95,22 @@ def test_the_serial_and_threaded_evaluators_agree_bit_for_bit(data):
     r.refine_to(3)
     S = r.factorized_table(3)
     assert np.array_equal(hnuss.Evaluator(S, "cpu").apply(obj.positions), hnuss.Evaluator(S, "omp").apply(obj.positions))
+
+
+def test_origins_name_the_points_each_vertex_comes_from(data):
+    """On a mesh without EPs the hybrid step changes nothing: level 1's vertex points sit on their
+    vertices' rows of the level table, edge points read the edge's two ends and more."""
+    obj = hnuss.read_obj(data / "grid_open_6x5.obj")
+    r = hnuss.Refiner(obj.mesh)
+    r.refine_to(1)
+    kind, index = r.origins(1)
+    T = r.level_table(1)
+    assert len(kind) == T.shape[0]
+    assert (kind == 0).sum() == obj.mesh.num_vertices and (kind == 2).sum() == obj.mesh.num_faces
+    edges = obj.mesh.edges
+    for row in np.flatnonzero(kind == 1):
+        a, b = edges[index[row]]
+        weights = T[row].toarray().ravel()
+        assert weights[a] > 0 and weights[b] > 0
+    for row in np.flatnonzero(kind == 0):
+        assert T[row].toarray().ravel()[index[row]] == T[row].toarray().max()
