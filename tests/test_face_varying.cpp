@@ -107,6 +107,26 @@ std::unique_ptr<OpenSubdiv::Far::TopologyRefiner> openSubdivRefiner(const Charte
 }
 #endif
 
+#ifdef HNUSS_HAVE_OPENSUBDIV
+// OpenSubdiv's face-varying limit (Bfr) of a two-wide channel at one location: value, du, dv.
+struct BfrPoint {
+    double x[2], du[2], dv[2];
+};
+BfrPoint bfrFaceVarying(OpenSubdiv::Bfr::RefinerSurfaceFactory<>& factory, const far::LimitLocation& at,
+                        const std::vector<double>& values) {
+    namespace Osd = OpenSubdiv;
+    const Osd::Bfr::Surface<double>::PointDescriptor desc(2);
+    Osd::Bfr::Surface<double> surface;
+    BfrPoint out{};
+    EXPECT_TRUE(factory.InitFaceVaryingSurface(at.face, &surface, 0)) << "face " << at.face;
+    std::vector<double> patch(2 * static_cast<size_t>(surface.GetNumPatchPoints()));
+    surface.PreparePatchPoints(values.data(), desc, patch.data(), desc);
+    const double uv[2] = {at.u, at.v};
+    surface.Evaluate(uv, patch.data(), desc, out.x, out.du, out.dv);
+    return out;
+}
+#endif
+
 std::vector<far::LimitLocation> samples(int faces, int perSide) {
     std::vector<far::LimitLocation> at;
     for (int f = 0; f < faces; ++f)
@@ -377,7 +397,6 @@ TEST(FaceVarying, UniformIntervalsGiveOpenSubdivsFaceVaryingLimit) {
         SCOPED_TRACE(far::faceVaryingInterpolationName(fv));
         const std::unique_ptr<Osd::Far::TopologyRefiner> refiner = openSubdivRefiner(c, osd);
         Osd::Bfr::RefinerSurfaceFactory<> factory(*refiner);
-        const Osd::Bfr::Surface<double>::PointDescriptor desc(2);
         far::RefineOptions options;
         options.faceVarying = fv;
         far::FaceVaryingRefiner ours(mesh, c.channel, options);
@@ -385,13 +404,7 @@ TEST(FaceVarying, UniformIntervalsGiveOpenSubdivsFaceVaryingLimit) {
         const far::LimitPoints p = far::applyLimitTable(ours.limitStencils(at), c.values, 2);
         double worst = 0;
         for (size_t i = 0; i < at.size(); ++i) {
-            Osd::Bfr::Surface<double> surface;
-            ASSERT_TRUE(factory.InitFaceVaryingSurface(at[i].face, &surface, 0));
-            std::vector<double> patch(2 * static_cast<size_t>(surface.GetNumPatchPoints()));
-            surface.PreparePatchPoints(c.values.data(), desc, patch.data(), desc);
-            const double uv[2] = {at[i].u, at[i].v};
-            double x[2], du[2], dv[2];
-            surface.Evaluate(uv, patch.data(), desc, x, du, dv);
+            const auto [x, du, dv] = bfrFaceVarying(factory, at[i], c.values);
             for (int k = 0; k < 2; ++k)
                 worst = std::max({worst, std::abs(x[k] - p.position[2 * i + k]), std::abs(du[k] - p.du[2 * i + k]),
                                   std::abs(dv[k] - p.dv[2 * i + k])});
@@ -741,7 +754,6 @@ TEST(FaceVarying, LinearBoundariesAreOpenSubdivsWithUniformIntervals) {
     const far::Mesh mesh = far::Mesh::fromDescriptor(c.grid.topology);
     const std::unique_ptr<Osd::Far::TopologyRefiner> refiner = openSubdivRefiner(c, Osd::Sdc::Options::FVAR_LINEAR_BOUNDARIES);
     Osd::Bfr::RefinerSurfaceFactory<> factory(*refiner);
-    const Osd::Bfr::Surface<double>::PointDescriptor desc(2);
     far::RefineOptions options;
     options.faceVarying = far::FaceVaryingInterpolation::LinearBoundaries;
     far::FaceVaryingRefiner ours(mesh, c.channel, options);
@@ -751,13 +763,7 @@ TEST(FaceVarying, LinearBoundariesAreOpenSubdivsWithUniformIntervals) {
     double position = 0, derivative = 0;
     int heldPoints = 0;
     for (size_t i = 0; i < at.size(); ++i) {
-        Osd::Bfr::Surface<double> surface;
-        ASSERT_TRUE(factory.InitFaceVaryingSurface(at[i].face, &surface, 0));
-        std::vector<double> patch(2 * static_cast<size_t>(surface.GetNumPatchPoints()));
-        surface.PreparePatchPoints(c.values.data(), desc, patch.data(), desc);
-        const double uv[2] = {at[i].u, at[i].v};
-        double x[2], du[2], dv[2];
-        surface.Evaluate(uv, patch.data(), desc, x, du, dv);
+        const auto [x, du, dv] = bfrFaceVarying(factory, at[i], c.values);
         const bool corner = (at[i].u == 0.0 || at[i].u == 1.0) && (at[i].v == 0.0 || at[i].v == 1.0);
         const int k = at[i].v == 0.0 ? (at[i].u == 0.0 ? 0 : 1) : (at[i].u == 0.0 ? 3 : 2);
         const int cv = channelMesh.faceVertex(at[i].face, k);
