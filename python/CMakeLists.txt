@@ -11,7 +11,8 @@ find_package(nanobind CONFIG REQUIRED)
 # far is linked statically into the module: position-independent code (no result changes).
 set_target_properties(hnuss_far hnuss_osd PROPERTIES POSITION_INDEPENDENT_CODE ON)
 nanobind_add_module(_hnuss NB_STATIC
-    src/module.cpp src/mesh_bindings.cpp src/refiner_bindings.cpp src/limit_bindings.cpp src/evaluator_bindings.cpp)
+    src/module.cpp src/mesh_bindings.cpp src/refiner_bindings.cpp src/limit_bindings.cpp src/evaluator_bindings.cpp
+    src/face_varying_bindings.cpp)
 target_link_libraries(_hnuss PRIVATE hnuss_far hnuss_osd)
 target_include_directories(_hnuss PRIVATE "${PROJECT_SOURCE_DIR}")
 

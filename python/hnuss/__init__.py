@@ -29,8 +29,8 @@ import scipy.sparse
 from ._hnuss import Error, Mesh
 from . import _hnuss
 
-__all__ = ["Error", "Mesh", "ObjFile", "Refiner", "LimitStencils", "LimitStencilFactory", "Evaluator", "mesh",
-           "read_obj", "limit_elements"]
+__all__ = ["Error", "Mesh", "ObjFile", "Refiner", "LimitStencils", "LimitStencilFactory", "FaceVaryingRefiner",
+           "Evaluator", "mesh", "read_obj", "limit_elements", "channel_corners"]
 
 
 def _csr(raw):
@@ -172,6 +172,20 @@ class LimitStencils:
     dvv: Optional[scipy.sparse.csr_matrix] = None
 
 
+def _limit_stencils(d) -> LimitStencils:
+    shape, indptr, indices = d["shape"], d["indptr"], d["indices"]
+    # Each matrix owns its index arrays: scipy sorts them in place on some operations.
+    mat = lambda k: scipy.sparse.csr_matrix((d[k], indices.copy(), indptr.copy()), shape=shape)
+    out = LimitStencils(mat("P"), mat("du"), mat("dv"))
+    if "duu" in d:
+        out.duu, out.duv, out.dvv = mat("duu"), mat("duv"), mat("dvv")
+    return out
+
+
+def _locations(faces, u, v):
+    return _ints(np.atleast_1d(faces), "faces"), _doubles(np.atleast_1d(u), "u"), _doubles(np.atleast_1d(v), "v")
+
+
 class LimitStencilFactory:
     """Exact limit stencils of a control mesh at (face, u, v) locations (``far::LimitStencilFactory``).
 
@@ -191,16 +205,66 @@ class LimitStencilFactory:
     def create(self, faces, u, v, second_derivatives=False, source_level=0) -> LimitStencils:
         """Stencils for P, du, dv (and duu, duv, dvv) at the locations; over the vertices of
         refinement level `source_level` (0: the control vertices). Releases the GIL while it works."""
-        faces = _ints(np.atleast_1d(faces), "faces")
-        u, v = _doubles(np.atleast_1d(u), "u"), _doubles(np.atleast_1d(v), "v")
-        d = self._f.create(faces, u, v, bool(second_derivatives), int(source_level))
-        shape, indptr, indices = d["shape"], d["indptr"], d["indices"]
-        # Each matrix owns its index arrays: scipy sorts them in place on some operations.
-        mat = lambda k: scipy.sparse.csr_matrix((d[k], indices.copy(), indptr.copy()), shape=shape)
-        out = LimitStencils(mat("P"), mat("du"), mat("dv"))
-        if second_derivatives:
-            out.duu, out.duv, out.dvv = mat("duu"), mat("duv"), mat("dvv")
-        return out
+        faces, u, v = _locations(faces, u, v)
+        return _limit_stencils(self._f.create(faces, u, v, bool(second_derivatives), int(source_level)))
+
+
+class FaceVaryingRefiner:
+    """A face-varying channel (texture coordinates with seams) refined on its own topology, with
+    OpenSubdiv's interpolation options (``docs/scheme.md`` "Face-varying data").
+
+    value_indices: one value index per face corner (the mesh's face order, as
+    ``ObjFile.uv_indices``); num_values: how many values there are. face_varying: 'all'
+    (bilinear, OpenSubdiv's default), 'none', 'corners-only', 'corners-plus1', 'corners-plus2' or
+    'boundaries'. The tables' columns are the caller's values (any width: ``table @ uvs``).
+    """
+
+    def __init__(self, mesh: Mesh, value_indices, num_values: int, face_varying="all", name="uv",
+                 first_level="section42", alpha="corrected", boundary="edge-and-corner", memory_budget_gib=8.0,
+                 max_vertices=50_000_000):
+        self._c = _hnuss.FaceVaryingRefiner(mesh, _ints(value_indices, "value_indices"), int(num_values), name,
+                                            face_varying, first_level, alpha, boundary, memory_budget_gib,
+                                            max_vertices)
+
+    @property
+    def num_values(self) -> int:
+        return self._c.num_values
+
+    @property
+    def seam_edges(self) -> np.ndarray:
+        """The control edges across which the values differ at an end."""
+        return self._c.seam_edges
+
+    @property
+    def num_channel_vertices(self) -> int:
+        """The channel's vertices at level 0: one per control vertex and run of faces between seams."""
+        return self._c.num_channel_vertices
+
+    def refine_to(self, level: int) -> None:
+        self._c.refine_to(level)
+
+    def mesh(self, level: int) -> Mesh:
+        """The channel's own topology at `level` (its faces are the mesh's, corner for corner)."""
+        return self._c.mesh(level)
+
+    def level_table(self, level: int) -> scipy.sparse.csr_matrix:
+        return _csr(self._c.level_table(level))
+
+    def factorized_table(self, level: int) -> scipy.sparse.csr_matrix:
+        """The channel vertices of `level` from the caller's values."""
+        return _csr(self._c.factorized_table(level))
+
+    def limit_stencils(self, faces, u, v, second_derivatives=False) -> LimitStencils:
+        """The channel's limit at the mesh's locations (as LimitStencilFactory's), over the values."""
+        faces, u, v = _locations(faces, u, v)
+        return _limit_stencils(self._c.limit_stencils(faces, u, v, bool(second_derivatives)))
+
+
+def channel_corners(refiner: Refiner, channel: FaceVaryingRefiner, level: int) -> np.ndarray:
+    """Per face corner of the mesh's level `level` (face order), the channel vertex of the channel's
+    level it carries: ``(channel.factorized_table(level) @ uvs)[channel_corners(...)]`` are the
+    level's texture coordinates per corner. Both must be refined to `level`."""
+    return _hnuss.channel_corners(refiner._r, channel._c, level)
 
 
 def limit_elements(mesh: Mesh, level: int, boundary="edge-and-corner") -> dict:

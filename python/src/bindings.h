@@ -22,5 +22,6 @@ void bindMesh(nb::module_& m);
 void bindRefiner(nb::module_& m);
 void bindLimit(nb::module_& m);
 void bindEvaluators(nb::module_& m);
+void bindFaceVarying(nb::module_& m);
 
 }  // namespace hnuss::python

@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "far/limit_stencil_table.h"
 #include "far/stencil_table.h"
 #include "numpy_arrays.h"
 
@@ -25,6 +26,25 @@ inline nb::tuple csrOf(far::StencilTable<double>&& t) {
     const int cols = t.numSources;
     return nb::make_tuple(indptr, toNumpy(std::move(t.indices), {nnz}), toNumpy(std::move(t.weights), {nnz}),
                           nb::make_tuple(rows, cols));
+}
+
+// A limit table as a dict: indptr, indices, shape and one weight array per quantity (P, du, dv;
+// duu, duv, dvv with `second`); takes the table's arrays.
+inline nb::dict limitTableDict(far::LimitStencilTable<double>&& t, bool second) {
+    nb::dict out;
+    const size_t nnz = t.indices.size();
+    out["indptr"] = indptrOf(t);
+    out["shape"] = nb::make_tuple(t.offsets.size(), t.numSources);
+    out["du"] = toNumpy(std::move(t.duWeights), {nnz});
+    out["dv"] = toNumpy(std::move(t.dvWeights), {nnz});
+    if (second) {
+        out["duu"] = toNumpy(std::move(t.duuWeights), {nnz});
+        out["duv"] = toNumpy(std::move(t.duvWeights), {nnz});
+        out["dvv"] = toNumpy(std::move(t.dvvWeights), {nnz});
+    }
+    out["P"] = toNumpy(std::move(t.weights), {nnz});
+    out["indices"] = toNumpy(std::move(t.indices), {nnz});
+    return out;
 }
 
 }  // namespace hnuss::python

@@ -43,20 +43,7 @@ void bindLimit(nb::module_& m) {
                     nb::gil_scoped_release release;
                     t = f.create(at, o);
                 }
-                nb::dict out;
-                const size_t nnz = t.indices.size();
-                out["indptr"] = indptrOf(t);
-                out["shape"] = nb::make_tuple(t.offsets.size(), t.numSources);
-                out["du"] = toNumpy(std::move(t.duWeights), {nnz});
-                out["dv"] = toNumpy(std::move(t.dvWeights), {nnz});
-                if (second) {
-                    out["duu"] = toNumpy(std::move(t.duuWeights), {nnz});
-                    out["duv"] = toNumpy(std::move(t.duvWeights), {nnz});
-                    out["dvv"] = toNumpy(std::move(t.dvvWeights), {nnz});
-                }
-                out["P"] = toNumpy(std::move(t.weights), {nnz});
-                out["indices"] = toNumpy(std::move(t.indices), {nnz});
-                return out;
+                return limitTableDict(std::move(t), second);
             },
             nb::arg("faces"), nb::arg("u"), nb::arg("v"), nb::arg("second_derivatives") = false, nb::arg("source_level") = 0);
     m.def(

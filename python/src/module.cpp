@@ -60,4 +60,5 @@ NB_MODULE(_hnuss, m) {
     hnuss::python::bindRefiner(m);
     hnuss::python::bindLimit(m);
     hnuss::python::bindEvaluators(m);
+    hnuss::python::bindFaceVarying(m);
 }
