@@ -33,6 +33,8 @@ Refiner::Refiner(Mesh control, RefineOptions options) : options_(options) {
     // Known from the start, so that a level 1 made by the NURSS step alone is not taken for the
     // hybrid step's (limit_holes.h numbers faces by it).
     hybridBaseLevel_ = needsNurssStep(control) ? 1 : 0;
+    if (options_.linearBoundaryCurves)
+        for (int e = 0; e < control.numEdges(); ++e) base.linearEdges.push_back(control.isBoundaryEdge(e));
     base.fromPrevious = identityTable(control.numVertices());
     base.mesh = std::make_unique<Mesh>(std::move(control));
     levels_.push_back(std::move(base));
@@ -171,15 +173,17 @@ void Refiner::refineTo(int level) {
         SplitResult split = splitStep(parent, options_, from.sharpness, from.smoothCorners);
         const std::vector<char> creaseRuled = applyCreaseRule(split, parent, from.edgeSharpness, from.sharpness);
         std::vector<double> sharpness = applyCornerRule(split, from.sharpness, creaseRuled);
-        if (options_.linearBoundaryCurves) applyLinearBoundaries(split, parent, from.sharpness);
+        if (options_.linearBoundaryCurves) applyLinearBoundaries(split, parent, from.sharpness, from.linearEdges);
         Level next = makeLevel(std::move(split));
         next.sharpness = std::move(sharpness);
         next.smoothCorners = childSmoothCorners(from.smoothCorners, next.origins);
-        if (!from.edgeSharpness.empty()) {
+        if (!from.edgeSharpness.empty() || options_.linearBoundaryCurves) {
             next.mesh = std::make_unique<Mesh>(Mesh::fromFaceList(next.faces));
             next.faces = FaceList();
-            next.edgeSharpness = childEdgeSharpness(parent, from.edgeSharpness, *next.mesh, next.origins);
         }
+        if (!from.edgeSharpness.empty())
+            next.edgeSharpness = childEdgeSharpness(parent, from.edgeSharpness, *next.mesh, next.origins);
+        if (options_.linearBoundaryCurves) next.linearEdges = childLinearEdges(*next.mesh, next.origins, from.linearEdges);
         // Without EPs the hybrid step changes nothing and its table is the identity.
         if (first && !isIdentity(hybrid_->fromPrevious)) next.composeWithHybrid = true;
         levels_.push_back(std::move(next));
@@ -193,9 +197,13 @@ Refiner::Level Refiner::nurssLevel() {
     // and the vertex alone), and HNUSS starts from level 1 with what is left.
     const std::vector<char> creaseRuled = applyCreaseRule(split, mesh(0), from.edgeSharpness, from.sharpness);
     std::vector<double> sharpness = applyCornerRule(split, from.sharpness, creaseRuled);
-    if (options_.linearBoundaryCurves) applyLinearBoundaries(split, mesh(0), from.sharpness);
+    if (options_.linearBoundaryCurves) applyLinearBoundaries(split, mesh(0), from.sharpness, from.linearEdges);
     Level next = makeLevel(std::move(split));
     next.smoothCorners = childSmoothCorners(from.smoothCorners, next.origins);
+    if (options_.linearBoundaryCurves) {
+        const Mesh child = Mesh::fromFaceList(next.faces);
+        next.linearEdges = childLinearEdges(child, next.origins, from.linearEdges);
+    }
     if (from.sharpness.empty() && from.edgeSharpness.empty()) return next;
     Mesh child = Mesh::fromFaceList(next.faces);
     next.faces = FaceList();
@@ -261,6 +269,9 @@ void Refiner::makeHybrid() {
         made->edgeSharpness = far::hybridEdgeSharpness(mesh(hybridBaseLevel_), levels_[hybridBaseLevel_].edgeSharpness,
                                                        *made->mesh, h.parents);
     }
+    if (options_.linearBoundaryCurves)
+        made->linearEdges = hybridLinearEdges(mesh(hybridBaseLevel_), levels_[hybridBaseLevel_].linearEdges, *made->mesh,
+                                              h.parents);
     // A smooth corner is never split into wedges (no line reaches a vertex of one face).
     const std::vector<char>& base = levels_[hybridBaseLevel_].smoothCorners;
     made->smoothCorners = std::move(h.smoothCorners);

@@ -107,6 +107,9 @@ private:
         std::vector<double> sharpness;      // per vertex, empty without sharp vertices
         std::vector<double> edgeSharpness;  // per edge, empty without sharp edges
         std::vector<char> smoothCorners;    // per vertex, empty without smooth corners
+        // Per edge, with RefineOptions::linearBoundaryCurves: on the control mesh's boundary (the
+        // boundaries that slitting infinite creases adds are not; internal/linear_boundary.h).
+        std::vector<char> linearEdges;
     };
     static Level makeLevel(SplitResult&& s);
     Level nurssLevel();             // level 1 of a mesh with non-quad faces, tags applied

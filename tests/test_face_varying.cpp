@@ -841,3 +841,46 @@ TEST(FaceVarying, LinearBoundariesAreTheirPolylines) {
     EXPECT_LT(gap, 1e-12);
   }
 }
+
+// Boundaries linearizes the channel's boundaries only: an infinitely sharp crease inside a chart
+// (slit into boundaries before the first level) keeps its B-spline crease curve. On a closed mesh
+// without seams there is no channel boundary at all, so `boundaries` is `corners-only` exactly,
+// with non-uniform intervals along the crease.
+TEST(FaceVarying, LinearBoundariesLeaveInfiniteCreasesInsideAChartAlone) {
+    far::ObjData obj = far::readObj(std::string(HNUSS_SOURCE_DIR) + "/examples/data/torus_nonuniform.obj");
+    far::Mesh plain = far::Mesh::fromDescriptor(obj.topology);
+    // A crease loop: edge 0's parametric line around the torus.
+    std::vector<double> along;
+    for (int e = 0, v = plain.edgeVertices(0)[1], guard = 0; guard < 1000; ++guard) {
+        const std::array<int, 2> ends = plain.edgeVertices(e);
+        obj.topology.creases.push_back({ends[0], ends[1], 10.0, 0});
+        along.push_back(plain.edgeInterval(e));
+        e = plain.continuationEdge(v, e);
+        const std::array<int, 2> next = plain.edgeVertices(e);
+        v = next[0] == v ? next[1] : next[0];
+        if (e == 0) break;
+    }
+    ASSERT_GT(obj.topology.creases.size(), 3u);
+    EXPECT_NE(*std::min_element(along.begin(), along.end()), *std::max_element(along.begin(), along.end()));
+    const far::Mesh mesh = far::Mesh::fromDescriptor(obj.topology);
+    far::FaceVaryingChannel channel;
+    channel.name = "uv";
+    channel.numValues = mesh.numVertices();
+    for (int f = 0; f < mesh.numFaces(); ++f)
+        for (int k = 0; k < mesh.faceSize(f); ++k) channel.valueIndices.push_back(mesh.faceVertex(f, k));
+    std::vector<double> values;
+    for (int v = 0; v < mesh.numVertices(); ++v) values.insert(values.end(), {obj.positions[3 * v], obj.positions[3 * v + 2]});
+    std::vector<std::vector<double>> refined;
+    for (auto fv : {far::FaceVaryingInterpolation::LinearCornersOnly, far::FaceVaryingInterpolation::LinearBoundaries}) {
+        far::RefineOptions options;
+        options.faceVarying = fv;
+        far::FaceVaryingRefiner uv(mesh, channel, options);
+        EXPECT_EQ(uv.numSeamEdges(), 0);
+        uv.refineTo(2);
+        refined.push_back(far::refineChannel(uv, 2, values, 2));
+    }
+    ASSERT_EQ(refined[0].size(), refined[1].size());
+    double worst = 0;
+    for (size_t i = 0; i < refined[0].size(); ++i) worst = std::max(worst, std::abs(refined[0][i] - refined[1][i]));
+    EXPECT_LT(worst, 1e-13);
+}
